@@ -1,0 +1,310 @@
+"""Agents for the benchmark: the duck type, agent specs, and how each kind is built, loaded and
+prepared for transfer.
+
+An agent is anything with Stable-Baselines3's surface: ``learn(total_timesteps, ...)``,
+``predict(obs, state=None, episode_start=None, deterministic=False)``, ``save(path)``,
+``load(path, env=...)`` and ``set_env(env)``. SB3 models fit as they are, so does
+``stable_baselines3.common.evaluation.evaluate_policy``. A spec names the agent:
+
+    mvc                      the MVC agent of this package
+    sb3:TD3                  any algorithm class of stable_baselines3 (TD3, SAC, DDPG, PPO, A2C)
+    sb3-contrib:TRPO         any algorithm class of sb3_contrib (TRPO, TQC, ...)
+    mypkg.agents:make_agent  a factory ``make_agent(env, seed) -> agent`` (or a class)
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
+
+import gymnasium as gym
+import numpy as np
+
+KINDS = ("mvc", "sb3", "sb3-contrib", "module")
+
+
+@runtime_checkable
+class Agent(Protocol):
+    """The Stable-Baselines3 duck type every benchmarked agent has."""
+
+    def learn(self, total_timesteps: int, *args: Any, **kwargs: Any) -> Any:
+        """Interact with the env set on the agent for ``total_timesteps`` steps and learn."""
+
+    def predict(self, observation: Any, *args: Any, **kwargs: Any) -> tuple[Any, Any]:
+        """Return ``(action, state)`` for an observation (SB3 signature)."""
+
+    def save(self, path: str) -> None:
+        """Write a checkpoint to ``path``."""
+
+    def set_env(self, env: gym.Env) -> None:
+        """Make ``env`` the env the next ``learn`` interacts with."""
+
+
+@dataclass
+class AgentSpec:
+    """An agent named on the command line, with the keyword arguments its constructor gets."""
+
+    text: str
+    """The spec as written: ``mvc``, ``sb3:TD3``, ``sb3-contrib:TRPO`` or ``module:factory``."""
+    kwargs: dict[str, Any] = field(default_factory=dict)
+    """Constructor keywords (SB3 hyper-parameters, MVC config fields); JSON-serialisable."""
+    factory: Callable[..., Any] | None = field(default=None, repr=False, compare=False)
+    """The resolved class or factory; filled by ``parse_agent_spec``."""
+
+    @property
+    def kind(self) -> str:
+        """One of ``KINDS``."""
+        if self.text == "mvc":
+            return "mvc"
+        prefix = self.text.split(":", 1)[0]
+        return prefix if prefix in ("sb3", "sb3-contrib") else "module"
+
+    @property
+    def slug(self) -> str:
+        """The spec as a directory name: ``sb3:TD3`` -> ``sb3-TD3``."""
+        return self.text.replace(":", "-").replace("/", "-")
+
+    def to_record(self) -> dict[str, Any]:
+        """The spec as stored in every result record."""
+        return {"spec": self.text, "kind": self.kind, "kwargs": self.kwargs}
+
+
+def _sb3_module(prefix: str) -> Any:
+    return importlib.import_module("stable_baselines3" if prefix == "sb3" else "sb3_contrib")
+
+
+def _algorithm_names(module: Any) -> list[str]:
+    from stable_baselines3.common.base_class import BaseAlgorithm
+
+    return sorted(
+        name
+        for name in getattr(module, "__all__", dir(module))
+        if inspect.isclass(getattr(module, name, None))
+        and issubclass(getattr(module, name), BaseAlgorithm)
+    )
+
+
+def _mvc_class() -> type:
+    try:
+        module = importlib.import_module("mvc_agent")
+        return module.MVC
+    except (ImportError, AttributeError) as exc:
+        raise ValueError(
+            "agent 'mvc': the MVC agent (mvc_agent.MVC) is not available in this installation"
+        ) from exc
+
+
+def parse_agent_spec(text: str, kwargs: dict[str, Any] | None = None) -> AgentSpec:
+    """Parse and resolve an agent spec; ``ValueError`` with the valid forms if it names nothing."""
+    text = text.strip()
+    forms = "valid forms: mvc, sb3:<Algorithm>, sb3-contrib:<Algorithm>, <module>:<factory>"
+    spec = AgentSpec(text=text, kwargs=dict(kwargs or {}))
+    if text == "mvc":
+        spec.factory = _mvc_class()
+        return spec
+    prefix, sep, name = text.partition(":")
+    if not sep or not prefix or not name:
+        raise ValueError(f"unknown agent spec {text!r}; {forms}")
+    if prefix in ("sb3", "sb3-contrib"):
+        module = _sb3_module(prefix)
+        valid = _algorithm_names(module)
+        if name not in valid:
+            raise ValueError(
+                f"unknown agent spec {text!r}: {prefix} has no algorithm {name!r}; "
+                f"valid: {', '.join(valid)}"
+            )
+        spec.factory = getattr(module, name)
+        return spec
+    try:
+        module = importlib.import_module(prefix)
+    except ImportError as exc:
+        raise ValueError(f"unknown agent spec {text!r}: cannot import module {prefix!r} ({exc})")
+    factory = getattr(module, name, None)
+    if callable(factory):
+        spec.factory = factory
+        return spec
+    raise ValueError(f"unknown agent spec {text!r}: module {prefix!r} has no callable {name!r}")
+
+
+def _sb3_kwargs(spec: AgentSpec, action_space: gym.spaces.Space) -> dict[str, Any]:
+    """SB3 constructor keywords: the user's, with action noise given as data turned into objects.
+
+    TD3 and DDPG default to Gaussian action noise (sigma 0.1, the RL Zoo's choice): SB3's own
+    default is none, which leaves them no exploration after the warm-up.
+    """
+    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+
+    kwargs = dict(spec.kwargs)
+    noise = kwargs.pop("action_noise", None)
+    name = spec.text.split(":", 1)[1]
+    if noise is None and name in ("TD3", "DDPG"):
+        noise = {"type": "normal", "sigma": 0.1}
+    if isinstance(noise, dict):
+        kinds = {"normal": NormalActionNoise, "ou": OrnsteinUhlenbeckActionNoise}
+        if noise.get("type") not in kinds:
+            raise ValueError(f"{spec.text}: action_noise.type must be one of {sorted(kinds)}")
+        size = int(np.prod(action_space.shape))
+        kwargs["action_noise"] = kinds[noise["type"]](
+            mean=np.zeros(size), sigma=float(noise.get("sigma", 0.1)) * np.ones(size)
+        )
+    elif noise is not None:
+        kwargs["action_noise"] = noise
+    kwargs.setdefault("policy", "MlpPolicy")
+    kwargs.setdefault("verbose", 0)
+    kwargs.setdefault("device", "cpu")
+    return kwargs
+
+
+def make_agent(spec: AgentSpec, env: gym.Env, seed: int) -> Agent:
+    """Build a fresh agent of ``spec`` on ``env`` with ``seed``."""
+    if spec.kind in ("sb3", "sb3-contrib"):
+        kwargs = _sb3_kwargs(spec, env.action_space)
+        return spec.factory(env=env, seed=seed, **kwargs)
+    if spec.kind == "mvc":
+        return spec.factory(env, seed=seed, **spec.kwargs)
+    return spec.factory(env, seed, **spec.kwargs)
+
+
+def load_agent(spec: AgentSpec, path: str, env: gym.Env, seed: int) -> Agent:
+    """Load a checkpoint written by ``agent.save(path)`` as a fresh agent bound to ``env``.
+
+    SB3-style ``load`` is a classmethod; for a user agent whose ``load`` is an instance method,
+    a fresh agent is built by its factory and loads the file into itself.
+    """
+    if spec.kind in ("sb3", "sb3-contrib"):
+        return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
+    if spec.kind == "mvc":
+        return spec.factory.load(path, env=env)
+    fresh = make_agent(spec, env, seed)
+    load = inspect.getattr_static(type(fresh), "load", None)
+    if isinstance(load, (classmethod, staticmethod)):
+        return type(fresh).load(path, env=env)
+    loaded = fresh.load(path, env=env)
+    return fresh if loaded is None else loaded
+
+
+def check_agent_fits(spec: AgentSpec, env: gym.Env, seed: int = 0) -> None:
+    """Build the agent on ``env`` and act once; ``ValueError`` in one line if the spaces do not fit."""
+    try:
+        agent = make_agent(spec, env, seed)
+    except (AssertionError, ValueError, TypeError) as exc:
+        message = " ".join(str(exc).split()) or type(exc).__name__
+        raise ValueError(f"agent {spec.text!r} does not fit {_env_name(env)}: {message}") from exc
+    for attr in ("observation_space", "action_space"):
+        space = getattr(agent, attr, None)
+        if space is not None and space != getattr(env, attr):
+            raise ValueError(
+                f"agent {spec.text!r} does not fit {_env_name(env)}: its {attr} is {space}, "
+                f"the env's is {getattr(env, attr)}"
+            )
+    obs, _ = env.reset(seed=seed)
+    action, _ = agent.predict(obs, deterministic=True)
+    if np.shape(action) != env.action_space.shape:
+        raise ValueError(
+            f"agent {spec.text!r} does not fit {_env_name(env)}: it returned actions of shape "
+            f"{np.shape(action)}, the env's action space is {env.action_space}"
+        )
+
+
+def _env_name(env: gym.Env) -> str:
+    return env.spec.id if env.spec is not None else type(env.unwrapped).__name__
+
+
+def validate_eval_every(spec: AgentSpec, eval_every: int) -> None:
+    """On-policy SB3 agents learn in whole rollouts: ``eval_every`` must be a multiple of one."""
+    from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+
+    if spec.kind in ("sb3", "sb3-contrib") and issubclass(spec.factory, OnPolicyAlgorithm):
+        n_steps = int(spec.kwargs.get("n_steps", inspect.signature(spec.factory).parameters[
+            "n_steps"].default))
+        if eval_every % n_steps:
+            raise ValueError(
+                f"agent {spec.text!r} collects n_steps={n_steps} env steps per update, so the "
+                f"evaluation interval ({eval_every}) must be a multiple of it; set n_steps in the "
+                "agent config or change --eval-every"
+            )
+
+
+def prepare_transfer(
+    agent: Agent, spec: AgentSpec, env: gym.Env, seed: int, replay_buffer_path: str | None
+) -> dict[str, Any]:
+    """Make a freshly loaded agent ready to fine-tune on ``env``; return the choices made.
+
+    Exploration is reset and the env switched for every agent. An off-policy SB3 agent gets
+    ``learning_starts = 0``: its step counter restarts at 0 on the target, and with the source
+    value it would act uniformly at random and not train for the first ``learning_starts``
+    target steps. Its replay buffer starts empty unless ``replay_buffer_path`` names the
+    source's buffer to keep.
+    """
+    if spec.kind in ("sb3", "sb3-contrib"):
+        choices = _prepare_sb3(agent, replay_buffer_path)
+        agent.set_env(env)
+        agent.set_random_seed(seed)
+        return choices
+    if spec.kind == "mvc":
+        choices = _prepare_mvc(agent, env, replay_buffer_path is not None)
+    else:
+        reset = getattr(agent, "reset_exploration", None)
+        if callable(reset):
+            reset()
+        choices = {
+            "exploration": "reset_exploration() called" if callable(reset) else
+            "agent has no reset_exploration(); left as loaded",
+            "replay_buffer": "whatever the agent's load() restores",
+        }
+        agent.set_env(env)
+    return choices
+
+
+def _prepare_mvc(agent: Agent, env: gym.Env, keep_replay_buffer: bool) -> dict[str, Any]:
+    prepare = getattr(agent, "prepare_transfer", None)
+    agent.set_env(env)
+    if callable(prepare):
+        result = prepare(keep_replay_buffer=keep_replay_buffer)
+        if isinstance(result, dict):
+            return result
+    return {"exploration": "reset by prepare_transfer()",
+            "replay_buffer": "kept" if keep_replay_buffer else "empty"}
+
+
+def _prepare_sb3(model: Any, replay_buffer_path: str | None) -> dict[str, Any]:
+    import torch
+    from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+
+    choices: dict[str, Any] = {}
+    if isinstance(model, OffPolicyAlgorithm):
+        choices["learning_starts"] = {"source": int(model.learning_starts), "target": 0}
+        model.learning_starts = 0
+        if replay_buffer_path is not None:
+            model.load_replay_buffer(replay_buffer_path)
+            choices["replay_buffer"] = "kept from source"
+        else:
+            # `load` builds a new, empty buffer; saying so keeps the record honest.
+            choices["replay_buffer"] = "empty"
+        choices["replay_buffer_size_at_switch"] = int(model.replay_buffer.size())
+        if model.action_noise is not None:
+            model.action_noise.reset()
+            choices["action_noise"] = f"reset ({type(model.action_noise).__name__})"
+        else:
+            choices["action_noise"] = "none"
+        if getattr(model, "log_ent_coef", None) is not None:
+            init = 1.0
+            if isinstance(model.ent_coef, str) and "_" in model.ent_coef:
+                init = float(model.ent_coef.split("_")[1])
+            with torch.no_grad():
+                model.log_ent_coef.fill_(math.log(init))
+            model.ent_coef_optimizer = torch.optim.Adam([model.log_ent_coef],
+                                                        lr=model.lr_schedule(1))
+            choices["entropy_coefficient"] = f"reset to {init}"
+    else:
+        policy = model.policy
+        if getattr(policy, "log_std", None) is not None:
+            with torch.no_grad():
+                policy.log_std.fill_(float(policy.log_std_init))
+            choices["policy_log_std"] = f"reset to {float(policy.log_std_init)}"
+        choices["replay_buffer"] = "none (on-policy)"
+    return choices

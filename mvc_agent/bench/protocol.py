@@ -1,0 +1,403 @@
+"""The transfer protocol (paper Sec. 6.2): train on the source, then fine-tune on each target.
+
+Per agent and seed: train on the source env, evaluating at step 0 and every ``eval_every``
+steps (10 deterministic episodes each); save the checkpoint. For each target of the task: load
+the source checkpoint fresh, reset exploration, set the target env, fine-tune for the same number
+of steps for every agent, evaluating at target step 0 (zero-shot) and every ``eval_every`` steps.
+"""
+
+from __future__ import annotations
+
+import inspect
+import platform
+import random
+import shutil
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import asdict, dataclass, field
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from mvc_agent.bench import store
+from mvc_agent.bench.agents import (
+    Agent,
+    AgentSpec,
+    load_agent,
+    make_agent,
+    parse_agent_spec,
+    prepare_transfer,
+)
+
+SOURCE = "source"
+EVAL_SEED_OFFSET = 10_000
+"""Evaluation envs are seeded with ``seed + EVAL_SEED_OFFSET``: the same start states at every
+evaluation point of a phase, and none shared with the training episodes."""
+
+
+@dataclass(frozen=True)
+class ProtocolConfig:
+    """The step budget and evaluation schedule, the same for every agent of a bench."""
+
+    source_steps: int
+    """Env steps of training on the source env."""
+    target_steps: int
+    """Env steps of fine-tuning on each target env."""
+    eval_every: int
+    """Evaluate after every this many env steps (and at step 0)."""
+    eval_episodes: int = 10
+    """Deterministic episodes per evaluation."""
+    keep_replay_buffer: bool = False
+    """Carry the source replay buffer into the target phase (off-policy SB3 agents)."""
+    torch_threads: int = 1
+    """torch threads per run, fixed so results do not depend on the worker they ran on."""
+
+    def __post_init__(self) -> None:
+        for name in ("source_steps", "target_steps", "eval_every", "eval_episodes",
+                     "torch_threads"):
+            if getattr(self, name) < (0 if name == "source_steps" else 1):
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+
+
+@dataclass
+class RunSpec:
+    """One (env, agent, seed) run: what a backend executes and what lands in one directory."""
+
+    task: Any
+    """A ``mvc_envs.suites.Task`` (``env_id``, ``targets``, ``make(variant)``) or the same shape."""
+    agent: AgentSpec
+    seed: int
+    variants: list[str]
+    config: ProtocolConfig
+    seeds: list[int]
+    suite: str | None = None
+    source_from: Path | None = None
+
+
+@dataclass
+class RunOutcome:
+    """What one run did: its record and which phases were computed now or found finished."""
+
+    record: dict[str, Any]
+    computed: list[str] = field(default_factory=list)
+    reused: list[str] = field(default_factory=list)
+
+
+@dataclass
+class BenchResults:
+    """The records of a bench and the phases it computed or reused, keyed ``(env, agent, seed,
+    phase)``."""
+
+    out: Path
+    records: list[dict[str, Any]]
+    computed: list[tuple[str, str, int, str]]
+    reused: list[tuple[str, str, int, str]]
+
+    def record(self, env_id: str, agent: str, seed: int) -> dict[str, Any]:
+        """The record of one run."""
+        for rec in self.records:
+            if (rec["env_id"], rec["agent"]["spec"], rec["seed"]) == (env_id, agent, seed):
+                return rec
+        raise KeyError((env_id, agent, seed))
+
+
+def versions() -> dict[str, str]:
+    """Versions of Python and of the packages that decide a result."""
+    found = {"python": platform.python_version()}
+    for dist in ("mvc-transfer", "numpy", "torch", "gymnasium", "mujoco", "stable-baselines3",
+                 "sb3-contrib"):
+        try:
+            found[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            found[dist] = "not installed"
+    return found
+
+
+def _seed_everything(seed: int, threads: int) -> None:
+    import torch
+
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+    torch.set_num_threads(threads)
+
+
+def _xi(env: gym.Env) -> dict[str, Any] | None:
+    return getattr(env.unwrapped, "xi", None)
+
+
+def _env_id(task: Any, variant: str | None) -> str:
+    if variant is not None and hasattr(task, "variant_id"):
+        return task.variant_id(variant)
+    env = task.make(variant)
+    try:
+        return env.spec.id if env.spec is not None else task.env_id
+    finally:
+        env.close()
+
+
+def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
+    """Returns of ``episodes`` deterministic episodes, by SB3's ``evaluate_policy``."""
+    from stable_baselines3.common.evaluation import evaluate_policy
+
+    env.seed(seed)
+    returns, _ = evaluate_policy(agent, env, n_eval_episodes=episodes, deterministic=True,
+                                 return_episode_rewards=True, warn=False)
+    return [float(r) for r in returns]
+
+
+def _learn(agent: Agent, steps: int, first: bool) -> None:
+    # SB3 restarts its step counter (and the env) only when told; chunked learning continues.
+    params = inspect.signature(agent.learn).parameters
+    if "reset_num_timesteps" in params:
+        agent.learn(steps, reset_num_timesteps=first)
+    else:
+        agent.learn(steps)
+
+
+def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpec
+           ) -> tuple[list[dict[str, Any]], dict[str, float]]:
+    """Learn ``steps`` steps on the agent's env, evaluating on a fresh env of ``variant``."""
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    cfg = run.config
+    eval_env = DummyVecEnv([lambda: Monitor(task.make(variant))])
+    curve: list[dict[str, Any]] = []
+    learn_s = eval_s = 0.0
+    done = 0
+    while True:
+        tic = time.perf_counter()
+        returns = evaluate(agent, eval_env, cfg.eval_episodes, run.seed + EVAL_SEED_OFFSET)
+        eval_s += time.perf_counter() - tic
+        point = {"step": done, "mean": float(np.mean(returns)), "std": float(np.std(returns)),
+                 "returns": returns}
+        if hasattr(agent, "num_timesteps"):
+            point["agent_steps"] = int(agent.num_timesteps)
+        curve.append(point)
+        if done >= steps:
+            break
+        chunk = min(cfg.eval_every, steps - done)
+        tic = time.perf_counter()
+        _learn(agent, chunk, first=done == 0)
+        learn_s += time.perf_counter() - tic
+        done += chunk
+    eval_env.close()
+    return curve, {"learn_time_s": learn_s, "eval_time_s": eval_s}
+
+
+def _phase_record(run: RunSpec, phase: str, env: gym.Env, curve: list[dict[str, Any]],
+                  steps: int, timing: dict[str, float], **extra: Any) -> dict[str, Any]:
+    variant = None if phase == SOURCE else phase
+    return {
+        "schema_version": store.SCHEMA_VERSION,
+        "phase": phase,
+        "env_id": _env_id(run.task, variant),
+        "xi": _xi(env),
+        "agent": run.agent.to_record(),
+        "seed": run.seed,
+        "steps": steps,
+        "eval_every": run.config.eval_every,
+        "eval_episodes": run.config.eval_episodes,
+        "curve": curve,
+        "final_return": curve[-1]["mean"],
+        "zero_shot_return": curve[0]["mean"],
+        "checkpoint": store.CHECKPOINT,
+        "timing": timing,
+        **extra,
+    }
+
+
+def execute_run(run: RunSpec, directory: Path, backend: str = "local") -> RunOutcome:
+    """Run (or finish) one (env, agent, seed) run in ``directory``; finished phases are reused."""
+    directory = Path(directory)
+    outcome = RunOutcome(record={})
+    phases: dict[str, dict[str, Any]] = {}
+    started = time.time()
+    for phase in [SOURCE, *run.variants]:
+        pdir = directory / phase
+        if store.phase_done(pdir):
+            metrics = store.read_json(pdir / "metrics.json")
+            if metrics["agent"] != run.agent.to_record():
+                raise ValueError(
+                    f"{pdir} was run with agent settings {metrics['agent']}, not "
+                    f"{run.agent.to_record()}; use another --out directory"
+                )
+            phases[phase] = metrics
+            outcome.reused.append(phase)
+            continue
+        pdir.mkdir(parents=True, exist_ok=True)
+        tic = time.perf_counter()
+        metrics = (_source_phase(run, pdir) if phase == SOURCE
+                   else _target_phase(run, phase, directory / SOURCE, pdir))
+        metrics["timing"].update(wall_time_s=time.perf_counter() - tic, backend=backend,
+                                 host=platform.node())
+        store.write_json(pdir / "metrics.json", metrics)
+        phases[phase] = metrics
+        outcome.computed.append(phase)
+    record = {
+        "schema_version": store.SCHEMA_VERSION,
+        "suite": run.suite,
+        "env_id": run.task.env_id,
+        "agent": run.agent.to_record(),
+        "seed": run.seed,
+        "seeds": list(run.seeds),
+        "protocol": asdict(run.config),
+        "source_from": None if run.source_from is None else str(run.source_from),
+        "source_score": phases[SOURCE]["final_return"],
+        "phases": {name: {k: v for k, v in m.items() if k not in ("schema_version", "agent",
+                                                                  "seed")}
+                   for name, m in phases.items()},
+        "versions": versions(),
+        "timing": {"wall_time_s": sum(m["timing"]["wall_time_s"] for m in phases.values()),
+                   "this_call_s": time.time() - started, "backend": backend},
+    }
+    if outcome.computed or not (directory / "results.json").is_file():
+        store.write_json(directory / "results.json", record)
+    outcome.record = store.read_json(directory / "results.json")
+    return outcome
+
+
+def _source_phase(run: RunSpec, pdir: Path) -> dict[str, Any]:
+    cfg = run.config
+    _seed_everything(run.seed, cfg.torch_threads)
+    env = run.task.make(None)
+    env.reset(seed=run.seed)
+    ckpt = pdir / store.CHECKPOINT
+    if run.source_from is not None:
+        # import_source_checkpoints put the given checkpoint here before the run started.
+        agent = load_agent(run.agent, str(ckpt), env, run.seed)
+        steps, extra = 0, {"source_from": str(source_checkpoint(run))}
+    else:
+        agent = make_agent(run.agent, env, run.seed)
+        steps, extra = cfg.source_steps, {}
+    curve, timing = _phase(agent, run.task, None, steps, run)
+    agent.save(str(ckpt))
+    if cfg.keep_replay_buffer and hasattr(agent, "save_replay_buffer"):
+        agent.save_replay_buffer(str(pdir / store.REPLAY_BUFFER))
+    env.close()
+    return _phase_record(run, SOURCE, env, curve, steps, timing, **extra)
+
+
+def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path) -> dict[str, Any]:
+    cfg = run.config
+    _seed_everything(run.seed, cfg.torch_threads)
+    env = run.task.make(variant)
+    env.reset(seed=run.seed)
+    agent = load_agent(run.agent, str(source_dir / store.CHECKPOINT), env, run.seed)
+    buffer = source_dir / store.REPLAY_BUFFER
+    choices = prepare_transfer(agent, run.agent, env, run.seed,
+                               str(buffer) if cfg.keep_replay_buffer and buffer.is_file() else None)
+    curve, timing = _phase(agent, run.task, variant, cfg.target_steps, run)
+    agent.save(str(pdir / store.CHECKPOINT))
+    env.close()
+    return _phase_record(run, variant, env, curve, cfg.target_steps, timing,
+                         variant=variant, transfer=choices)
+
+
+def as_agent_spec(agent: str | AgentSpec | Callable[..., Any],
+                  kwargs: dict[str, Any] | None = None) -> AgentSpec:
+    """An ``AgentSpec`` from a spec string, a spec, or a factory ``(env, seed) -> agent``."""
+    if isinstance(agent, AgentSpec):
+        return agent
+    if isinstance(agent, str):
+        return parse_agent_spec(agent, kwargs)
+    if callable(agent):
+        text = f"{agent.__module__}:{agent.__qualname__}"
+        return AgentSpec(text=text, kwargs=dict(kwargs or {}), factory=agent)
+    raise ValueError(f"an agent is a spec string or a factory (env, seed) -> agent, not {agent!r}")
+
+
+def plan_runs(tasks: Iterable[Any], agents: Iterable[AgentSpec], seeds: Iterable[int],
+              config: ProtocolConfig, variants: list[str] | None = None, suite: str | None = None,
+              source_from: Path | None = None) -> list[RunSpec]:
+    """Every (env, agent, seed) run of a bench, in the order the local backend runs them."""
+    seeds = list(seeds)
+    runs = []
+    for task in tasks:
+        chosen = list(task.targets) if variants is None else list(variants)
+        for variant in chosen:
+            if variant not in task.targets:
+                raise ValueError(f"{task.env_id} has no target {variant!r}; "
+                                 f"valid: {', '.join(task.targets)}")
+        for agent in agents:
+            for seed in seeds:
+                runs.append(RunSpec(task=task, agent=agent, seed=seed, variants=chosen,
+                                    config=config, seeds=seeds, suite=suite,
+                                    source_from=source_from))
+    return runs
+
+
+def source_checkpoint(run: RunSpec) -> Path:
+    """The given source checkpoint of a ``--source-from`` run (the same layout as ``out``)."""
+    origin = store.run_dir(run.source_from, run.task.env_id, run.agent.slug, run.seed)
+    return origin / SOURCE / store.CHECKPOINT
+
+
+def import_source_checkpoints(runs: list[RunSpec], out: Path) -> None:
+    """Copy the given source checkpoints into the runs' source phase directories."""
+    for run in (run for run in runs if run.source_from is not None):
+        pdir = store.run_dir(out, run.task.env_id, run.agent.slug, run.seed) / SOURCE
+        if not store.phase_done(pdir):
+            pdir.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(source_checkpoint(run), pdir / store.CHECKPOINT)
+
+
+def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
+              ray_address: str | None = None,
+              on_run_done: Callable[[RunOutcome], None] | None = None) -> BenchResults:
+    """Execute ``runs`` into ``out`` with the local or the Ray backend; resume what is there."""
+    out = Path(out)
+    if runs:
+        for run in runs:
+            if run.source_from is not None and not source_checkpoint(run).is_file():
+                raise ValueError(f"--source-from: no checkpoint at {source_checkpoint(run)}")
+        store.check_bench_settings(out, asdict(runs[0].config))
+        import_source_checkpoints(runs, out)
+    if backend == "local":
+        outcomes = []
+        for run in runs:
+            directory = store.run_dir(out, run.task.env_id, run.agent.slug, run.seed)
+            outcomes.append(execute_run(run, directory))
+            if on_run_done is not None:
+                on_run_done(outcomes[-1])
+    elif backend == "ray":
+        from mvc_agent.bench.ray_backend import run_with_ray
+
+        outcomes = run_with_ray(runs, out, address=ray_address, on_run_done=on_run_done)
+    else:
+        raise ValueError(f"unknown backend {backend!r}; valid: local, ray")
+    computed, reused = [], []
+    for run, outcome in zip(runs, outcomes):
+        key = (run.task.env_id, run.agent.text, run.seed)
+        computed += [(*key, phase) for phase in outcome.computed]
+        reused += [(*key, phase) for phase in outcome.reused]
+    return BenchResults(out=out, records=[o.record for o in outcomes], computed=computed,
+                        reused=reused)
+
+
+def run_transfer(agent_factory: str | AgentSpec | Callable[..., Any], task: Any,
+                 seeds: int | Iterable[int], source_steps: int, target_steps: int,
+                 eval_every: int | None = None, out: str | Path = "results/bench",
+                 variants: list[str] | None = None, eval_episodes: int = 10,
+                 keep_replay_buffer: bool = False, source_from: str | Path | None = None,
+                 agent_kwargs: dict[str, Any] | None = None, backend: str = "local",
+                 ray_address: str | None = None) -> BenchResults:
+    """Benchmark one agent's transfer on ``task`` and return the results (also under ``out``).
+
+    ``agent_factory`` is a spec (``"sb3:TD3"``, ``"mypkg.agents:make_agent"``) or a callable
+    ``(env, seed) -> agent`` with the SB3 duck type; ``task`` a ``mvc_envs`` suite task;
+    ``seeds`` a count (seeds 0..n-1) or the seeds. ``eval_every`` defaults to a tenth of
+    ``target_steps``. Finished phases found under ``out`` are reused, not recomputed.
+    """
+    seeds = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
+    config = ProtocolConfig(source_steps=source_steps, target_steps=target_steps,
+                            eval_every=eval_every or max(1, target_steps // 10),
+                            eval_episodes=eval_episodes, keep_replay_buffer=keep_replay_buffer)
+    spec = as_agent_spec(agent_factory, agent_kwargs)
+    runs = plan_runs([task], [spec], seeds, config, variants=variants,
+                     source_from=None if source_from is None else Path(source_from))
+    return run_bench(runs, Path(out), backend=backend, ray_address=ray_address)

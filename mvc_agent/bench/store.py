@@ -1,0 +1,111 @@
+"""The results layout on disk.
+
+    <out>/bench.json                                   protocol settings of this results directory
+    <out>/<env_id>/<agent>/seed_<k>/results.json       one record per run (all phases), written last
+    <out>/<env_id>/<agent>/seed_<k>/<phase>/metrics.json   one phase: curve, xi, choices, timing
+    <out>/<env_id>/<agent>/seed_<k>/<phase>/model.zip      the checkpoint after that phase
+
+A phase is finished when its ``metrics.json`` exists; it is written atomically after the
+checkpoint, so an interrupted phase leaves no ``metrics.json`` and is run again, and a finished
+one is never recomputed or overwritten.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+SCHEMA_VERSION = 1
+CHECKPOINT = "model.zip"
+REPLAY_BUFFER = "replay_buffer.pkl"
+
+
+def run_dir(out: Path, env_id: str, agent_slug: str, seed: int) -> Path:
+    """The directory of one (env, agent, seed) run."""
+    return Path(out) / env_id / agent_slug / f"seed_{seed}"
+
+
+def phase_done(phase_dir: Path) -> bool:
+    """Whether the phase in ``phase_dir`` finished."""
+    return (phase_dir / "metrics.json").is_file()
+
+
+def write_json(path: Path, data: Any) -> None:
+    """Write JSON atomically: a reader sees the old file or the whole new one, never a part."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as handle:
+        json.dump(data, handle, indent=2, sort_keys=True)
+        handle.write("\n")
+    os.replace(tmp, path)
+
+
+def read_json(path: Path) -> Any:
+    """Read a JSON file."""
+    return json.loads(Path(path).read_text())
+
+
+def check_bench_settings(out: Path, settings: dict[str, Any]) -> None:
+    """Record the protocol settings of ``out``, or ``ValueError`` if it holds a different bench.
+
+    Runs of different step budgets in one directory would be silently mixed in plots and tables.
+    """
+    path = Path(out) / "bench.json"
+    if path.is_file():
+        stored = read_json(path)
+        diffs = [f"{key} {stored.get(key)!r} != {value!r}" for key, value in settings.items()
+                 if stored.get(key) != value]
+        if diffs:
+            raise ValueError(
+                f"{out} holds a bench with other settings ({'; '.join(diffs)}); "
+                "use another --out directory"
+            )
+        return
+    write_json(path, {"schema_version": SCHEMA_VERSION, **settings})
+
+
+def load_records(out: Path) -> list[dict[str, Any]]:
+    """All finished run records under ``out``, sorted by env, agent and seed."""
+    out = Path(out)
+    if not out.is_dir():
+        raise ValueError(f"no results directory at {out}")
+    records = [read_json(p) for p in sorted(out.glob("*/*/seed_*/results.json"))]
+    records.sort(key=lambda r: (r["env_id"], r["agent"]["spec"], r["seed"]))
+    return records
+
+
+def strip_timing(data: Any) -> Any:
+    """A copy of a record without its ``timing`` entries (wall times, host, backend)."""
+    if isinstance(data, dict):
+        return {k: strip_timing(v) for k, v in data.items() if k != "timing"}
+    if isinstance(data, list):
+        return [strip_timing(v) for v in data]
+    return data
+
+
+def pack_dir(directory: Path) -> dict[str, bytes]:
+    """Every file under ``directory`` as ``{relative path: bytes}`` (to ship a run to a worker)."""
+    directory = Path(directory)
+    if not directory.is_dir():
+        return {}
+    return {str(p.relative_to(directory)): p.read_bytes()
+            for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def unpack_dir(directory: Path, files: dict[str, bytes], keep_finished: bool = True) -> None:
+    """Write ``files`` under ``directory``; with ``keep_finished`` never touch a finished phase."""
+    directory = Path(directory)
+    for rel, data in sorted(files.items(), key=lambda item: item[0].endswith("metrics.json")):
+        target = directory / rel
+        if keep_finished and target.parent != directory and phase_done(target.parent):
+            continue
+        if keep_finished and target.name == "results.json" and target.is_file():
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.replace(tmp, target)
