@@ -6,7 +6,8 @@ A user mistake ends in one red line on stderr and exit code 2, never a traceback
 
 from __future__ import annotations
 
-from typing import NoReturn
+from pathlib import Path
+from typing import Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
@@ -35,6 +36,129 @@ def fail(message: str) -> NoReturn:
 
 
 # --- benchmark: bench / plot / report -----------------------------------------------------------
+
+
+@app.command()
+def bench(
+    agent: Annotated[list[str], typer.Option(
+        "--agent", help="Repeatable: mvc, sb3:TD3, sb3-contrib:TRPO, mypkg.agents:make_agent.")],
+    out: Annotated[Path, typer.Option("--out", help="Results directory (resumed if it exists).")],
+    suite: Annotated[str, typer.Option(help="Suite name or suite YAML file.")] = "table2",
+    env: Annotated[list[str] | None, typer.Option(
+        "--env", help="Repeatable env id of the suite (default: all).")] = None,
+    variant: Annotated[list[str] | None, typer.Option(
+        "--variant", help="Repeatable target of the task (default: all).")] = None,
+    seeds: Annotated[int, typer.Option(help="Number of seeds: 0 .. seeds-1.")] = 3,
+    source_steps: Annotated[int, typer.Option(help="Training steps on the source.")] = 20_000,
+    target_steps: Annotated[int, typer.Option(help="Fine-tuning steps per target.")] = 20_000,
+    eval_every: Annotated[int | None, typer.Option(
+        help="Evaluate every this many steps (default: target steps / 10).")] = None,
+    eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    agent_config: Annotated[Path | None, typer.Option(
+        help="YAML file: agent spec -> constructor keywords.")] = None,
+    source_from: Annotated[Path | None, typer.Option(
+        help="Results directory whose source checkpoints to start from.")] = None,
+    keep_replay_buffer: Annotated[bool, typer.Option(
+        help="Carry the source replay buffer to the targets.")] = False,
+    backend: Annotated[str, typer.Option(help="local or ray.")] = "local",
+    ray_address: Annotated[str | None, typer.Option(
+        help="Join a Ray cluster: auto or HOST:PORT (implies --backend ray).")] = None,
+) -> None:
+    """Run the transfer benchmark: train on the source, fine-tune on each target, evaluate."""
+    from mvc_agent.bench.agents import load_agent_config
+    from mvc_agent.bench.protocol import ProtocolConfig, plan_suite_bench, run_bench
+
+    if ray_address is not None:
+        backend = "ray"
+    if backend not in ("local", "ray"):
+        fail(f"--backend must be local or ray, not {backend!r}")
+    if seeds < 1:
+        fail(f"--seeds must be at least 1, got {seeds}")
+    if source_from is None and source_steps < 1:
+        fail(f"--source-steps must be positive, got {source_steps}")
+    try:
+        config = ProtocolConfig(
+            source_steps=0 if source_from is not None else source_steps,
+            target_steps=target_steps,
+            eval_every=eval_every if eval_every is not None else max(1, target_steps // 10),
+            eval_episodes=eval_episodes,
+            keep_replay_buffer=keep_replay_buffer,
+        )
+        runs = plan_suite_bench(
+            suite, env or [], agent, list(range(seeds)), config, variants=variant,
+            agent_config=load_agent_config(None if agent_config is None else str(agent_config)),
+            source_from=source_from,
+        )
+    except ValueError as exc:
+        fail(str(exc))
+
+    def done(outcome: Any) -> None:
+        rec = outcome.record
+        console.print(
+            f"{rec['env_id']} {rec['agent']['spec']} seed {rec['seed']}: source "
+            f"{rec['source_score']:.1f}; "
+            + "; ".join(f"{p} final {m['final_return']:.1f}"
+                        for p, m in rec["phases"].items() if p != "source")
+            + f"  (computed: {', '.join(outcome.computed) or 'nothing'})",
+            highlight=False,
+        )
+
+    try:
+        results = run_bench(runs, out, backend=backend, ray_address=ray_address, on_run_done=done)
+    except (ValueError, RuntimeError) as exc:
+        fail(str(exc))
+    console.print(
+        f"{len(results.records)} runs in {out}: {len(results.computed)} phases computed, "
+        f"{len(results.reused)} reused"
+    )
+
+
+@app.command()
+def plot(
+    results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
+    out: Annotated[Path | None, typer.Option(
+        help="Directory for the PNGs (default: the results directory).")] = None,
+) -> None:
+    """Draw the curves of a results directory: one PNG per env, one panel per phase."""
+    from mvc_agent.bench.plot import plot_results
+    from mvc_agent.bench.store import load_records
+
+    try:
+        records = load_records(results)
+    except ValueError as exc:
+        fail(str(exc))
+    if not records:
+        fail(f"no finished runs under {results}")
+    for path in plot_results(records, out if out is not None else results):
+        console.print(f"wrote {path}")
+
+
+@app.command()
+def report(
+    results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
+    threshold: Annotated[float, typer.Option(
+        help="Steps-to-threshold level, as a fraction of each run's source score.")] = 0.9,
+    out: Annotated[Path | None, typer.Option(
+        help="Markdown file to write (default: RESULTS/report.md).")] = None,
+) -> None:
+    """Print and write the transfer tables: zero-shot, final, AUC, steps to threshold."""
+    from mvc_agent.bench.report import markdown, rich_tables, summarize
+    from mvc_agent.bench.store import load_records
+
+    if not 0.0 < threshold <= 1.0:
+        fail(f"--threshold must be in (0, 1], got {threshold}")
+    try:
+        records = load_records(results)
+    except ValueError as exc:
+        fail(str(exc))
+    if not records:
+        fail(f"no finished runs under {results}")
+    rows = summarize(records, threshold)
+    for table in rich_tables(rows):
+        console.print(table)
+    path = out if out is not None else results / "report.md"
+    path.write_text(markdown(rows, threshold))
+    console.print(f"wrote {path}")
 
 
 # --- the illustrative MDP ----------------------------------------------------------------------
