@@ -19,6 +19,7 @@ import inspect
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
 import gymnasium as gym
@@ -308,3 +309,18 @@ def _prepare_sb3(model: Any, replay_buffer_path: str | None) -> dict[str, Any]:
             choices["policy_log_std"] = f"reset to {float(policy.log_std_init)}"
         choices["replay_buffer"] = "none (on-policy)"
     return choices
+
+
+def load_agent_config(path: str | None) -> dict[str, dict[str, Any]]:
+    """Read a YAML file mapping agent specs to constructor keywords (``{"sb3:TD3": {...}}``)."""
+    if path is None:
+        return {}
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(path).read_text()) or {}
+    except (OSError, yaml.YAMLError) as exc:
+        raise ValueError(f"agent config {path}: {' '.join(str(exc).split())}") from None
+    if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
+        raise ValueError(f"agent config {path}: expected a mapping of agent spec -> keywords")
+    return data

@@ -26,10 +26,12 @@ from mvc_agent.bench import store
 from mvc_agent.bench.agents import (
     Agent,
     AgentSpec,
+    check_agent_fits,
     load_agent,
     make_agent,
     parse_agent_spec,
     prepare_transfer,
+    validate_eval_every,
 )
 
 SOURCE = "source"
@@ -328,6 +330,42 @@ def plan_runs(tasks: Iterable[Any], agents: Iterable[AgentSpec], seeds: Iterable
                 runs.append(RunSpec(task=task, agent=agent, seed=seed, variants=chosen,
                                     config=config, seeds=seeds, suite=suite,
                                     source_from=source_from))
+    return runs
+
+
+def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: list[int],
+                     config: ProtocolConfig, variants: list[str] | None = None,
+                     agent_config: dict[str, dict[str, Any]] | None = None,
+                     source_from: Path | None = None) -> list[RunSpec]:
+    """Validate a bench named on the command line and plan its runs; writes nothing.
+
+    ``ValueError`` in one line for an unknown suite, env, variant or agent spec, an agent whose
+    spaces do not fit an env, or a missing ``source_from`` checkpoint.
+    """
+    import mvc_envs
+
+    loaded = mvc_envs.suites.load(suite)
+    tasks = [loaded.task(env_id) for env_id in env_ids] or list(loaded.tasks.values())
+    agent_config = agent_config or {}
+    unused = set(agent_config) - set(agents)
+    if unused:
+        raise ValueError(f"agent config names agents not in --agent: {', '.join(sorted(unused))}")
+    specs = [parse_agent_spec(text, agent_config.get(text)) for text in agents]
+    if len({spec.slug for spec in specs}) < len(specs):
+        raise ValueError(f"an agent is named twice: {', '.join(agents)}")
+    runs = plan_runs(tasks, specs, seeds, config, variants=variants or None,
+                     suite=loaded.name, source_from=source_from)
+    for spec in specs:
+        validate_eval_every(spec, config.eval_every)
+        for task in tasks:
+            env = task.make(None)
+            try:
+                check_agent_fits(spec, env)
+            finally:
+                env.close()
+    for run in runs:
+        if run.source_from is not None and not source_checkpoint(run).is_file():
+            raise ValueError(f"--source-from: no checkpoint at {source_checkpoint(run)}")
     return runs
 
 
