@@ -1,0 +1,49 @@
+"""Gymnasium environments whose physics is set from the MJCF model at construction.
+
+    import gymnasium as gym
+    import mvc_envs                                   # registers the ids below
+
+    env = gym.make("PendulumXi-v0", mass=2, length=2)
+    env = gym.make("HalfCheetahXi-v0", gravity=-20, damping={"bthigh": 12})
+    env = gym.make("ReacherXi-Harder-v0")             # a Table 2 variant by id
+    env.unwrapped.xi                                  # the resolved parameters actually applied
+    mvc_envs.suites.load("table2")                    # the Hard / Harder suite as data
+
+Ids: PendulumXi-v0, ReacherXi-v0, InvertedPendulumXi-v0, InvertedDoublePendulumXi-v0,
+HalfCheetahXi-v0, each also as ``-Hard-v0`` and ``-Harder-v0``. This package does not import torch.
+"""
+
+from __future__ import annotations
+
+from mvc_envs import suites
+from mvc_envs.registration import ENVS, reference_id, register_envs
+from mvc_envs.wrappers import Choice, LogUniform, RandomizedXi, Uniform, XiObservation, make_vec
+from mvc_envs.xi import PARAMETERS, flatten_xi, parse_xi, unflatten_xi
+
+__all__ = [
+    "ENVS",
+    "PARAMETERS",
+    "Choice",
+    "LogUniform",
+    "RandomizedXi",
+    "Uniform",
+    "XiObservation",
+    "flatten_xi",
+    "make_vec",
+    "parse_xi",
+    "reference_id",
+    "register_envs",
+    "suites",
+    "unflatten_xi",
+    "variant_id",
+]
+
+ENV_IDS: list[str] = register_envs()
+
+
+def variant_id(env_id: str, variant: str, suite: str = "table2") -> str:
+    """The registered id of a suite variant: ``("PendulumXi-v0", "harder") -> "PendulumXi-Harder-v0"``.
+
+    Raises ``ValueError`` naming the valid env ids or variants.
+    """
+    return suites.load(suite).task(env_id).variant_id(variant)

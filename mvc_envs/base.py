@@ -1,0 +1,122 @@
+"""``XiEnv``: the mixin that gives a MuJoCo env its physics parameters.
+
+The model edit stays apart from the task: a subclass of a Gymnasium MuJoCo env (or of
+``MujocoEnv`` itself) adds this mixin first and declares its ``physics`` schema; reward,
+termination and observation stay those of the env it extends. The mixin takes the physics
+keywords out of the constructor's arguments, builds the model through ``physics.build_model``
+in place of ``MujocoEnv._initialize_simulation``, and can rebuild it later (``set_xi``) for
+per-reset randomisation.
+"""
+
+from __future__ import annotations
+
+import inspect
+from typing import Any, ClassVar
+
+import mujoco
+from gymnasium import utils
+from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
+
+from mvc_envs.physics import build_model, model_facts
+from mvc_envs.xi import PARAMETERS, PhysicsSchema
+
+
+def _accepted_keywords(cls: type) -> set[str]:
+    """Keywords the env classes above the mixin accept, up to and including ``MujocoEnv``."""
+    names: set[str] = set()
+    for klass in cls.__mro__:
+        if klass is XiEnv or "__init__" not in vars(klass):
+            continue
+        params = inspect.signature(vars(klass)["__init__"]).parameters.values()
+        names.update(p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
+        if klass is MujocoEnv:
+            break
+    names.discard("self")
+    return names
+
+
+class XiEnv:
+    """Mixin for MuJoCo envs whose physics is set from the MJCF model at construction.
+
+    Physics keywords (``gravity``, ``mass``, ``length``, ``damping``, ``density``, ``friction``;
+    those the env's ``physics`` schema lists) are taken out of the constructor's keywords; all
+    other keywords go to the env this mixin extends, unchanged.
+    """
+
+    physics: ClassVar[PhysicsSchema]
+    env_id: ClassVar[str]
+
+    def fixed_keywords(self) -> dict[str, Any]:
+        """Constructor keywords of the class below that this env sets itself (none by default).
+
+        A user may not pass these, nor ``model_path`` and ``observation_space``, which the
+        Gymnasium v5 envs set themselves.
+        """
+        return {}
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        request = {k: kwargs.pop(k) for k in list(kwargs) if k in PARAMETERS}
+        fixed = self.fixed_keywords()
+        valid = _accepted_keywords(type(self)) - {"model_path", "observation_space", *fixed}
+        for key in kwargs:
+            if key not in valid:
+                raise ValueError(
+                    f"unknown keyword {key!r} for {self.env_id}; physics parameters: "
+                    f"{', '.join(self.physics.params)}; env keywords: {', '.join(sorted(valid))}"
+                )
+        self._xi_request = request
+        super().__init__(*args, **fixed, **kwargs)
+        # Record what this class received, physics included, so pickling and deepcopy rebuild it.
+        utils.EzPickle.__init__(self, *args, **kwargs, **request)
+
+    def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        model = self._compile(self._xi_request)
+        # As MujocoEnv does: grow the offscreen framebuffer to the render size, never shrink it.
+        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
+        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
+        return model, mujoco.MjData(model)
+
+    def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
+        self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
+        return model
+
+    @property
+    def xi(self) -> dict[str, Any]:
+        """The full, resolved physics parameters this env simulates (JSON-serialisable)."""
+        return _copy(self._xi)
+
+    @property
+    def default_xi(self) -> dict[str, Any]:
+        """The physics parameters of the unedited model."""
+        return _copy(model_facts(self.fullpath, self.physics).default_xi)
+
+    @property
+    def xi_request(self) -> dict[str, Any]:
+        """The physics keywords this env was built from (what the user asked for)."""
+        return _copy(self._xi_request)
+
+    def set_xi(self, request: dict[str, Any]) -> None:
+        """Rebuild the model from a new request (all of it; unnamed parameters return to default).
+
+        The state is reset to the model's initial state; call ``reset`` afterwards. A bad request
+        raises ``ValueError`` and leaves the env as it was.
+        """
+        model = self._compile(request)
+        model.vis.global_.offwidth = self.model.vis.global_.offwidth
+        model.vis.global_.offheight = self.model.vis.global_.offheight
+        self._xi_request = dict(request)
+        self.model, self.data = model, mujoco.MjData(model)
+        renderer = self.mujoco_renderer
+        renderer.close()
+        renderer.model, renderer.data, renderer._viewers, renderer.viewer = model, self.data, {}, None
+        self.init_qpos = self.data.qpos.ravel().copy()
+        self.init_qvel = self.data.qvel.ravel().copy()
+        self._ezpickle_kwargs = {
+            **{k: v for k, v in self._ezpickle_kwargs.items() if k not in PARAMETERS},
+            **request,
+        }
+
+
+def _copy(xi: dict[str, Any]) -> dict[str, Any]:
+    return {k: (dict(v) if isinstance(v, dict) else list(v) if isinstance(v, list) else v)
+            for k, v in xi.items()}

@@ -1,0 +1,187 @@
+"""Physics parameters ("xi"): what an env declares, how a request is checked, parsed and flattened.
+
+A request is what a user passes to ``gym.make`` as keyword arguments::
+
+    {"gravity": -20, "damping": {"bthigh": 12}, "mass": 2}
+
+Each parameter has a *scalar form* (one number whose meaning the env documents: a total mass,
+every robot joint's damping, ...) and, where it makes sense, a *mapping form* keyed by MJCF
+element name. ``gravity`` takes the signed z-component, or a full 3-vector.
+
+The resolved xi (``env.unwrapped.xi``) is always in mapping form, one entry per element, read back
+from the compiled model, so it states exactly what the simulator runs with.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from numbers import Real
+from typing import Any
+
+PARAMETERS: dict[str, str] = {
+    "gravity": "m/s^2",
+    "mass": "kg",
+    "length": "m",
+    "damping": "N*m*s/rad (N*s/m for slide joints)",
+    "density": "kg/m^3",
+    "friction": "sliding coefficient",
+}
+"""Every physics parameter the family knows, with its unit."""
+
+# Lower bounds: mass, length and density must be positive; damping and friction may be zero.
+_POSITIVE = {"mass", "length", "density"}
+_NON_NEGATIVE = {"damping", "friction"}
+
+
+@dataclass(frozen=True, eq=False)  # compared and hashed by identity: one schema per env class
+class PhysicsSchema:
+    """What one env exposes of its model, and what the scalar forms mean.
+
+    Element names valid in mapping forms are derived from these fields and the model itself:
+    ``mass`` and ``density`` take any body that carries mass, ``friction`` any geom,
+    ``damping`` the robot joints below, ``length`` the link bodies below.
+    """
+
+    params: tuple[str, ...]
+    """Parameters this env accepts, a subset of ``PARAMETERS``."""
+    mass_bodies: tuple[str, ...] = ()
+    """Bodies whose total mass is the scalar ``mass``; a scalar scales all of them alike."""
+    links: Mapping[str, str] = field(default_factory=dict)
+    """Link body -> its capsule geom (given by ``fromto``) whose length is that body's ``length``."""
+    damping_joints: tuple[str, ...] = ()
+    """The robot joints: the scalar ``damping`` sets all of them; root joints are not among them."""
+    scalar_doc: Mapping[str, str] = field(default_factory=dict)
+    """Parameter -> what its scalar form means for this env (shown by ``mvc envs``)."""
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
+def _check_value(param: str, value: Any, where: str) -> float:
+    if not _is_number(value):
+        raise ValueError(
+            f"{where} must be a number, got {value!r} ({type(value).__name__})"
+        )
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{where} must be finite, got {value}")
+    if param in _POSITIVE and value <= 0:
+        raise ValueError(f"{where} must be > 0 ({PARAMETERS[param]}), got {value}")
+    if param in _NON_NEGATIVE and value < 0:
+        raise ValueError(f"{where} must be >= 0 ({PARAMETERS[param]}), got {value}")
+    return value
+
+
+def normalize_request(
+    request: Mapping[str, Any], schema: PhysicsSchema, valid_names: Mapping[str, Iterable[str]], env: str
+) -> dict[str, Any]:
+    """Check a request against an env and return it with plain floats; raise ``ValueError`` if bad.
+
+    ``valid_names`` maps each mapping-form parameter to the element names the model offers.
+    ``None`` values mean "not given" and are dropped, so ``gym.make(id, mass=None)`` is the default.
+    """
+    clean: dict[str, Any] = {}
+    for param, value in request.items():
+        if value is None:
+            continue
+        if param not in schema.params:
+            raise ValueError(
+                f"unknown physics parameter {param!r} for {env}; valid: {', '.join(schema.params)}"
+            )
+        if param == "gravity" and not _is_number(value):
+            if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+                raise ValueError(
+                    f"gravity must be a number (the z-component) or a 3-vector, got {value!r}"
+                )
+            vector = list(value)
+            if len(vector) != 3:
+                raise ValueError(f"gravity as a vector needs 3 components, got {len(vector)}")
+            clean[param] = [_check_value(param, v, f"gravity[{i}]") for i, v in enumerate(vector)]
+        elif isinstance(value, Mapping):
+            if param == "gravity":
+                raise ValueError("gravity has no mapping form; give a number or a 3-vector")
+            names = sorted(valid_names[param])
+            entries = {}
+            for name, v in value.items():
+                if name not in names:
+                    raise ValueError(
+                        f"unknown {_element_kind(param)} {name!r} in {param} for {env}; "
+                        f"valid: {', '.join(names)}"
+                    )
+                entries[name] = _check_value(param, v, f"{param}[{name!r}]")
+            if entries:
+                clean[param] = entries
+        else:
+            clean[param] = _check_value(param, value, param)
+    if "mass" in clean and "density" in clean:
+        raise ValueError("mass and density both set the bodies' masses; pass one of them, not both")
+    return clean
+
+
+def _element_kind(param: str) -> str:
+    return {"damping": "joint", "friction": "geom", "length": "link body"}.get(param, "body")
+
+
+def parse_xi(assignments: Iterable[str]) -> dict[str, Any]:
+    """Parse command-line assignments into a request: ``["mass=2", "damping.bthigh=12"]``.
+
+    ``name=value`` sets a scalar form, ``name.element=value`` one entry of the mapping form,
+    ``gravity=0,0,-9.81`` a vector. Values are not range-checked here; the env does that.
+    """
+    flat: dict[str, Any] = {}
+    for text in assignments:
+        key, sep, raw = text.partition("=")
+        key, raw = key.strip(), raw.strip()
+        if not sep or not key or not raw:
+            raise ValueError(
+                f"bad xi assignment {text!r}; expected NAME=VALUE or NAME.ELEMENT=VALUE, "
+                "e.g. mass=2 or damping.bthigh=12"
+            )
+        try:
+            value: Any = [float(v) for v in raw.split(",")] if "," in raw else float(raw)
+        except ValueError:
+            raise ValueError(f"bad xi value in {text!r}: {raw!r} is not a number") from None
+        flat[key] = value
+    return unflatten_xi(flat)
+
+
+def unflatten_xi(flat: Mapping[str, Any]) -> dict[str, Any]:
+    """Turn dotted keys into mapping forms: ``{"damping.bthigh": 12} -> {"damping": {"bthigh": 12}}``."""
+    nested: dict[str, Any] = {}
+    for key, value in flat.items():
+        param, dot, element = key.partition(".")
+        if not dot:
+            if isinstance(nested.get(param), dict):
+                raise ValueError(f"{param!r} given both as a scalar and per element")
+            nested[param] = value
+            continue
+        entries = nested.setdefault(param, {})
+        if not isinstance(entries, dict):
+            raise ValueError(f"{param!r} given both as a scalar and per element")
+        entries[element] = value
+    return nested
+
+
+def flatten_xi(xi: Mapping[str, Any]) -> dict[str, Any]:
+    """The inverse of ``unflatten_xi``: ``{"damping": {"bthigh": 12}} -> {"damping.bthigh": 12}``."""
+    flat: dict[str, Any] = {}
+    for param, value in xi.items():
+        if isinstance(value, Mapping):
+            flat.update({f"{param}.{name}": v for name, v in value.items()})
+        else:
+            flat[param] = value
+    return flat
+
+
+def merge_xi(base: Mapping[str, Any], update: Mapping[str, Any]) -> dict[str, Any]:
+    """Combine two requests; ``update`` wins, entry by entry for mapping forms."""
+    merged = {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in base.items()}
+    for param, value in update.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(param), dict):
+            merged[param].update(value)
+        else:
+            merged[param] = dict(value) if isinstance(value, Mapping) else value
+    return merged
