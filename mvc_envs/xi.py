@@ -91,6 +91,8 @@ def normalize_request(
             raise ValueError(
                 f"unknown physics parameter {param!r} for {env}; valid: {', '.join(schema.params)}"
             )
+        if param == "gravity" and isinstance(value, Mapping):
+            raise ValueError("gravity has no mapping form; give a number or a 3-vector")
         if param == "gravity" and not _is_number(value):
             if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
                 raise ValueError(
@@ -101,8 +103,6 @@ def normalize_request(
                 raise ValueError(f"gravity as a vector needs 3 components, got {len(vector)}")
             clean[param] = [_check_value(param, v, f"gravity[{i}]") for i, v in enumerate(vector)]
         elif isinstance(value, Mapping):
-            if param == "gravity":
-                raise ValueError("gravity has no mapping form; give a number or a 3-vector")
             names = sorted(valid_names[param])
             entries = {}
             for name, v in value.items():

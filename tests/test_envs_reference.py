@@ -1,0 +1,86 @@
+"""At default parameters the Xi envs are their references, step for step."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import mvc_envs
+
+MUJOCO_PAIRS = [
+    ("ReacherXi-v0", "Reacher-v5"),
+    ("InvertedPendulumXi-v0", "InvertedPendulum-v5"),
+    ("InvertedDoublePendulumXi-v0", "InvertedDoublePendulum-v5"),
+    ("HalfCheetahXi-v0", "HalfCheetah-v5"),
+]
+
+
+@pytest.mark.parametrize(("xi_id", "ref_id"), MUJOCO_PAIRS)
+def test_default_env_reproduces_v5_exactly(xi_id, ref_id):
+    env, ref = gym.make(xi_id), gym.make(ref_id)
+    assert env.observation_space == ref.observation_space
+    assert env.action_space == ref.action_space
+    assert env.spec.max_episode_steps == ref.spec.max_episode_steps
+    actions = np.random.default_rng(0)
+    obs, _ = env.reset(seed=7)
+    ref_obs, _ = ref.reset(seed=7)
+    np.testing.assert_array_equal(obs, ref_obs)
+    resets = 0
+    for t in range(1200):
+        a = actions.uniform(env.action_space.low, env.action_space.high).astype(np.float32)
+        o, r, term, trunc, _ = env.step(a)
+        ro, rr, rterm, rtrunc, _ = ref.step(a)
+        np.testing.assert_array_equal(o, ro)
+        assert (r, term, trunc) == (rr, rterm, rtrunc)
+        if term or trunc:
+            resets += 1
+            o, _ = env.reset(seed=t)
+            ro, _ = ref.reset(seed=t)
+            np.testing.assert_array_equal(o, ro)
+    assert resets >= 1
+
+
+@pytest.mark.parametrize(("xi_id", "ref_id"), MUJOCO_PAIRS)
+def test_default_model_equals_reference_model(xi_id, ref_id):
+    model = gym.make(xi_id).unwrapped.model
+    ref = gym.make(ref_id).unwrapped.model
+    for field in ("body_mass", "body_inertia", "body_pos", "dof_damping", "geom_size", "geom_friction"):
+        np.testing.assert_array_equal(getattr(model, field), getattr(ref, field), err_msg=field)
+    np.testing.assert_array_equal(model.opt.gravity, ref.opt.gravity)
+
+
+def test_v5_keywords_pass_through_unchanged():
+    env = gym.make("HalfCheetahXi-v0", ctrl_cost_weight=0.5, exclude_current_positions_from_observation=False)
+    ref = gym.make("HalfCheetah-v5", ctrl_cost_weight=0.5, exclude_current_positions_from_observation=False)
+    assert env.observation_space.shape == ref.observation_space.shape == (18,)
+    env.reset(seed=3)
+    ref.reset(seed=3)
+    a = np.full(6, 0.5, dtype=np.float32)
+    assert env.step(a)[1] == ref.step(a)[1]
+
+
+@pytest.mark.parametrize("env_id", mvc_envs.ENV_IDS)
+def test_every_id_passes_check_env_and_round_trips(env_id):
+    import copy
+    import pickle
+
+    env = gym.make(env_id)
+    check_env(env.unwrapped, skip_render_check=True)
+    xi = env.unwrapped.xi
+    assert pickle.loads(pickle.dumps(env.unwrapped)).xi == xi
+    assert copy.deepcopy(env.unwrapped).xi == xi
+    assert gym.make(env.spec).unwrapped.xi == xi
+
+
+def test_make_by_module_path_needs_no_import():
+    env = gym.make("mvc_envs:PendulumXi-Harder-v0")
+    assert env.unwrapped.xi["mass"] == {"rod": 2.0}
+
+
+def test_perturbed_env_pickles_with_its_physics():
+    import pickle
+
+    env = gym.make("HalfCheetahXi-v0", gravity=-20, damping={"bthigh": 12}).unwrapped
+    clone = pickle.loads(pickle.dumps(env))
+    assert clone.xi["gravity"] == -20.0 and clone.xi["damping"]["bthigh"] == 12.0
+    assert clone.model.opt.gravity[2] == -20.0
