@@ -32,6 +32,107 @@ def fail(message: str) -> NoReturn:
 # --- environments -----------------------------------------------------------------------------
 
 
+def _summary(value: object) -> str:
+    """A resolved parameter value in a few words: one number if all entries agree."""
+    if isinstance(value, dict):
+        values = set(value.values())
+        if len(values) == 1:
+            each = "" if len(value) == 1 else "each of "
+            return f"{_num(next(iter(values)))} ({each}{', '.join(value)})"
+        return ", ".join(f"{k} {_num(v)}" for k, v in value.items())
+    if isinstance(value, list):
+        return "[" + ", ".join(_num(v) for v in value) + "]"
+    return _num(value)
+
+
+def _num(v: object) -> str:
+    return f"{v:.6g}" if isinstance(v, float) else str(v)
+
+
+@app.command()
+def envs(
+    env_id: str = typer.Argument(None, help="Show one env (base or variant id); default: all."),
+    xi: list[str] = typer.Option(None, "--xi", help="Physics keyword for ENV_ID, e.g. mass=2 or damping.bthigh=12."),
+    json_out: bool = typer.Option(False, "--json", help="Print JSON instead of tables."),
+) -> None:
+    """List the Xi envs: every id, its physics parameters, their meaning, units and defaults."""
+    import json
+
+    from rich.table import Table
+
+    import mvc_envs
+    from mvc_envs.catalog import describe, variants
+
+    if xi and not env_id:
+        fail("--xi needs an ENV_ID")
+    try:
+        request = mvc_envs.parse_xi(xi or [])
+        ids = [env_id] if env_id else list(mvc_envs.ENVS)
+        infos = [describe(i, request) for i in ids]
+    except (ValueError, TypeError) as exc:
+        fail(str(exc))
+    except Exception as exc:  # gymnasium's unknown-id errors
+        fail(str(exc).splitlines()[0])
+    if json_out:
+        print(json.dumps([
+            {"id": i.env_id, "base": i.base_id, "reference": i.reference_id, "kwargs": i.kwargs,
+             "xi": {p.name: p.value for p in i.parameters},
+             "default_xi": {p.name: p.default for p in i.parameters}} for i in infos
+        ], indent=2))
+        return
+    for info in infos:
+        title = f"[bold]{info.env_id}[/]  (reproduces {info.reference_id} at default physics)"
+        table = Table(title=title, title_justify="left", show_lines=False)
+        for col in ("parameter", "scalar form", "unit", "default"):
+            table.add_column(col)
+        changed = info.kwargs != {}
+        if changed:
+            table.add_column("this env", style="bold yellow")
+        for p in info.parameters:
+            row = [p.name, p.scalar, p.unit, _summary(p.default)]
+            if changed:
+                row.append(_summary(p.value) if p.value != p.default else "=")
+            table.add_row(*row)
+        console.print(table)
+        if not env_id:
+            for vid, kwargs in variants(info.base_id).items():
+                console.print(f"  variant [cyan]{vid}[/]: {_kwargs(kwargs)}")
+        console.print()
+
+
+@app.command()
+def suite(
+    name: str = typer.Argument("table2", help="A shipped suite name or the path of a suite YAML file."),
+) -> None:
+    """Show a transfer suite (default: the paper's Table 2) as read from its file."""
+    from rich.table import Table
+
+    from mvc_envs import suites
+
+    try:
+        data = suites.load(name)
+    except ValueError as exc:
+        fail(str(exc))
+    table = Table(title=f"suite [bold]{data.name}[/]: {data.description}", title_justify="left", show_lines=True)
+    targets = list(dict.fromkeys(v for t in data.tasks.values() for v in t.targets))
+    table.add_column("env")
+    table.add_column("source")
+    for v in targets:
+        table.add_column(v)
+    for task in data.tasks.values():
+        cells = [_kwargs(task.source) or "defaults"]
+        cells += [_kwargs(task.targets[v]) if v in task.targets else "-" for v in targets]
+        table.add_row(task.env_id, *cells)
+    console.print(table)
+
+
+def _kwargs(xi: dict) -> str:
+    import mvc_envs
+
+    return ", ".join(f"{k}={_num(v) if not isinstance(v, list) else _summary(v)}"
+                     for k, v in mvc_envs.flatten_xi(xi).items())
+
+
 # --- agent: train / transfer / eval / demo ------------------------------------------------------
 
 

@@ -24,7 +24,7 @@ PARAMETERS: dict[str, str] = {
     "gravity": "m/s^2",
     "mass": "kg",
     "length": "m",
-    "damping": "N*m*s/rad (N*s/m for slide joints)",
+    "damping": "N*m*s/rad; N*s/m for slides",
     "density": "kg/m^3",
     "friction": "sliding coefficient",
 }
