@@ -422,8 +422,8 @@ class TransferTraces:
 def _optimum_dict(mdp: ToyMDP) -> dict:
     values, actions = optimal_solution(mdp)
     return {
-        "V": dict(zip(STATE_NAMES[:3], np.round(values[:3], 9).tolist())),
-        "a": dict(zip(STATE_NAMES[:3], np.round(actions, 9).tolist())),
+        "V": dict(zip(STATE_NAMES[:3], np.round(values[:3], 9).tolist(), strict=True)),
+        "a": dict(zip(STATE_NAMES[:3], np.round(actions, 9).tolist(), strict=True)),
     }
 
 

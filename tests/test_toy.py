@@ -90,7 +90,13 @@ def test_reinforce_estimate_is_the_gradient_of_the_exact_return():
     mu, sigma = np.array([-0.6, -0.9, 0.9]), np.array([0.8, 0.5, 0.4])
     runs = 20
     noise = np.random.default_rng(1).standard_normal((runs, 20_000, 2))
-    grad_mu, grad_sigma, _ = toy.policy_gradient(mdp, np.tile(mu, (runs, 1)), np.tile(sigma, (runs, 1)), noise)
+    grad_mu, grad_sigma, _ = toy.policy_gradient(
+        mdp, np.tile(mu, (runs, 1)), np.tile(sigma, (runs, 1)), noise
+    )
+
+    def exact_return(mu_: np.ndarray, sigma_: np.ndarray) -> float:
+        return toy.expected_return(mdp, mu_, sigma_)[toy.S0]
+
     h = 1e-5
     for params, estimate in ((mu, grad_mu), (sigma, grad_sigma)):
         for state in toy.DECISION_STATES:
@@ -98,9 +104,9 @@ def test_reinforce_estimate_is_the_gradient_of_the_exact_return():
             up[state] += h
             down[state] -= h
             if params is mu:
-                finite_difference = (toy.expected_return(mdp, up, sigma)[0] - toy.expected_return(mdp, down, sigma)[0]) / (2 * h)
+                finite_difference = (exact_return(up, sigma) - exact_return(down, sigma)) / (2 * h)
             else:
-                finite_difference = (toy.expected_return(mdp, mu, up)[0] - toy.expected_return(mdp, mu, down)[0]) / (2 * h)
+                finite_difference = (exact_return(mu, up) - exact_return(mu, down)) / (2 * h)
             column = estimate[:, state]
             standard_error = column.std() / np.sqrt(runs)
             assert abs(column.mean() - finite_difference) < 4 * standard_error + 1e-3, (state, params is mu)
@@ -132,8 +138,11 @@ def test_reinforce_stays_on_the_old_path_and_each_seed_is_independent():
     mu_s0 = run.mu[:, :, toy.S0]
     assert np.all(mu_s0[:, -1] < -0.72)  # pushed further left, away from the failure interval
     assert np.all(mu_s0 < 0.0)
-    alone = toy.reinforce(toy.TARGET, source_actions, [2], iterations=3_000, record_every=1_000)
-    np.testing.assert_array_equal(alone.mu[0], run.mu[2])
+    # Seed 2 alone, stopped early, retraces seed 2 of the batch exactly.
+    alone = toy.reinforce(toy.TARGET, source_actions, [2], iterations=1_000, record_every=1_000)
+    assert alone.iterations == run.iterations[:-2]
+    np.testing.assert_array_equal(alone.mu[0], run.mu[2, :-2])
+    np.testing.assert_array_equal(alone.sigma[0], run.sigma[2, :-2])
 
 
 def test_transfer_traces_round_trip_through_json_and_png(tmp_path):
@@ -166,7 +175,10 @@ def test_cli_toy_writes_results(tmp_path):
 
 @pytest.mark.parametrize(
     "args, message",
-    [(["--seeds", "0"], "--seeds must be at least 1"), (["--episodes", "-3"], "--episodes must be at least 1")],
+    [
+        (["--seeds", "0"], "--seeds must be at least 1"),
+        (["--episodes", "-3"], "--episodes must be at least 1"),
+    ],
 )
 def test_cli_toy_rejects_bad_input_with_one_line(args, message):
     from cli import app
