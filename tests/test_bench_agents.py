@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import mvc_envs  # noqa: F401  (registers the Xi ids)
 import numpy as np
 import pytest
 import sb3_contrib
@@ -17,6 +16,7 @@ import stable_baselines3
 import torch
 from stable_baselines3.common.evaluation import evaluate_policy
 
+import mvc_envs  # noqa: F401  (registers the Xi ids)
 from mvc_agent.bench.agents import (
     Agent,
     check_agent_fits,

@@ -123,7 +123,7 @@ def parse_agent_spec(text: str, kwargs: dict[str, Any] | None = None) -> AgentSp
     try:
         module = importlib.import_module(prefix)
     except ImportError as exc:
-        raise ValueError(f"unknown agent spec {text!r}: cannot import module {prefix!r} ({exc})")
+        raise ValueError(f"unknown agent spec {text!r}: cannot import module {prefix!r} ({exc})") from None
     factory = getattr(module, name, None)
     if callable(factory):
         spec.factory = factory
@@ -166,8 +166,22 @@ def make_agent(spec: AgentSpec, env: gym.Env, seed: int) -> Agent:
         kwargs = _sb3_kwargs(spec, env.action_space)
         return spec.factory(env=env, seed=seed, **kwargs)
     if spec.kind == "mvc":
-        return spec.factory(env, seed=seed, **spec.kwargs)
+        return spec.factory(env, seed=seed, config=mvc_config(spec.kwargs))
     return spec.factory(env, seed, **spec.kwargs)
+
+
+def mvc_config(kwargs: dict[str, Any]) -> Any:
+    """The MVC config of a spec's keywords: ``preset`` (name or YAML path) plus field overrides."""
+    from dataclasses import replace
+
+    from mvc_agent import load_config
+
+    fields = dict(kwargs)
+    config = load_config(fields.pop("preset", None))
+    try:
+        return replace(config, **fields).validate()
+    except TypeError as exc:
+        raise ValueError(f"agent 'mvc': {exc}") from None
 
 
 def load_agent(spec: AgentSpec, path: str, env: gym.Env, seed: int) -> Agent:
@@ -179,7 +193,7 @@ def load_agent(spec: AgentSpec, path: str, env: gym.Env, seed: int) -> Agent:
     if spec.kind in ("sb3", "sb3-contrib"):
         return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
     if spec.kind == "mvc":
-        return spec.factory.load(path, env=env)
+        return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
     fresh = make_agent(spec, env, seed)
     load = inspect.getattr_static(type(fresh), "load", None)
     if isinstance(load, (classmethod, staticmethod)):
@@ -261,15 +275,16 @@ def prepare_transfer(
     return choices
 
 
-def _prepare_mvc(agent: Agent, env: gym.Env, keep_replay_buffer: bool) -> dict[str, Any]:
-    prepare = getattr(agent, "prepare_transfer", None)
+def _prepare_mvc(agent: Any, env: gym.Env, keep_replay_buffer: bool) -> dict[str, Any]:
+    agent.prepare_transfer()
     agent.set_env(env)
-    if callable(prepare):
-        result = prepare(keep_replay_buffer=keep_replay_buffer)
-        if isinstance(result, dict):
-            return result
-    return {"exploration": "reset by prepare_transfer()",
-            "replay_buffer": "kept" if keep_replay_buffer else "empty"}
+    return {
+        "exploration": "Ornstein-Uhlenbeck noise reset by prepare_transfer()",
+        "replay_buffer": "empty" + (" (MVC always starts a target empty)" if keep_replay_buffer
+                                    else ""),
+        "replay_buffer_size_at_switch": len(agent.agent.replay),
+        "planner_k": agent.config.transfer_k,
+    }
 
 
 def _prepare_sb3(model: Any, replay_buffer_path: str | None) -> dict[str, Any]:

@@ -28,7 +28,7 @@ def plot_env(records: list[dict[str, Any]], path: Path) -> Path:
     fig, axes = plt.subplots(1, len(phases), figsize=(PANEL_INCHES[0] * len(phases),
                                                        PANEL_INCHES[1]), dpi=DPI, squeeze=False)
     agents = sorted({rec["agent"]["spec"] for rec in records})
-    for ax, phase in zip(axes[0], phases):
+    for ax, phase in zip(axes[0], phases, strict=True):
         for index, agent in enumerate(agents):
             curves = [rec["phases"][phase]["curve"] for rec in records
                       if rec["agent"]["spec"] == agent and phase in rec["phases"]]

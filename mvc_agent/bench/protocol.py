@@ -11,7 +11,6 @@ from __future__ import annotations
 import inspect
 import platform
 import random
-import shutil
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, field
@@ -191,8 +190,9 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
     return curve, {"learn_time_s": learn_s, "eval_time_s": eval_s}
 
 
-def _phase_record(run: RunSpec, phase: str, env: gym.Env, curve: list[dict[str, Any]],
-                  steps: int, timing: dict[str, float], **extra: Any) -> dict[str, Any]:
+def _phase_record(run: RunSpec, phase: str, pdir: Path, env: gym.Env,
+                  curve: list[dict[str, Any]], steps: int, timing: dict[str, float],
+                  **extra: Any) -> dict[str, Any]:
     variant = None if phase == SOURCE else phase
     return {
         "schema_version": store.SCHEMA_VERSION,
@@ -207,7 +207,7 @@ def _phase_record(run: RunSpec, phase: str, env: gym.Env, curve: list[dict[str, 
         "curve": curve,
         "final_return": curve[-1]["mean"],
         "zero_shot_return": curve[0]["mean"],
-        "checkpoint": store.CHECKPOINT,
+        "checkpoint": [p.name for p in store.checkpoint_files(pdir)],
         "timing": timing,
         **extra,
     }
@@ -281,7 +281,7 @@ def _source_phase(run: RunSpec, pdir: Path) -> dict[str, Any]:
     if cfg.keep_replay_buffer and hasattr(agent, "save_replay_buffer"):
         agent.save_replay_buffer(str(pdir / store.REPLAY_BUFFER))
     env.close()
-    return _phase_record(run, SOURCE, env, curve, steps, timing, **extra)
+    return _phase_record(run, SOURCE, pdir, env, curve, steps, timing, **extra)
 
 
 def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path) -> dict[str, Any]:
@@ -296,7 +296,7 @@ def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path) -> d
     curve, timing = _phase(agent, run.task, variant, cfg.target_steps, run)
     agent.save(str(pdir / store.CHECKPOINT))
     env.close()
-    return _phase_record(run, variant, env, curve, cfg.target_steps, timing,
+    return _phase_record(run, variant, pdir, env, curve, cfg.target_steps, timing,
                          variant=variant, transfer=choices)
 
 
@@ -364,15 +364,14 @@ def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: l
             finally:
                 env.close()
     for run in runs:
-        if run.source_from is not None and not source_checkpoint(run).is_file():
-            raise ValueError(f"--source-from: no checkpoint at {source_checkpoint(run)}")
+        if run.source_from is not None and not store.checkpoint_files(source_checkpoint(run)):
+            raise ValueError(f"--source-from: no checkpoint in {source_checkpoint(run)}")
     return runs
 
 
 def source_checkpoint(run: RunSpec) -> Path:
-    """The given source checkpoint of a ``--source-from`` run (the same layout as ``out``)."""
-    origin = store.run_dir(run.source_from, run.task.env_id, run.agent.slug, run.seed)
-    return origin / SOURCE / store.CHECKPOINT
+    """The source phase directory of a ``--source-from`` run (the same layout as ``out``)."""
+    return store.run_dir(run.source_from, run.task.env_id, run.agent.slug, run.seed) / SOURCE
 
 
 def import_source_checkpoints(runs: list[RunSpec], out: Path) -> None:
@@ -380,8 +379,7 @@ def import_source_checkpoints(runs: list[RunSpec], out: Path) -> None:
     for run in (run for run in runs if run.source_from is not None):
         pdir = store.run_dir(out, run.task.env_id, run.agent.slug, run.seed) / SOURCE
         if not store.phase_done(pdir):
-            pdir.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(source_checkpoint(run), pdir / store.CHECKPOINT)
+            store.copy_checkpoint(source_checkpoint(run), pdir)
 
 
 def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
@@ -391,8 +389,8 @@ def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
     out = Path(out)
     if runs:
         for run in runs:
-            if run.source_from is not None and not source_checkpoint(run).is_file():
-                raise ValueError(f"--source-from: no checkpoint at {source_checkpoint(run)}")
+            if run.source_from is not None and not store.checkpoint_files(source_checkpoint(run)):
+                raise ValueError(f"--source-from: no checkpoint in {source_checkpoint(run)}")
         store.check_bench_settings(out, asdict(runs[0].config))
         import_source_checkpoints(runs, out)
     if backend == "local":
@@ -409,7 +407,7 @@ def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
     else:
         raise ValueError(f"unknown backend {backend!r}; valid: local, ray")
     computed, reused = [], []
-    for run, outcome in zip(runs, outcomes):
+    for run, outcome in zip(runs, outcomes, strict=True):
         key = (run.task.env_id, run.agent.text, run.seed)
         computed += [(*key, phase) for phase in outcome.computed]
         reused += [(*key, phase) for phase in outcome.reused]

@@ -77,7 +77,7 @@ def summarize(records: list[dict[str, Any]], fraction: float = 0.9) -> list[Row]
     for (env_id, phase, agent), recs in sorted(groups.items()):
         curves = [r["phases"][phase]["curve"] for r in recs]
         sources = [r["source_score"] for r in recs]
-        hits = [steps_to_threshold(c, threshold(s, fraction)) for c, s in zip(curves, sources)]
+        hits = [steps_to_threshold(c, threshold(s, fraction)) for c, s in zip(curves, sources, strict=True)]
         reached = [h for h in hits if h is not None]
         rows.append(Row(
             env_id=env_id, phase=phase, agent=agent, seeds=[r["seed"] for r in recs],

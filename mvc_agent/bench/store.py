@@ -3,7 +3,7 @@
     <out>/bench.json                                   protocol settings of this results directory
     <out>/<env_id>/<agent>/seed_<k>/results.json       one record per run (all phases), written last
     <out>/<env_id>/<agent>/seed_<k>/<phase>/metrics.json   one phase: curve, xi, choices, timing
-    <out>/<env_id>/<agent>/seed_<k>/<phase>/model.zip      the checkpoint after that phase
+    <out>/<env_id>/<agent>/seed_<k>/<phase>/model[.zip]    the checkpoint after that phase
 
 A phase is finished when its ``metrics.json`` exists; it is written atomically after the
 checkpoint, so an interrupted phase leaves no ``metrics.json`` and is run again, and a finished
@@ -14,18 +14,36 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Any
 
 SCHEMA_VERSION = 1
-CHECKPOINT = "model.zip"
+CHECKPOINT = "model"
+"""The path every agent's ``save`` and ``load`` get; SB3 adds ``.zip``, MVC writes a directory."""
 REPLAY_BUFFER = "replay_buffer.pkl"
 
 
 def run_dir(out: Path, env_id: str, agent_slug: str, seed: int) -> Path:
     """The directory of one (env, agent, seed) run."""
     return Path(out) / env_id / agent_slug / f"seed_{seed}"
+
+
+def checkpoint_files(phase_dir: Path) -> list[Path]:
+    """What ``save(phase_dir / CHECKPOINT)`` wrote: ``model``, ``model.zip``, ... (file or dir)."""
+    return sorted(p for p in Path(phase_dir).glob(f"{CHECKPOINT}*")
+                  if p.name == CHECKPOINT or p.name.startswith(CHECKPOINT + "."))
+
+
+def copy_checkpoint(src_dir: Path, dst_dir: Path) -> None:
+    """Copy the checkpoint of one phase directory into another."""
+    dst_dir.mkdir(parents=True, exist_ok=True)
+    for path in checkpoint_files(src_dir):
+        if path.is_dir():
+            shutil.copytree(path, dst_dir / path.name, dirs_exist_ok=True)
+        else:
+            shutil.copyfile(path, dst_dir / path.name)
 
 
 def phase_done(phase_dir: Path) -> bool:
