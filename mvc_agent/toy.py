@@ -26,9 +26,10 @@ a*(s1) = -f1, a*(s2) = f2. Choices the text leaves open, taken so that Table 1 c
 - actions are not clipped to [-1, 1]: the rule and the reward ``1 - |a|`` apply to any real action,
   so the reward itself keeps actions small (V* and a* are the same either way, since the reward
   only falls beyond |a| = 1). Appendix B mentions no clipping of its Gaussian samples. With
-  ``clip_actions=True`` the env clips first; then a wide Gaussian centred beyond +-1 never fails,
-  and REINFORCE drifts to sigma(s0) ~ 1.8, mu(s0) = -1 (bang-bang, return < 0) instead of
-  settling near the old path's optimum. Both readings are kept so the results can show both.
+  ``clip_actions=True`` the env clips first; then widening sigma moves mass into the clipped
+  tails, which never fail, and REINFORCE drifts to sigma(s0) ~ 1.8, mu(s0) = -1 (mostly +-1
+  actions, return < 0) instead of settling near the old path's optimum. Both readings are kept
+  so the results can show both.
 
 In the target, the source optimum a0 = -0.7 lies inside the failure interval (-0.8, 0.7): the
 nearest way out is back to path_1, and crossing to path_2 means walking the mean through the
