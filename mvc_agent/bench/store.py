@@ -23,6 +23,14 @@ SCHEMA_VERSION = 1
 CHECKPOINT = "model"
 """The path every agent's ``save`` and ``load`` get; SB3 adds ``.zip``, MVC writes a directory."""
 REPLAY_BUFFER = "replay_buffer.pkl"
+RECORD_KEYS = frozenset({"schema_version", "suite", "env_id", "agent", "seed", "seeds", "protocol",
+                         "source_from", "source_score", "phases", "versions", "timing"})
+"""The keys of a run's ``results.json`` (docs/BENCHMARKING.md describes each)."""
+PHASE_KEYS = frozenset({"schema_version", "phase", "env_id", "xi", "agent", "seed", "steps",
+                        "eval_every", "eval_episodes", "curve", "final_return",
+                        "zero_shot_return", "checkpoint", "timing"})
+"""The keys of every phase's ``metrics.json``; target phases add ``variant`` and ``transfer``,
+a source given by ``--source-from`` adds ``source_from``."""
 
 
 def run_dir(out: Path, env_id: str, agent_slug: str, seed: int) -> Path:
