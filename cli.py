@@ -52,7 +52,9 @@ def _num(v: object) -> str:
 @app.command()
 def envs(
     env_id: str = typer.Argument(None, help="Show one env (base or variant id); default: all."),
-    xi: list[str] = typer.Option(None, "--xi", help="Physics keyword for ENV_ID, e.g. mass=2 or damping.bthigh=12."),
+    xi: list[str] = typer.Option(
+        None, "--xi", help="Physics keyword for ENV_ID, e.g. mass=2 or damping.bthigh=12."
+    ),
     json_out: bool = typer.Option(False, "--json", help="Print JSON instead of tables."),
 ) -> None:
     """List the Xi envs: every id, its physics parameters, their meaning, units and defaults."""
@@ -113,7 +115,8 @@ def suite(
         data = suites.load(name)
     except ValueError as exc:
         fail(str(exc))
-    table = Table(title=f"suite [bold]{data.name}[/]: {data.description}", title_justify="left", show_lines=True)
+    title = f"suite [bold]{data.name}[/]: {data.description}"
+    table = Table(title=title, title_justify="left", show_lines=True)
     targets = list(dict.fromkeys(v for t in data.tasks.values() for v in t.targets))
     table.add_column("env")
     table.add_column("source")
@@ -134,6 +137,315 @@ def _kwargs(xi: dict) -> str:
 
 
 # --- agent: train / transfer / eval / demo ------------------------------------------------------
+
+_XI_HELP = ("Physics parameter NAME=VALUE or NAME.ELEMENT=VALUE, e.g. mass=2 or damping.bthigh=12 "
+            "(repeatable).")
+_VARIANT_HELP = "Table 2 variant of the env: hard or harder."
+_DEVICE_HELP = "Where the networks run: auto (CUDA if available), cpu or cuda."
+
+
+def _agent_env(env_id: str, variant: str | None, xi: list[str] | None) -> Any:
+    """Make the env a command acts on, turning bad ids, variants and parameters into fail()."""
+    import gymnasium as gym
+
+    from mvc_agent import make_env
+
+    try:
+        import mvc_envs
+
+        params = mvc_envs.parse_xi(xi or [])
+    except ImportError:
+        if xi:
+            fail("--xi needs the mvc_envs package, which is not importable")
+        params = {}
+    except ValueError as exc:
+        fail(str(exc))
+    try:
+        env = make_env(env_id, variant, params)
+    except (ValueError, gym.error.Error) as exc:
+        fail(str(exc))
+    return env
+
+
+def _check_positive(name: str, value: int) -> None:
+    if value <= 0:
+        fail(f"{name} must be a positive number, got {value}")
+
+
+def _check_out(out: Path, resume: bool, overwrite: bool) -> None:
+    """Refuse to replace an existing run unless --overwrite; --resume needs one."""
+    from mvc_agent.checkpoint import is_checkpoint
+
+    if out.exists() and not out.is_dir():
+        fail(f"--out {out} is a file, not a directory")
+    if resume:
+        if not is_checkpoint(out):
+            fail(f"--resume: {out} holds no checkpoint to resume from")
+        return
+    if is_checkpoint(out) and not overwrite:
+        fail(f"{out} already holds a run; pass --resume to continue it or --overwrite to replace it")
+
+
+def _load_model(path: Path, env: Any, device: str) -> Any:
+    from mvc_agent import MVC, CheckpointError
+
+    try:
+        return MVC.load(path, env=env, device=device)
+    except (CheckpointError, ValueError) as exc:
+        fail(str(exc))
+
+
+def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
+                         eval_episodes: int, label: str) -> None:
+    """Run model.learn to `steps` phase steps under a rich progress bar."""
+    import time
+
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    remaining = steps - model.agent.steps
+    if remaining <= 0:
+        console.print(f"{label}: already at {model.agent.steps} of {steps} steps; nothing to do")
+        return
+    columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+               TextColumn("{task.fields[sps]} steps/s"), TimeRemainingColumn(),
+               TextColumn("return last {task.fields[last]} mean {task.fields[mean]}"),
+               TextColumn("eval {task.fields[eval]}")]
+    start, done0 = time.perf_counter(), model.agent.steps
+
+    def fmt(x: float | None) -> str:
+        return "-" if x is None else f"{x:.1f}"
+
+    with Progress(*columns, console=console, transient=False) as progress:
+        task = progress.add_task(label, total=steps, completed=done0, sps="-", last="-",
+                                 mean="-", eval="-")
+
+        def callback(info: Any) -> None:
+            if info.step % 10 == 0 or info.step == info.target:
+                rate = (info.step - done0) / max(time.perf_counter() - start, 1e-9)
+                progress.update(task, completed=info.step, sps=f"{rate:.0f}",
+                                last=fmt(info.last_return), mean=fmt(info.mean_return),
+                                eval=fmt(info.last_eval))
+
+        model.learn(remaining, callback=callback, reset_num_timesteps=False,
+                    eval_env=eval_env, eval_every=eval_every, eval_episodes=eval_episodes)
+
+
+def _finish(model: Any, out: Path, resume_command: str) -> None:
+    model.save(out)
+    if model.interrupted:
+        err_console.print(f"[yellow]interrupted[/] at step {model.agent.steps}; checkpoint saved "
+                          f"in {out}. Resume with:\n  {resume_command}", highlight=False)
+        raise typer.Exit(code=130)
+    evals = [r for r in model.metrics if r["kind"] == "eval" and r["phase"] == model.agent.phase]
+    last = f"; last evaluation {evals[-1]['eval_mean']:.1f}" if evals else ""
+    console.print(f"saved {out} at step {model.agent.steps}{last}")
+
+
+@app.command()
+def train(
+    env_id: Annotated[str, typer.Argument(help="Env id, e.g. PendulumXi-v0 or Pendulum-v1.")],
+    steps: Annotated[int, typer.Option(help="Env steps to train (the total, also when resuming).")],
+    out: Annotated[Path, typer.Option(help="Run directory for the checkpoint and metrics.csv.")],
+    xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
+    variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
+    seed: Annotated[int, typer.Option(help="Random seed of the run.")] = 0,
+    config: Annotated[str | None, typer.Option(
+        help="Preset name (paper, pendulum-short, ...) or a YAML file; default: the paper's values.")] = None,
+    device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
+    eval_every: Annotated[int, typer.Option(help="Evaluate every N steps (0: only at the end).")] = 5000,
+    eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    save_buffer: Annotated[bool, typer.Option(help="Also save the replay buffer.")] = False,
+    resume: Annotated[bool, typer.Option(help="Continue the run saved in --out.")] = False,
+    overwrite: Annotated[bool, typer.Option(help="Replace a run already in --out.")] = False,
+) -> None:
+    """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
+    _check_positive("--steps", steps)
+    _check_positive("--eval-episodes", eval_episodes)
+    if eval_every < 0:
+        fail(f"--eval-every must be >= 0, got {eval_every}")
+    _check_out(out, resume, overwrite)
+    import torch
+
+    from mvc_agent import MVC, load_config
+    from mvc_agent.agent import resolve_device
+
+    torch.set_flush_denormal(True)
+    env, eval_env = _agent_env(env_id, variant, xi), _agent_env(env_id, variant, xi)
+    try:
+        resolve_device(device)
+        cfg = load_config(config)
+    except ValueError as exc:
+        fail(str(exc))
+    if resume:
+        model = _load_model(out, env, device)
+        if model.run.env_id != env.spec.id or model.agent.phase != "train":
+            fail(f"--resume: {out} is a {model.agent.phase} run on {model.run.env_id}, "
+                 f"not a training run on {env.spec.id}")
+    else:
+        try:
+            model = MVC(env, seed=seed, config=cfg, device=device, save_replay=save_buffer)
+        except ValueError as exc:
+            fail(str(exc))
+    model.save_replay = model.save_replay or save_buffer
+    cmd = f"mvc train {' '.join(__import__('sys').argv[2:])}"
+    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes, f"train {env.spec.id}")
+    _finish(model, out, cmd if "--resume" in cmd else cmd + " --resume")
+
+
+@app.command()
+def transfer(
+    checkpoint: Annotated[Path, typer.Argument(help="Checkpoint directory of the source run.")],
+    steps: Annotated[int, typer.Option(help="Fine-tuning env steps on the target.")],
+    out: Annotated[Path, typer.Option(help="Run directory for the fine-tuned checkpoint.")],
+    env_id: Annotated[str | None, typer.Argument(
+        help="Target env id; default: the checkpoint's env, with --variant / --xi.")] = None,
+    xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
+    variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
+    seed: Annotated[int | None, typer.Option(help="Random seed; default: the checkpoint's.")] = None,
+    device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
+    eval_every: Annotated[int, typer.Option(
+        help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only).")] = 1000,
+    eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    save_buffer: Annotated[bool, typer.Option(help="Also save the replay buffer.")] = False,
+    resume: Annotated[bool, typer.Option(help="Continue the transfer run saved in --out.")] = False,
+    overwrite: Annotated[bool, typer.Option(help="Replace a run already in --out.")] = False,
+) -> None:
+    """Fine-tune a checkpoint on a target env: empty replay buffer, fresh noise, k = transfer_k."""
+    _check_positive("--steps", steps)
+    _check_positive("--eval-episodes", eval_episodes)
+    if eval_every < 0:
+        fail(f"--eval-every must be >= 0, got {eval_every}")
+    from mvc_agent.agent import resolve_device
+    from mvc_agent.checkpoint import CheckpointError, read_manifest
+
+    try:
+        manifest = read_manifest(checkpoint)
+        resolve_device(device)
+    except (CheckpointError, ValueError) as exc:
+        fail(str(exc))
+    if env_id is None and variant is None and not xi:
+        fail("give the target: an ENV_ID, or --variant hard|harder (and/or --xi) of the "
+             f"checkpoint's env {manifest['env_id']}")
+    _check_out(out, resume, overwrite)
+    import torch
+
+    torch.set_flush_denormal(True)
+    target_id = env_id or manifest["env_id"]
+    env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
+    if resume:
+        model = _load_model(out, env, device)
+        if model.agent.phase != "transfer":
+            fail(f"--resume: {out} is not a transfer run")
+    else:
+        model = _load_model(checkpoint, env, device)
+        if seed is not None:
+            model.seed = model.run.seed = seed
+        model.prepare_transfer()
+        model.save_replay = save_buffer
+        # A fresh run: the source's episodes stay in its own checkpoint.
+        model.run.metrics, model.run.episodes = [], 0
+    model.save_replay = model.save_replay or save_buffer
+    cmd = f"mvc transfer {' '.join(__import__('sys').argv[2:])}"
+    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes,
+                         f"transfer {env.spec.id}")
+    _finish(model, out, cmd if "--resume" in cmd else cmd + " --resume")
+
+
+@app.command("eval")
+def eval_(
+    checkpoint: Annotated[Path, typer.Argument(help="Checkpoint directory.")],
+    env: Annotated[str | None, typer.Option(help="Env id; default: the checkpoint's env.")] = None,
+    variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
+    xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
+    episodes: Annotated[int, typer.Option(help="Evaluation episodes (deterministic).")] = 10,
+    seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 0,
+    device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
+    json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+) -> None:
+    """Evaluate a checkpoint: mean return of deterministic episodes (no exploration noise)."""
+    import json
+
+    from rich.table import Table
+
+    from mvc_agent.checkpoint import CheckpointError, read_manifest
+    from mvc_agent.loop import env_xi, eval_summary, evaluate
+
+    _check_positive("--episodes", episodes)
+    try:
+        manifest = read_manifest(checkpoint)
+    except CheckpointError as exc:
+        fail(str(exc))
+    target = _agent_env(env or manifest["env_id"], variant, xi)
+    model = _load_model(checkpoint, target, device)
+    returns = evaluate(model.agent, target, episodes, seed)
+    summary = eval_summary(returns)
+    result = {"checkpoint": str(checkpoint), "env_id": target.spec.id, "xi": env_xi(target),
+              "returns": returns, **summary}
+    if json_out:
+        print(json.dumps(result))
+        return
+    table = Table(title=f"{checkpoint} on {target.spec.id}")
+    for col in ("episodes", "mean", "std", "min", "max"):
+        table.add_column(col, justify="right")
+    table.add_row(str(episodes), *(f"{summary[c]:.1f}" for c in ("mean", "std", "min", "max")))
+    console.print(table)
+
+
+@app.command()
+def demo(
+    steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 8000,
+    transfer_steps: Annotated[int | None, typer.Option(
+        help="Fine-tuning steps on PendulumXi-Harder-v0; default: half of --steps.")] = None,
+    seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
+    episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    out: Annotated[Path | None, typer.Option(
+        help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
+    overwrite: Annotated[bool, typer.Option(help="Replace runs already in --out.")] = False,
+) -> None:
+    """Train on PendulumXi-v0, transfer to PendulumXi-Harder-v0, print zero-shot vs fine-tuned."""
+    import tempfile
+
+    from rich.table import Table
+
+    _check_positive("--steps", steps)
+    _check_positive("--episodes", episodes)
+    transfer_steps = steps // 2 if transfer_steps is None else transfer_steps
+    _check_positive("--transfer-steps", transfer_steps)
+    import torch
+
+    from mvc_agent import MVC, load_config
+    from mvc_agent.loop import evaluate
+
+    torch.set_flush_denormal(True)
+    root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
+    source_dir, target_dir = root / "source", root / "transfer"
+    for d in (source_dir, target_dir):
+        _check_out(d, False, overwrite)
+    source, source_eval = _agent_env("PendulumXi-v0", None, None), _agent_env("PendulumXi-v0", None, None)
+    target, target_eval = (_agent_env("PendulumXi-Harder-v0", None, None),
+                           _agent_env("PendulumXi-Harder-v0", None, None))
+    model = MVC(source, seed=seed, config=load_config("pendulum-short"))
+    _learn_with_progress(model, steps, source_eval, 0, episodes, "train PendulumXi-v0")
+    model.save(source_dir)
+    source_score = model.metrics[-1]["eval_mean"]
+    from_scratch = evaluate(MVC(target, seed=seed, config=load_config("pendulum-short")).agent,
+                            target_eval, episodes, seed)
+    model.set_env(target, transfer=True)
+    model.run.metrics, model.run.episodes = [], 0
+    _learn_with_progress(model, transfer_steps, target_eval, 0, episodes,
+                         "transfer PendulumXi-Harder-v0")
+    model.save(target_dir)
+    zero_shot, tuned = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
+    table = Table(title=f"MVC on Pendulum, seed {seed}: mean return over {episodes} episodes")
+    for col, justify in (("agent", "left"), ("env", "left"), ("steps", "right"), ("return", "right")):
+        table.add_column(col, justify=justify)
+    table.add_row("untrained", "PendulumXi-Harder-v0", "0", f"{sum(from_scratch) / episodes:.1f}")
+    table.add_row("trained on source", "PendulumXi-v0", str(steps), f"{source_score:.1f}")
+    table.add_row("zero-shot", "PendulumXi-Harder-v0", "0", f"{zero_shot:.1f}")
+    table.add_row("fine-tuned", "PendulumXi-Harder-v0", str(transfer_steps), f"{tuned:.1f}")
+    console.print(table)
+    console.print(f"checkpoints: {source_dir}, {target_dir}")
+
 
 
 # --- benchmark: bench / plot / report -----------------------------------------------------------

@@ -10,6 +10,7 @@ per-reset randomisation.
 
 from __future__ import annotations
 
+import functools
 import inspect
 from typing import Any, ClassVar
 
@@ -21,7 +22,8 @@ from mvc_envs.physics import build_model, model_facts
 from mvc_envs.xi import PARAMETERS, PhysicsSchema
 
 
-def _accepted_keywords(cls: type) -> set[str]:
+@functools.lru_cache(maxsize=None)
+def _accepted_keywords(cls: type) -> frozenset[str]:
     """Keywords the env classes above the mixin accept, up to and including ``MujocoEnv``."""
     names: set[str] = set()
     for klass in cls.__mro__:
@@ -32,7 +34,7 @@ def _accepted_keywords(cls: type) -> set[str]:
         if klass is MujocoEnv:
             break
     names.discard("self")
-    return names
+    return frozenset(names)
 
 
 class XiEnv:

@@ -195,7 +195,8 @@ def _mass_factors(
         targets = _per_element(request["density"], facts.names["density"])
         return {b: d / facts.default_xi["density"][b] for b, d in targets.items()}
     masses = facts.default_masses
-    if "length" in request:
+    stretched = _per_element(request.get("length", {}), tuple(schema.links))
+    if any(not spec.body(b).explicitinertial for b in stretched):
         # Stretched links changed their geom-derived masses: read the current ones.
         current = compile_spec(spec.copy())
         masses = {b: float(current.body(b).mass[0]) for b in masses}

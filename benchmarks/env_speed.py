@@ -1,0 +1,105 @@
+"""Steps/s and construction time of each Xi env beside its reference env, measured in one run.
+
+    python benchmarks/env_speed.py [--steps 5000] [--rounds 7]
+
+Per env, stepped with the same pre-drawn random actions in interleaved rounds (medians over
+rounds; ratios are Xi / reference):
+
+- ``xi`` vs ``ref``: the Xi env at default physics vs its reference (Gymnasium's v5 env, or
+  classic Pendulum-v1);
+- ``harder`` vs ``ref@harder``: the Xi env at Table 2 Harder physics vs the reference env class
+  running the very same compiled model (swapped in), so that both simulate the same physics and
+  the ratio measures only the cost of the Xi env's code (classic Pendulum-v1 gets m, l, g set).
+
+Construction is ``gym.make`` + ``reset``, median of ``--rounds * 3`` builds, at default and at
+Harder physics, against the reference's ``gym.make``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import mvc_envs
+
+
+def steps_per_second(env: gym.Env, actions: np.ndarray) -> float:
+    env.reset(seed=0)
+    start = time.perf_counter()
+    for a in actions:
+        _, _, term, trunc, _ = env.step(a)
+        if term or trunc:
+            env.reset()
+    return len(actions) / (time.perf_counter() - start)
+
+
+def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
+    """The reference env class running the Xi env's (perturbed) physics."""
+    env = gym.make(ref_id)
+    ref, xi = env.unwrapped, xi_env.unwrapped
+    if hasattr(ref, "model"):
+        import mujoco
+
+        ref.model, ref.data = xi.model, mujoco.MjData(xi.model)
+    else:  # classic Pendulum-v1
+        ref.m, ref.l = xi.xi["mass"]["rod"], xi.xi["length"]["rod"]
+        ref.g = -xi.xi["gravity"]
+    return env
+
+
+def build_seconds(env_id: str) -> float:
+    start = time.perf_counter()
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    elapsed = time.perf_counter() - start
+    env.close()
+    return elapsed
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=5000)
+    parser.add_argument("--rounds", type=int, default=7)
+    args = parser.parse_args()
+
+    rows = []
+    for base in mvc_envs.ENVS:
+        ids = {"xi": base, "xi-harder": mvc_envs.variant_id(base, "harder"), "ref": mvc_envs.reference_id(base)}
+        envs = {k: gym.make(v) for k, v in ids.items()}
+        envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
+        space = envs["ref"].action_space
+        rng = np.random.default_rng(0)
+        actions = rng.uniform(space.low, space.high, size=(args.steps, *space.shape)).astype(np.float32)
+        speeds: dict[str, list[float]] = {k: [] for k in envs}
+        builds: dict[str, list[float]] = {k: [] for k in ids}
+        for _ in range(args.rounds):
+            for k, env in envs.items():
+                speeds[k].append(steps_per_second(env, actions))
+            for _ in range(3):
+                for k, env_id in ids.items():
+                    builds[k].append(build_seconds(env_id))
+        med = {k: statistics.median(v) for k, v in speeds.items()}
+        bmed = {k: statistics.median(v) * 1e3 for k, v in builds.items()}
+        rows.append((base, ids["ref"], med, bmed))
+
+    header = (
+        f"{'env':<30}{'reference':<26}{'ref steps/s':>12}{'xi':>10}{'ratio':>7}{'ref@harder':>11}"
+        f"{'harder':>10}{'ratio':>7}"
+        f"{'ref ms':>8}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}"
+    )
+    print(header)
+    for base, ref, s, b in rows:
+        print(
+            f"{base:<30}{ref:<26}{s['ref']:>12.0f}{s['xi']:>10.0f}{s['xi'] / s['ref']:>7.3f}"
+            f"{s['ref@harder']:>11.0f}{s['xi-harder']:>10.0f}{s['xi-harder'] / s['ref@harder']:>7.3f}"
+            f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}{b['xi-harder']:>10.2f}"
+            f"{b['xi-harder'] / b['ref']:>7.2f}"
+        )
+
+
+if __name__ == "__main__":
+    main()
