@@ -1,0 +1,63 @@
+"""An interrupted bench resumes: only the missing phases run, finished files stay untouched."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import test_bench_agents
+
+import mvc_envs
+from mvc_agent.bench import run_transfer, store
+
+TASK = mvc_envs.suites.load("table2").task("PendulumXi-v0")
+SPEC = "test_bench_agents:make_tiny_agent"
+
+
+def _bench(out: Path):
+    return run_transfer(SPEC, TASK, seeds=2, source_steps=100, target_steps=100, eval_every=50,
+                        eval_episodes=1, out=out)
+
+
+def _snapshot(out: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(out)): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+
+def test_interrupted_bench_completes_only_the_missing_runs(tmp_path: Path, monkeypatch):
+    # Each phase calls learn twice (100 steps, evaluated every 50): seed 0 takes calls 1-6,
+    # seed 1's source 7-8, so call 9 is the first fine-tuning chunk of seed 1 on "hard".
+    monkeypatch.setitem(test_bench_agents.INTERRUPT, "learn_calls", 0)
+    monkeypatch.setitem(test_bench_agents.INTERRUPT, "stop_at", 9)
+    with pytest.raises(KeyboardInterrupt):
+        _bench(tmp_path / "a")
+    seed_dir = tmp_path / "a" / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent"
+    finished = sorted(str(p.parent.relative_to(seed_dir)) for p in seed_dir.glob("*/*/metrics.json"))
+    assert finished == ["seed_0/hard", "seed_0/harder", "seed_0/source", "seed_1/source"]
+    assert not (seed_dir / "seed_1" / "results.json").exists()
+    before = _snapshot(tmp_path / "a")
+
+    test_bench_agents.INTERRUPT["stop_at"] = None
+    resumed = _bench(tmp_path / "a")
+    assert resumed.computed == [("PendulumXi-v0", SPEC, 1, "hard"), ("PendulumXi-v0", SPEC, 1, "harder")]
+    assert len(resumed.reused) == 4
+    after = _snapshot(tmp_path / "a")
+    for name, data in before.items():
+        if "/seed_0/" in name or "/seed_1/source/" in name:
+            assert after[name] == data, name
+
+    again = _bench(tmp_path / "a")
+    assert again.computed == [] and len(again.reused) == 6
+    assert _snapshot(tmp_path / "a") == after
+
+    # The resumed results equal those of a bench that was never interrupted.
+    whole = _bench(tmp_path / "b")
+    assert [store.strip_timing(r) for r in resumed.records] == [
+        store.strip_timing(r) for r in whole.records
+    ]
+
+
+def test_a_results_directory_refuses_other_settings(tmp_path: Path):
+    _bench(tmp_path)
+    with pytest.raises(ValueError, match="target_steps 100 != 200"):
+        run_transfer(SPEC, TASK, seeds=1, source_steps=100, target_steps=200, eval_every=50,
+                     eval_episodes=1, out=tmp_path)
