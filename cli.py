@@ -514,6 +514,7 @@ def bench(
                         for p, m in rec["phases"].items() if p != "source")
             + f"  (computed: {', '.join(outcome.computed) or 'nothing'})",
             highlight=False,
+            soft_wrap=True,
         )
 
     try:
@@ -522,7 +523,8 @@ def bench(
         fail(str(exc))
     console.print(
         f"{len(results.records)} runs in {out}: {len(results.computed)} phases computed, "
-        f"{len(results.reused)} reused"
+        f"{len(results.reused)} reused",
+        soft_wrap=True,
     )
 
 
