@@ -1,0 +1,102 @@
+"""`mvc bench`, `mvc plot` and `mvc report`: bad input, the PNG, and the table's numbers."""
+
+from __future__ import annotations
+
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli import app
+from mvc_agent.bench import store
+from mvc_agent.bench.report import summarize
+
+runner = CliRunner()
+TINY = "test_bench_agents:make_tiny_agent"
+SMALL_RUN = ["--env", "PendulumXi-v0", "--source-steps", "100", "--target-steps", "100",
+             "--eval-every", "50", "--eval-episodes", "1"]
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--agent", "sb3:TD4"], "unknown agent spec 'sb3:TD4'"),
+    (["--agent", "nope"], "unknown agent spec 'nope'; valid forms"),
+    (["--agent", "sb3:DQN"], "agent 'sb3:DQN' does not fit PendulumXi-v0"),
+    (["--agent", "test_bench_agents:make_discrete_agent"], "its action_space is Discrete(3)"),
+    (["--agent", TINY, "--suite", "table9"], "unknown suite 'table9'"),
+    (["--agent", TINY, "--env", "CartPoleXi-v0"], "suite 'table2' has no task for 'CartPoleXi-v0'"),
+    (["--agent", TINY, "--variant", "hardest"], "PendulumXi-v0 has no target 'hardest'"),
+    (["--agent", "sb3:PPO"], "n_steps=2048"),
+    (["--agent", TINY, "--backend", "spark"], "--backend must be local or ray"),
+    (["--agent", TINY, "--source-from", "nowhere"], "--source-from: no checkpoint in nowhere"),
+])
+def test_bad_input_is_one_clear_line_exit_2_and_nothing_written(tmp_path: Path, args, message):
+    out = tmp_path / "results"
+    result = runner.invoke(app, ["bench", *SMALL_RUN, *args, "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert result.stderr.count("error:") == 1 and "Traceback" not in result.stderr
+    assert message in " ".join(result.stderr.split())
+    assert not out.exists()
+
+
+def _png_size(path: Path) -> tuple[int, int]:
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    return struct.unpack(">II", data[16:24])
+
+
+@pytest.fixture(scope="module")
+def results_dir(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("bench") / "pendulum"
+    result = runner.invoke(app, ["bench", "--agent", TINY, "--seeds", "2", *SMALL_RUN,
+                                 "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "2 runs in" in result.output and "6 phases computed, 0 reused" in result.output
+    return out
+
+
+def test_plot_writes_one_panel_per_phase(results_dir: Path, tmp_path: Path):
+    result = runner.invoke(app, ["plot", str(results_dir), "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    # Three panels (source, hard, harder) of 450 x 350 pixels each.
+    assert _png_size(tmp_path / "PendulumXi-v0.png") == (1350, 350)
+
+
+def _by_hand(results_dir: Path, variant: str, fraction: float) -> list[str]:
+    zero, final, auc, steps = [], [], [], []
+    for seed in (0, 1):
+        run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / f"seed_{seed}"
+        source = store.read_json(run / "source" / "metrics.json")["curve"][-1]["mean"]
+        curve = store.read_json(run / variant / "metrics.json")["curve"]
+        x = np.array([p["step"] for p in curve], dtype=float)
+        y = np.array([p["mean"] for p in curve])
+        zero.append(y[0])
+        final.append(y[-1])
+        auc.append(np.trapezoid(y, x) / (x[-1] - x[0]))
+        level = source - (1 - fraction) * abs(source)
+        steps += [int(x[i]) for i in range(len(y)) if y[i] >= level][:1]
+    cells = [f"{np.mean(v):.1f} ± {np.std(v):.1f}" for v in (zero, final, auc)]
+    reached = (f"{np.mean(steps):.0f} ± {np.std(steps):.0f}" if steps else "not reached")
+    return cells + [f"{reached} ({len(steps)}/2)"]
+
+
+def test_report_numbers_equal_those_computed_by_hand(results_dir: Path, tmp_path: Path):
+    md = tmp_path / "report.md"
+    result = runner.invoke(app, ["report", str(results_dir), "--threshold", "0.8",
+                                 "--out", str(md)])
+    assert result.exit_code == 0, result.output
+    text = md.read_text()
+    for variant in ("hard", "harder"):
+        section = text.split(f"## PendulumXi-v0 → {variant}\n")[1]
+        row = [c.strip() for c in section.splitlines()[3].strip("|").split("|")]
+        assert row[0] == TINY and row[1] == "2"
+        assert row[3:] == _by_hand(results_dir, variant, 0.8)
+    rows = summarize(store.load_records(results_dir), 0.8)
+    assert [(r.phase, r.seeds) for r in rows] == [("hard", [0, 1]), ("harder", [0, 1])]
+
+
+def test_plot_and_report_refuse_a_missing_directory(tmp_path: Path):
+    for command in ("plot", "report"):
+        result = runner.invoke(app, [command, str(tmp_path / "none")])
+        assert result.exit_code == 2 and "no results directory" in result.stderr
