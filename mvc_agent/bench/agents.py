@@ -255,7 +255,10 @@ def prepare_transfer(
     target steps. Its replay buffer starts empty unless ``replay_buffer_path`` names the
     source's buffer to keep.
     """
-    if spec.kind in ("sb3", "sb3-contrib"):
+    from stable_baselines3.common.base_class import BaseAlgorithm
+
+    # By the object, not the spec: a user's factory may well return an SB3 model.
+    if isinstance(agent, BaseAlgorithm):
         choices = _prepare_sb3(agent, replay_buffer_path)
         agent.set_env(env)
         agent.set_random_seed(seed)
