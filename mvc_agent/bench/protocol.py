@@ -59,8 +59,9 @@ class ProtocolConfig:
     def __post_init__(self) -> None:
         for name in ("source_steps", "target_steps", "eval_every", "eval_episodes",
                      "torch_threads"):
-            if getattr(self, name) < (0 if name == "source_steps" else 1):
-                raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+            least = 0 if name == "source_steps" else 1  # 0: the source comes from --source-from
+            if getattr(self, name) < least:
+                raise ValueError(f"{name} must be at least {least}, got {getattr(self, name)}")
 
 
 @dataclass
