@@ -1,0 +1,243 @@
+"""The MVC agent of Algorithm 1: act with the planner, learn the value and the model.
+
+`MVCAgent` holds the algorithm's state (networks, optimisers, replay buffer, noise, random
+generator, counters) and one env step's worth of Algorithm 1:
+
+    action = agent.act(obs, explore=True)                  # line 4: Eq. 4 + OU noise
+    obs2, r, terminated, truncated, _ = env.step(action)    # line 5
+    agent.observe(obs, action, r, obs2, terminated)          # lines 5-8: store, learn, soft update
+
+It knows nothing about envs beyond their Box spaces; the loop lives in `mvc_agent.loop`.
+Actions are handled internally in [-1, 1] and mapped affinely onto the env's bounds.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from gymnasium import spaces
+
+from mvc_agent.config import MVCConfig
+from mvc_agent.networks import MVCNetworks, soft_update
+from mvc_agent.noise import OrnsteinUhlenbeckNoise
+from mvc_agent.planner import Gate, Planner
+from mvc_agent.replay import ReplayBuffer
+
+PHASES = ("train", "transfer")
+
+
+def resolve_device(device: str) -> torch.device:
+    """'auto' -> CUDA when available else CPU; 'cpu'; 'cuda' (ValueError if unavailable)."""
+    if device == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    if device == "cuda" and not torch.cuda.is_available():
+        raise ValueError("--device cuda was asked for but CUDA is not available here")
+    if device not in ("cpu", "cuda"):
+        raise ValueError(f"unknown device {device!r}; use auto, cpu or cuda")
+    return torch.device(device)
+
+
+def check_box(space: spaces.Space, what: str) -> spaces.Box:
+    """The space as a 1-D Box with finite bounds where needed; ValueError otherwise."""
+    if not isinstance(space, spaces.Box) or len(space.shape) != 1:
+        raise ValueError(f"MVC needs a 1-D Box {what} space, got {space}")
+    if what == "action" and not (np.isfinite(space.low).all() and np.isfinite(space.high).all()):
+        raise ValueError(f"MVC needs finite action bounds, got {space}")
+    return space
+
+
+class MVCAgent:
+    """Networks, optimisers, replay buffer, OU noise and counters of one MVC run."""
+
+    def __init__(
+        self,
+        observation_space: spaces.Box,
+        action_space: spaces.Box,
+        config: MVCConfig | None = None,
+        seed: int = 0,
+        device: str = "cpu",
+    ):
+        self.config = config = (config or MVCConfig()).validate()
+        self.observation_space = check_box(observation_space, "observation")
+        self.action_space = check_box(action_space, "action")
+        self.obs_dim, self.act_dim = observation_space.shape[0], action_space.shape[0]
+        self.device = resolve_device(device)
+        self.seed = seed
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            self.nets = MVCNetworks(self.obs_dim, self.act_dim, config).to(self.device)
+        adam = torch.optim.Adam
+        self.optimizers = {
+            "transition": adam(self.nets.transition.parameters(), lr=config.model_lr),
+            "reward": adam(self.nets.reward.parameters(), lr=config.model_lr),
+            "termination": adam(self.nets.termination.parameters(), lr=config.model_lr),
+            "value": adam(self.nets.value.parameters(), lr=config.value_lr),
+        }
+        self.replay = ReplayBuffer(self.obs_dim, self.act_dim, config.buffer_size)
+        self.noise = OrnsteinUhlenbeckNoise(
+            self.act_dim, config.noise_sigma, config.noise_theta, config.noise_dt,
+            config.noise_decay_steps, config.noise_final_scale,
+        )
+        self.planner = Planner(self.nets, config.planner_starts, config.planner_lr, config.planner_bf16)
+        # One CPU generator drives every random choice, so a checkpoint captures it exactly.
+        self.generator = torch.Generator().manual_seed(seed)
+        self.phase = "train"
+        self.steps = 0
+        """Env steps observed in the current phase (drives k, model training and the noise)."""
+        self.total_steps = 0
+        """Env steps observed over the agent's whole life, source and transfers."""
+        self._low = torch.as_tensor(action_space.low, dtype=torch.float32)
+        self._high = torch.as_tensor(action_space.high, dtype=torch.float32)
+
+    # --- acting -------------------------------------------------------------------------------
+
+    @property
+    def k(self) -> int:
+        """Planner Adam steps now: the from-scratch schedule, or the fixed transfer value."""
+        c = self.config
+        if self.phase == "transfer":
+            return c.transfer_k
+        return min(c.k_max, c.k_initial + self.steps // c.k_increase_every)
+
+    @property
+    def gate(self) -> Gate | None:
+        """Eq. 10's termination gate, or None where the env does not (or is not known to) end."""
+        c = self.config
+        on = c.termination == "on" or (c.termination == "auto" and self.replay.terminations_seen > 0)
+        return Gate(c.termination_threshold, c.termination_temperature) if on else None
+
+    def to_env_action(self, action: torch.Tensor) -> np.ndarray:
+        """Map normalised actions in [-1, 1] onto the env's bounds."""
+        action = action.cpu()
+        env_action = self._low + (action + 1.0) * 0.5 * (self._high - self._low)
+        return env_action.numpy().astype(self.action_space.dtype)
+
+    def to_normalised(self, env_action: np.ndarray) -> torch.Tensor:
+        """Map env actions onto [-1, 1] (the inverse of `to_env_action`), clipped to the bounds."""
+        action = torch.as_tensor(np.asarray(env_action), dtype=torch.float32)
+        action = 2.0 * (action - self._low) / (self._high - self._low) - 1.0
+        return action.clamp(-1.0, 1.0)
+
+    def plan(
+        self, obs: np.ndarray | torch.Tensor, generator: torch.Generator | None = None
+    ) -> torch.Tensor:
+        """Eq. 4 / Eq. 10 for a batch of observations (n, obs_dim): normalised actions (n, act_dim)."""
+        obs = torch.as_tensor(np.asarray(obs), dtype=torch.float32, device=self.device)
+        action, _ = self.planner.plan(
+            obs, self.k, self.config.gamma, self.gate, generator or self.generator
+        )
+        return action
+
+    def act(self, obs: np.ndarray, explore: bool = True) -> np.ndarray:
+        """The env action for one observation: planned, plus OU noise when exploring."""
+        if explore and self.phase == "train" and self.steps < self.config.random_steps:
+            action = torch.rand(self.act_dim, generator=self.generator) * 2.0 - 1.0
+        else:
+            action = self.plan(np.asarray(obs)[None])[0].cpu()
+            if explore:
+                action = (action + self.noise.sample(self.generator)).clamp(-1.0, 1.0)
+        return self.to_env_action(action)
+
+    # --- learning -----------------------------------------------------------------------------
+
+    def observe(
+        self, obs: np.ndarray, env_action: np.ndarray, reward: float, next_obs: np.ndarray,
+        terminated: bool,
+    ) -> dict[str, float]:
+        """Store a transition and run the updates Algorithm 1 does after it; returns the losses."""
+        obs_t = torch.as_tensor(np.asarray(obs), dtype=torch.float32)
+        next_t = torch.as_tensor(np.asarray(next_obs), dtype=torch.float32)
+        self.replay.add(obs_t, self.to_normalised(env_action), reward, next_t, terminated)
+        self.steps += 1
+        self.total_steps += 1
+        losses = {}
+        c = self.config
+        for _ in range(c.value_updates_per_step):
+            if c.value_td == "online":
+                batch = {"obs": obs_t[None], "reward": torch.tensor([float(reward)]),
+                         "next_obs": next_t[None], "terminated": torch.tensor([float(terminated)])}
+            else:
+                batch = self.replay.sample(c.value_batch_size, self.generator)
+            losses["value"] = self.update_value(batch)
+        if self.steps % c.model_train_every == 0:
+            for _ in range(c.model_updates):
+                losses.update(self.update_model(self.replay.sample(c.model_batch_size, self.generator)))
+        return losses
+
+    def _to_device(self, batch: dict) -> dict:
+        return {name: x.to(self.device) for name, x in batch.items()}
+
+    def update_value(self, batch: dict) -> float:
+        """One TD step on f_V (Eq. 5; truncations bootstrap, terminations do not) + Eq. 7."""
+        b = self._to_device(batch)
+        with torch.no_grad():
+            bootstrap = self.nets.value_target(b["next_obs"])[:, 0]
+            target = b["reward"] + self.config.gamma * (1.0 - b["terminated"]) * bootstrap
+        loss = F.mse_loss(self.nets.value(b["obs"])[:, 0], target)
+        self._step("value", loss)
+        soft_update(self.nets.value_target, self.nets.value, self.config.tau)
+        return loss.item()
+
+    def update_model(self, batch: dict) -> dict[str, float]:
+        """One supervised step of f_T (Eq. 2), f_R (Eq. 3) and f_D (cross-entropy) on a batch."""
+        b = self._to_device(batch)
+        obs, action = b["obs"], b["action"]
+        losses = {
+            "transition": F.mse_loss(self.nets.transition(obs, action), b["next_obs"] - obs),
+            "reward": F.mse_loss(self.nets.reward(obs, action)[:, 0], b["reward"]),
+            "termination": F.binary_cross_entropy_with_logits(
+                self.nets.termination(obs, action)[:, 0], b["terminated"]
+            ),
+        }
+        for name, loss in losses.items():
+            self._step(name, loss)
+        return {name: loss.item() for name, loss in losses.items()}
+
+    def _step(self, name: str, loss: torch.Tensor) -> None:
+        optimizer = self.optimizers[name]
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        optimizer.step()
+
+    # --- transfer and state -------------------------------------------------------------------
+
+    def prepare_transfer(self) -> None:
+        """Start fine-tuning in a new env: empty B, fresh noise, k fixed to `transfer_k`."""
+        self.replay.clear()
+        self.noise.reset()
+        self.phase = "transfer"
+        self.steps = 0
+
+    def state_dict(self, include_replay: bool = True) -> dict:
+        """Everything needed to continue exactly, as tensors, numbers and strings only."""
+        state = {
+            "networks": self.nets.state_dict(),
+            "optimizers": {name: opt.state_dict() for name, opt in self.optimizers.items()},
+            "noise": self.noise.state_dict(),
+            "generator": self.generator.get_state(),
+            "counters": {"phase": self.phase, "steps": self.steps, "total_steps": self.total_steps,
+                         "terminations_seen": self.replay.terminations_seen},
+        }
+        if include_replay:
+            state["replay"] = self.replay.state_dict()
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore what `state_dict` returned (the replay buffer only if it was saved)."""
+        self.nets.load_state_dict(state["networks"])
+        for name, opt in self.optimizers.items():
+            opt.load_state_dict(state["optimizers"][name])
+        self.noise.load_state_dict(state["noise"])
+        self.generator.set_state(state["generator"])
+        counters = state["counters"]
+        if counters["phase"] not in PHASES:
+            raise ValueError(f"unknown phase {counters['phase']!r} in the saved state")
+        self.phase = counters["phase"]
+        self.steps, self.total_steps = int(counters["steps"]), int(counters["total_steps"])
+        if "replay" in state:
+            self.replay.load_state_dict(state["replay"])
+        else:
+            self.replay.clear()
+            # The gate depends on whether terminations were seen, not on the buffer's contents.
+            self.replay.terminations_seen = int(counters["terminations_seen"])

@@ -1,0 +1,180 @@
+"""Hyper-parameters of the MVC agent: one dataclass, presets shipped as YAML.
+
+The defaults are the paper's (Appendix C). Where the paper names no value (discount, soft-update
+rate, OU's theta, the noise decay) the default says so in its docstring. Presets live in
+`mvc_agent/presets/*.yaml`; a user YAML file overrides any field of the preset or of the defaults.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field, fields
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+@dataclass
+class MVCConfig:
+    """Every hyper-parameter of the MVC agent (paper Sec. 4.3 and Appendix C)."""
+
+    gamma: float = 0.99
+    """Discount factor (not stated in the paper; 0.99 as in its DDPG baselines)."""
+    transition_hidden: list[int] = field(default_factory=lambda: [512, 512])
+    """Hidden layer sizes of the transition network f_T(s, a) -> s' - s."""
+    reward_hidden: list[int] = field(default_factory=lambda: [512, 512])
+    """Hidden layer sizes of the reward network f_R(s, a)."""
+    termination_hidden: list[int] = field(default_factory=lambda: [512, 512])
+    """Hidden layer sizes of the termination network f_D(s, a) (a logit of P(terminated))."""
+    value_hidden: list[int] = field(default_factory=lambda: [256, 256, 128, 128])
+    """Hidden layer sizes of the value network f_V(s) and of its target copy."""
+    model_lr: float = 1e-3
+    """Adam learning rate of the transition, reward and termination networks."""
+    value_lr: float = 1e-4
+    """Adam learning rate of the value network."""
+    tau: float = 0.001
+    """Soft target update rate, applied after every value update (not stated; DDPG's value)."""
+
+    value_td: str = "online"
+    """Value TD data: 'online' (the paper's Eq. 5: the current transition) or 'replay'."""
+    value_updates_per_step: int = 2
+    """Value updates per env step."""
+    value_batch_size: int = 256
+    """Minibatch size of value TD when value_td is 'replay'."""
+
+    model_train_every: int = 40
+    """Env steps between two rounds of model (transition, reward, termination) training."""
+    model_updates: int = 2
+    """Gradient steps per model network in each round."""
+    model_batch_size: int = 512
+    """Minibatch size of model training, drawn uniformly from the replay buffer."""
+    buffer_size: int = 1_000_000
+    """Capacity of the replay buffer (transitions)."""
+
+    planner_starts: int = 200
+    """Random initial actions of the multi-start Adam planner."""
+    planner_lr: float = 0.1
+    """Adam learning rate of the planner, in normalised action units ([-1, 1])."""
+    planner_bf16: bool = True
+    """Run the planner's Adam steps in bfloat16 (the final scoring of the starts stays fp32)."""
+    k_initial: int = 0
+    """Planner Adam steps at the start of training from scratch."""
+    k_increase_every: int = 150_000
+    """From scratch, k grows by 1 every this many env steps."""
+    k_max: int = 10
+    """Upper bound of k during training from scratch."""
+    transfer_k: int = 10
+    """Fixed planner Adam steps when fine-tuning after transfer."""
+
+    termination: str = "auto"
+    """Eq. 10's gate: 'on', 'off', or 'auto' (on once a true termination has been observed)."""
+    termination_threshold: float = 0.5
+    """Decision boundary t of Eq. 10 on f_D = sigmoid(logit)."""
+    termination_temperature: float = 1.0
+    """Gate is sigmoid((t - f_D) / temperature); 1.0 is Eq. 10 as printed."""
+
+    noise_sigma: float = 0.15
+    """Ornstein-Uhlenbeck sigma, in normalised action units."""
+    noise_theta: float = 0.15
+    """Ornstein-Uhlenbeck mean reversion (not stated in the paper; the DDPG value)."""
+    noise_dt: float = 0.01
+    """Ornstein-Uhlenbeck time step (as in DDPG's and Stable-Baselines3's OU noise)."""
+    noise_decay_steps: int = 1_000_000
+    """Env steps over which the noise scale falls linearly from 1 to noise_final_scale."""
+    noise_final_scale: float = 0.1
+    """Noise scale left after noise_decay_steps."""
+
+    random_steps: int = 0
+    """Uniformly random actions for the first steps of training from scratch (0 in the paper)."""
+
+    def validate(self) -> MVCConfig:
+        """Raise ValueError with a readable message if a field has an impossible value."""
+        positive = ["model_train_every", "model_updates", "model_batch_size", "buffer_size",
+                    "planner_starts", "value_updates_per_step", "value_batch_size",
+                    "k_increase_every", "noise_decay_steps"]
+        for name in positive:
+            if int(getattr(self, name)) <= 0:
+                raise ValueError(f"config field {name} must be positive, got {getattr(self, name)}")
+        for name in ["k_initial", "k_max", "transfer_k", "random_steps"]:
+            if int(getattr(self, name)) < 0:
+                raise ValueError(f"config field {name} must be >= 0, got {getattr(self, name)}")
+        if not 0.0 <= self.gamma <= 1.0:
+            raise ValueError(f"config field gamma must lie in [0, 1], got {self.gamma}")
+        if not 0.0 < self.tau <= 1.0:
+            raise ValueError(f"config field tau must lie in (0, 1], got {self.tau}")
+        if self.value_td not in ("online", "replay"):
+            raise ValueError(f"config field value_td must be 'online' or 'replay', got {self.value_td!r}")
+        if self.termination not in ("auto", "on", "off"):
+            raise ValueError(
+                f"config field termination must be 'auto', 'on' or 'off', got {self.termination!r}"
+            )
+        for name in ["transition_hidden", "reward_hidden", "termination_hidden", "value_hidden"]:
+            sizes = getattr(self, name)
+            if not sizes or any(int(h) <= 0 for h in sizes):
+                raise ValueError(f"config field {name} must be a non-empty list of positive sizes")
+        return self
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-serialisable copy of every field."""
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any], base: MVCConfig | None = None) -> MVCConfig:
+        """Build a config from `base` (or the defaults) with `values` overriding fields.
+
+        Unknown field names raise ValueError listing the valid ones.
+        """
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(
+                f"unknown config field(s) {', '.join(unknown)}; valid fields: {', '.join(sorted(known))}"
+            )
+        merged = (base or cls()).to_dict()
+        merged.update(values)
+        return cls(**merged).validate()
+
+
+def preset_names() -> list[str]:
+    """Names of the presets shipped in `mvc_agent/presets/`."""
+    folder = resources.files("mvc_agent") / "presets"
+    return sorted(p.name[: -len(".yaml")] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def _read_yaml(text: str, origin: str) -> dict[str, Any]:
+    try:
+        values = yaml.safe_load(text) or {}
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{origin} is not valid YAML: {exc}") from None
+    if not isinstance(values, dict):
+        raise ValueError(f"{origin} must hold a mapping of config fields, got {type(values).__name__}")
+    return values
+
+
+def load_config(name_or_path: str | None = None) -> MVCConfig:
+    """Config from a preset name, a YAML file path, or the paper defaults when None.
+
+    A YAML file may set `base: <preset>` to start from that preset; its other keys override
+    fields. Raises ValueError for an unknown preset, a missing file or a bad field.
+    """
+    if name_or_path is None:
+        return MVCConfig().validate()
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        if not path.is_file():
+            raise ValueError(f"config file {path} does not exist")
+        values = _read_yaml(path.read_text(), f"config file {path}")
+    elif name_or_path in preset_names():
+        text = (resources.files("mvc_agent") / "presets" / f"{name_or_path}.yaml").read_text()
+        values = _read_yaml(text, f"preset {name_or_path}")
+    else:
+        raise ValueError(
+            f"unknown config preset {name_or_path!r}; presets: {', '.join(preset_names())} "
+            "(or give a path to a .yaml file)"
+        )
+    # A preset may start from another one, so short-run presets state only what they change.
+    base_name = values.pop("base", None)
+    base = load_config(base_name) if base_name is not None else None
+    return MVCConfig.from_dict(values, base)

@@ -1,0 +1,358 @@
+"""The training, transfer and evaluation loops of MVC, and `MVC`, its Stable-Baselines3 duck type.
+
+`MVC` wraps an `MVCAgent` and an env the way an SB3 model does, so code written for SB3
+(including `stable_baselines3.common.evaluation.evaluate_policy`) runs it unchanged:
+
+    model = MVC(env, seed=0, config=load_config("pendulum-short"))
+    model.learn(8_000)                               # train from scratch (Algorithm 1)
+    model.save("runs/pendulum")                      # a checkpoint directory
+    model = MVC.load("runs/pendulum", env=target)    # checks the spaces against `target`
+    model.prepare_transfer()                         # empty B, fresh noise, k = transfer_k
+    model.learn(4_000)                               # fine-tune in the target env
+    action, _ = model.predict(obs, deterministic=True)   # obs (obs_dim,) or (n, obs_dim)
+
+`learn` also takes `eval_env`, `eval_every` and `eval_episodes`; every episode and evaluation
+goes into `model.metrics`, which the checkpoint stores and writes to `metrics.csv`.
+Episodes are reset with seeds derived from (seed, episode index), so a run continued from a
+checkpoint taken at an episode boundary repeats the uninterrupted run exactly. A first Ctrl-C
+during `learn` finishes the current episode and returns (`model.interrupted` is then True); a
+second one stops after the current step.
+"""
+
+from __future__ import annotations
+
+import math
+import signal
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+from mvc_agent.agent import MVCAgent
+from mvc_agent.checkpoint import (
+    RunInfo,
+    check_spaces,
+    load_checkpoint,
+    save_checkpoint,
+    space_to_dict,
+)
+from mvc_agent.config import MVCConfig
+
+TRAIN_STREAM, EVAL_STREAM, PLAN_STREAM = 0, 1, 2
+
+
+def make_env(env_id: str, variant: str | None = None, xi: dict | None = None, **kwargs) -> gym.Env:
+    """`gym.make` of an id (or of its Table 2 variant) with physics parameters `xi`.
+
+    Unknown ids and variants and invalid parameters raise ValueError (gym.error.Error for an
+    id Gymnasium does not know is turned into ValueError too).
+    """
+    try:
+        import mvc_envs  # noqa: F401 - registers the Xi ids
+    except ImportError:
+        mvc_envs = None
+    if variant is not None:
+        if mvc_envs is None:
+            raise ValueError("--variant needs the mvc_envs package, which is not importable")
+        env_id = mvc_envs.variant_id(env_id, variant)
+    try:
+        return gym.make(env_id, **(xi or {}), **kwargs)
+    except gym.error.Error as exc:
+        raise ValueError(f"cannot make env {env_id!r}: {exc}") from None
+    except TypeError as exc:
+        raise ValueError(f"env {env_id!r} does not accept these parameters: {exc}") from None
+
+
+def env_id_of(env: gym.Env) -> str:
+    """The registered id of an env (or its class name if it was not made by `gym.make`)."""
+    spec = getattr(env, "spec", None)
+    return spec.id if spec is not None else type(env.unwrapped).__name__
+
+
+def env_xi(env: gym.Env) -> dict[str, Any]:
+    """The resolved physics parameters of an `mvc_envs` env, or {} for other envs."""
+    xi = getattr(env.unwrapped, "xi", None)
+    return dict(xi) if isinstance(xi, dict) else {}
+
+
+def derived_seed(seed: int, stream: int, index: int) -> int:
+    """A 32-bit seed for item `index` of a random stream, independent across seeds and streams."""
+    return int(np.random.SeedSequence([seed, stream, index]).generate_state(1)[0])
+
+
+def evaluate(
+    agent: MVCAgent, env: gym.Env, episodes: int = 10, seed: int = 0
+) -> list[float]:
+    """Returns of `episodes` deterministic episodes (planner only, no noise).
+
+    The resets and the planner's random starts come from `seed` alone, so two evaluations
+    with the same seed start from the same states and leave the agent's state untouched.
+    """
+    generator = torch.Generator().manual_seed(derived_seed(seed, PLAN_STREAM, 0))
+    returns = []
+    for i in range(episodes):
+        obs, _ = env.reset(seed=derived_seed(seed, EVAL_STREAM, i))
+        total, done = 0.0, False
+        while not done:
+            action = agent.to_env_action(agent.plan(obs[None], generator)[0])
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total += float(reward)
+            done = terminated or truncated
+        returns.append(total)
+    return returns
+
+
+@dataclass
+class StepInfo:
+    """What a `learn` callback sees after each env step."""
+
+    step: int
+    target: int
+    episodes: int
+    last_return: float | None
+    mean_return: float | None
+    last_eval: float | None
+
+
+class _InterruptGuard:
+    """First SIGINT: finish the episode; second: stop after the step; restores the handler."""
+
+    def __init__(self):
+        self.level = 0
+        self._previous = None
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def _handle(self, signum, frame):
+        self.level += 1
+
+    def __exit__(self, *exc):
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+        return False
+
+
+class MVC:
+    """An MVC run with Stable-Baselines3's interface (see the module docstring)."""
+
+    def __init__(
+        self,
+        env: gym.Env,
+        seed: int = 0,
+        config: MVCConfig | None = None,
+        device: str = "cpu",
+        save_replay: bool = False,
+    ):
+        self.agent = MVCAgent(env.observation_space, env.action_space, config, seed, device)
+        self.run = RunInfo(env_id=env_id_of(env), xi=env_xi(env), seed=seed)
+        self.env = env
+        self.seed = seed
+        self.save_replay = save_replay
+        self.num_timesteps = 0
+        self.interrupted = False
+        self._predict_generator = torch.Generator().manual_seed(derived_seed(seed, PLAN_STREAM, 1))
+        self._obs: np.ndarray | None = None
+        self._episode_return = 0.0
+        self._episode_length = 0
+        self._start_time = time.time()
+
+    # --- SB3 interface ------------------------------------------------------------------------
+
+    @property
+    def config(self) -> MVCConfig:
+        """The agent's hyper-parameters."""
+        return self.agent.config
+
+    @property
+    def metrics(self) -> list[dict[str, Any]]:
+        """Every episode and evaluation of this run (rows of `metrics.csv`)."""
+        return self.run.metrics
+
+    def get_env(self) -> gym.Env:
+        """The env the model trains on."""
+        return self.env
+
+    def set_env(self, env: gym.Env, transfer: bool = False) -> None:
+        """Train on `env` from the next `learn` on (spaces must fit).
+
+        `transfer=True` also calls `prepare_transfer`, for SB3-style code that only knows set_env.
+        """
+        check_spaces(self._manifest_spaces(), env)
+        if transfer:
+            self.prepare_transfer()
+        self.env = env
+        self._obs = None
+
+    def prepare_transfer(self) -> None:
+        """Fine-tune from here: empty replay buffer, reset noise, k fixed to `transfer_k`."""
+        if self.agent.phase == "train":
+            self.run.source_env_id = self.run.env_id
+        self.agent.prepare_transfer()
+        self.num_timesteps = 0
+        self._obs = None
+
+    def learn(
+        self,
+        total_timesteps: int,
+        callback: Callable[[StepInfo], bool | None] | None = None,
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+        *,
+        eval_env: gym.Env | None = None,
+        eval_every: int = 0,
+        eval_episodes: int = 10,
+    ) -> MVC:
+        """Run `total_timesteps` more env steps of Algorithm 1 on the current env.
+
+        `callback(info)` is called after every step; returning False stops. With
+        `eval_every > 0` the agent is evaluated at every multiple of it (step 0 included:
+        the zero-shot score of a transfer) and at the end. `progress_bar` is accepted for
+        SB3 compatibility; the CLI draws its own bar through `callback`.
+        """
+        if total_timesteps < 0:
+            raise ValueError(f"total_timesteps must be >= 0, got {total_timesteps}")
+        if reset_num_timesteps:
+            self.num_timesteps = 0
+        if eval_every > 0 and eval_env is None:
+            eval_env = gym.make(self.env.spec) if self.env.spec is not None else None
+        if self.env is None:
+            raise ValueError("this model has no env: pass env= to MVC.load or call set_env")
+        self.run.env_id, self.run.xi = env_id_of(self.env), env_xi(self.env)
+        agent = self.agent
+        target = agent.steps + total_timesteps
+        evaluated = {int(r["step"]) for r in self.metrics
+                     if r["kind"] == "eval" and r["phase"] == agent.phase}
+        self.interrupted = False
+        self._info_rows = -1
+        with _InterruptGuard() as guard:
+            while agent.steps < target:
+                if eval_every > 0 and agent.steps % eval_every == 0 and agent.steps not in evaluated:
+                    self._evaluate(eval_env, eval_episodes)
+                    evaluated.add(agent.steps)
+                if self._obs is None:
+                    self._start_episode()
+                action = agent.act(self._obs, explore=True)
+                next_obs, reward, terminated, truncated, _ = self.env.step(action)
+                agent.observe(self._obs, action, float(reward), next_obs, bool(terminated))
+                self.num_timesteps += 1
+                self._episode_return += float(reward)
+                self._episode_length += 1
+                self._obs = next_obs
+                if terminated or truncated:
+                    self._end_episode()
+                if callback is not None and callback(self._info(target)) is False:
+                    break
+                if guard.level >= 2 or (guard.level == 1 and self._obs is None):
+                    self.interrupted = True
+                    break
+        if eval_every > 0 and not self.interrupted and agent.steps not in evaluated:
+            self._evaluate(eval_env, eval_episodes)
+        return self
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, None]:
+        """Actions for one observation (obs_dim,) or a batch (n, obs_dim), as SB3's `predict`."""
+        obs = np.asarray(observation, dtype=np.float32)
+        batch = obs[None] if obs.ndim == 1 else obs
+        action = self.agent.plan(batch, self._predict_generator).cpu()
+        if not deterministic:
+            noise = torch.stack([self.agent.noise.sample(self._predict_generator) for _ in batch])
+            action = (action + noise).clamp(-1.0, 1.0)
+        env_action = self.agent.to_env_action(action)
+        return (env_action[0] if obs.ndim == 1 else env_action), None
+
+    def save(self, path: str | Path) -> Path:
+        """Save a checkpoint directory at `path` (the replay buffer if `save_replay`)."""
+        return save_checkpoint(path, self.agent, self.run, include_replay=self.save_replay)
+
+    @classmethod
+    def load(cls, path: str | Path, env: gym.Env | None = None, device: str = "cpu") -> MVC:
+        """Load a checkpoint directory; with `env`, check its spaces and train on it next.
+
+        Raises `mvc_agent.checkpoint.CheckpointError` for a missing, corrupt, foreign or
+        unfitting checkpoint.
+        """
+        agent, run, manifest = load_checkpoint(path, device=device)
+        model = cls.__new__(cls)
+        model.agent, model.run, model.seed = agent, run, run.seed
+        model.save_replay = bool(manifest.get("has_replay", False))
+        model.num_timesteps = agent.steps
+        model.interrupted = False
+        model._predict_generator = torch.Generator().manual_seed(
+            derived_seed(run.seed, PLAN_STREAM, 1)
+        )
+        model._obs, model._episode_return, model._episode_length = None, 0.0, 0
+        model._start_time = time.time()
+        model.env = None
+        if env is not None:
+            check_spaces(manifest, env)
+            model.env = env
+        return model
+
+    # --- internals ----------------------------------------------------------------------------
+
+    def _manifest_spaces(self) -> dict[str, Any]:
+        return {"env_id": self.run.env_id,
+                "observation_space": space_to_dict(self.agent.observation_space),
+                "action_space": space_to_dict(self.agent.action_space)}
+
+    def _start_episode(self) -> None:
+        seed = derived_seed(self.seed, TRAIN_STREAM, self.run.episodes)
+        self._obs, _ = self.env.reset(seed=seed)
+        self.agent.noise.reset_episode()
+        self._episode_return, self._episode_length = 0.0, 0
+
+    def _end_episode(self) -> None:
+        self.metrics.append({
+            "kind": "episode", "phase": self.agent.phase, "step": self.agent.steps,
+            "total_step": self.agent.total_steps, "episode": self.run.episodes,
+            "return": self._episode_return, "length": self._episode_length,
+            "env_id": self.run.env_id, "wall_time": round(time.time() - self._start_time, 3),
+        })
+        self.run.episodes += 1
+        self._obs = None
+
+    def _evaluate(self, env: gym.Env, episodes: int) -> None:
+        returns = evaluate(self.agent, env, episodes, self.seed)
+        self.metrics.append({
+            "kind": "eval", "phase": self.agent.phase, "step": self.agent.steps,
+            "total_step": self.agent.total_steps, "episode": self.run.episodes,
+            "eval_mean": float(np.mean(returns)), "eval_std": float(np.std(returns)),
+            "env_id": env_id_of(env), "wall_time": round(time.time() - self._start_time, 3),
+        })
+
+    def _info(self, target: int) -> StepInfo:
+        # Rebuilt only when a row was added: scanning the metrics every step would grow O(n^2).
+        if self._info_rows != len(self.metrics):
+            phase = self.agent.phase
+            episodes = [r["return"] for r in self.metrics
+                        if r["kind"] == "episode" and r["phase"] == phase]
+            evals = [r["eval_mean"] for r in self.metrics if r["kind"] == "eval" and r["phase"] == phase]
+            self._info_cache = (
+                len(episodes), episodes[-1] if episodes else None,
+                float(np.mean(episodes[-10:])) if episodes else None, evals[-1] if evals else None,
+            )
+            self._info_rows = len(self.metrics)
+        episodes, last, mean, last_eval = self._info_cache
+        return StepInfo(self.agent.steps, target, episodes, last, mean, last_eval)
+
+
+def eval_summary(returns: list[float]) -> dict[str, float]:
+    """Mean, std, min and max of evaluation returns."""
+    arr = np.asarray(returns, dtype=float)
+    return {"mean": float(arr.mean()), "std": float(arr.std()), "min": float(arr.min()),
+            "max": float(arr.max()), "episodes": len(returns)} if len(arr) else {"mean": math.nan}

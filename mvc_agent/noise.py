@@ -1,0 +1,62 @@
+"""Ornstein-Uhlenbeck exploration noise with a linear decay (paper Appendix C)."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+
+class OrnsteinUhlenbeckNoise:
+    """Temporally correlated noise x <- x + theta (mu - x) dt + sigma sqrt(dt) N(0, 1), mu = 0.
+
+    The sample returned is `scale * x`, where `scale` falls linearly from 1 to `final_scale`
+    over `decay_steps` calls of `sample`. `reset_episode` zeroes x (a new episode);
+    `reset` also restarts the decay (a transfer starts exploring afresh).
+    """
+
+    def __init__(
+        self,
+        act_dim: int,
+        sigma: float = 0.15,
+        theta: float = 0.15,
+        dt: float = 0.01,
+        decay_steps: int = 1_000_000,
+        final_scale: float = 0.1,
+    ):
+        self.sigma, self.theta, self.dt = sigma, theta, dt
+        self.decay_steps, self.final_scale = decay_steps, final_scale
+        self.x = torch.zeros(act_dim)
+        self.steps = 0
+
+    @property
+    def scale(self) -> float:
+        """Current multiplier of the noise (1 at the start, `final_scale` after the decay)."""
+        progress = min(1.0, self.steps / self.decay_steps)
+        return 1.0 + (self.final_scale - 1.0) * progress
+
+    def sample(self, generator: torch.Generator | None = None) -> torch.Tensor:
+        """Advance the process one step and return the scaled noise (act_dim,)."""
+        normal = torch.randn(self.x.shape, generator=generator)
+        self.x = self.x - self.theta * self.x * self.dt + self.sigma * math.sqrt(self.dt) * normal
+        scale = self.scale
+        self.steps += 1
+        return scale * self.x
+
+    def reset_episode(self) -> None:
+        """Zero the process state at an episode start; the decay goes on."""
+        self.x = torch.zeros_like(self.x)
+
+    def reset(self) -> None:
+        """Zero the state and restart the decay, as when transferring to a new env."""
+        self.reset_episode()
+        self.steps = 0
+
+    def state_dict(self) -> dict:
+        """Tensors and numbers only, so checkpoints load with `weights_only=True`."""
+        return {"x": self.x.clone(), "steps": self.steps}
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore what `state_dict` returned."""
+        self.x = state["x"].clone()
+        self.steps = int(state["steps"])

@@ -1,0 +1,14 @@
+# Short runs on PendulumXi-v0 (thousands of steps instead of the paper's hundreds of thousands).
+# Same networks, learning rates, planner and model schedule as the paper; what changes:
+# - value_td: replay. TD on replay minibatches of 256 instead of the current transition only;
+#   Eq. 5 alone had not learned Pendulum after 20k steps, replay TD gets near -150 by 8k.
+# - tau 0.005: a faster target for a run this short.
+# - the noise decays over 8k steps instead of 1M.
+# k stays 0 from scratch (k_increase_every is far beyond the run): with a 1-D action, 200
+# random starts already cover the action range; transfer still uses k = 10.
+base: paper
+value_td: replay
+value_batch_size: 256
+tau: 0.005
+noise_decay_steps: 8000
+buffer_size: 100000

@@ -1,0 +1,74 @@
+"""The replay buffer B of Algorithm 1: a ring of (s, a, r, s', terminated) tensors."""
+
+from __future__ import annotations
+
+import torch
+
+
+class ReplayBuffer:
+    """Fixed-capacity FIFO buffer of transitions, sampled uniformly with a torch generator.
+
+    Actions are stored normalised to [-1, 1], as the networks see them. `terminated` is a true
+    termination only; time-limit truncations are stored as not terminated, so they bootstrap.
+    """
+
+    def __init__(self, obs_dim: int, act_dim: int, capacity: int):
+        self.capacity = capacity
+        self.obs = torch.zeros((capacity, obs_dim))
+        self.action = torch.zeros((capacity, act_dim))
+        self.reward = torch.zeros(capacity)
+        self.next_obs = torch.zeros((capacity, obs_dim))
+        self.terminated = torch.zeros(capacity)
+        self.size = 0
+        self.position = 0
+        self.terminations_seen = 0
+
+    def __len__(self) -> int:
+        return self.size
+
+    def add(
+        self, obs: torch.Tensor, action: torch.Tensor, reward: float, next_obs: torch.Tensor,
+        terminated: bool,
+    ) -> None:
+        """Store one transition, overwriting the oldest once full."""
+        i = self.position
+        self.obs[i], self.action[i], self.next_obs[i] = obs, action, next_obs
+        self.reward[i], self.terminated[i] = float(reward), float(terminated)
+        self.position = (i + 1) % self.capacity
+        self.size = min(self.size + 1, self.capacity)
+        self.terminations_seen += int(terminated)
+
+    def sample(self, batch_size: int, generator: torch.Generator | None = None) -> dict:
+        """A uniform minibatch (with replacement) as a dict of tensors."""
+        index = torch.randint(0, self.size, (batch_size,), generator=generator)
+        return {
+            "obs": self.obs[index], "action": self.action[index], "reward": self.reward[index],
+            "next_obs": self.next_obs[index], "terminated": self.terminated[index],
+        }
+
+    def clear(self) -> None:
+        """Empty the buffer (transfer starts with an empty B, Algorithm 1 line 2)."""
+        self.size = self.position = self.terminations_seen = 0
+
+    def state_dict(self) -> dict:
+        """The stored transitions only (not the unused capacity), as tensors and ints."""
+        n = self.size
+        return {
+            "capacity": self.capacity, "size": n, "position": self.position,
+            "terminations_seen": self.terminations_seen,
+            "obs": self.obs[:n].clone(), "action": self.action[:n].clone(),
+            "reward": self.reward[:n].clone(), "next_obs": self.next_obs[:n].clone(),
+            "terminated": self.terminated[:n].clone(),
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore what `state_dict` returned, into a buffer of the same capacity."""
+        if int(state["capacity"]) != self.capacity:
+            raise ValueError(
+                f"replay buffer capacity {state['capacity']} differs from the config's {self.capacity}"
+            )
+        n = int(state["size"])
+        for name in ("obs", "action", "reward", "next_obs", "terminated"):
+            getattr(self, name)[:n] = state[name]
+        self.size, self.position = n, int(state["position"])
+        self.terminations_seen = int(state["terminations_seen"])
