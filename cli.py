@@ -330,7 +330,8 @@ def transfer(
     import torch
 
     torch.set_flush_denormal(True)
-    target_id = env_id or manifest["env_id"]
+    # Variants are named relative to the env a run started from, also for a transfer's checkpoint.
+    target_id = env_id or manifest.get("source_env_id") or manifest["env_id"]
     env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
     if resume:
         model = _load_model(out, env, device)
@@ -375,7 +376,8 @@ def eval_(
         manifest = read_manifest(checkpoint)
     except CheckpointError as exc:
         fail(str(exc))
-    target = _agent_env(env or manifest["env_id"], variant, xi)
+    default_id = manifest.get("source_env_id") or manifest["env_id"] if variant else manifest["env_id"]
+    target = _agent_env(env or default_id, variant, xi)
     model = _load_model(checkpoint, target, device)
     returns = evaluate(model.agent, target, episodes, seed)
     summary = eval_summary(returns)
