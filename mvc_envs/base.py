@@ -22,7 +22,7 @@ from mvc_envs.physics import build_model, model_facts
 from mvc_envs.xi import PARAMETERS, PhysicsSchema
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _accepted_keywords(cls: type) -> frozenset[str]:
     """Keywords the env classes above the mixin accept, up to and including ``MujocoEnv``."""
     names: set[str] = set()

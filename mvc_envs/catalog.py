@@ -64,7 +64,7 @@ def describe(env_id: str, xi: dict[str, Any] | None = None) -> EnvInfo:
         schema = unwrapped.physics
         resolved, default = unwrapped.xi, unwrapped.default_xi
         params = [
-            ParameterInfo(p, PARAMETERS[p], schema.scalar_doc.get(p, ""), default[p], resolved[p])
+            ParameterInfo(p, PARAMETERS[p], schema.scalar_meaning(p), default[p], resolved[p])
             for p in schema.params
         ]
         kwargs = {**gym.spec(env_id).kwargs, **(xi or {})}

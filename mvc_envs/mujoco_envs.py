@@ -46,12 +46,9 @@ class ReacherXiEnv(XiEnv, ReacherEnv):
         links={"body0": "link0", "body1": "link1"},
         damping_joints=("joint0", "joint1"),
         scalar_doc={
-            "gravity": "z-component of gravity",
             "mass": "total mass of the arm (body0, body1, fingertip)",
             "length": "length of each link (body0, body1)",
             "damping": "damping of both arm joints (joint0, joint1)",
-            "density": "density of every geom",
-            "friction": "sliding friction of every geom",
         },
     )
 
@@ -82,12 +79,9 @@ class InvertedPendulumXiEnv(XiEnv, InvertedPendulumEnv):
         links={"pole": "cpole"},
         damping_joints=("slider", "hinge"),
         scalar_doc={
-            "gravity": "z-component of gravity",
             "mass": "mass of the pole",
             "length": "length of the pole",
             "damping": "damping of all joints (slider, hinge)",
-            "density": "density of every geom",
-            "friction": "sliding friction of every geom",
         },
     )
 
@@ -122,8 +116,6 @@ class InvertedDoublePendulumXiEnv(XiEnv, InvertedDoublePendulumEnv):
             "mass": "total mass of the two poles",
             "length": "length of each pole",
             "damping": "damping of all joints (slider, hinge, hinge2)",
-            "density": "density of every geom",
-            "friction": "sliding friction of every geom",
         },
     )
 
@@ -155,10 +147,8 @@ class HalfCheetahXiEnv(XiEnv, HalfCheetahEnv):
         mass_bodies=("torso", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"),
         damping_joints=("bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"),
         scalar_doc={
-            "gravity": "z-component of gravity",
             "mass": "total mass of the cheetah",
             "damping": "damping of the six leg joints",
-            "density": "density of every geom",
             "friction": "sliding friction of every geom (floor included)",
         },
     )

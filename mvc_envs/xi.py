@@ -53,7 +53,19 @@ class PhysicsSchema:
     damping_joints: tuple[str, ...] = ()
     """The robot joints: the scalar ``damping`` sets all of them; root joints are not among them."""
     scalar_doc: Mapping[str, str] = field(default_factory=dict)
-    """Parameter -> what its scalar form means for this env (shown by ``mvc envs``)."""
+    """Parameter -> what its scalar form means for this env, where it differs from ``SCALAR_DOC``."""
+
+    def scalar_meaning(self, param: str) -> str:
+        """What the scalar form of ``param`` means for this env (shown by ``mvc envs``)."""
+        return self.scalar_doc.get(param, SCALAR_DOC.get(param, ""))
+
+
+SCALAR_DOC = {
+    "gravity": "z-component of gravity",
+    "density": "density of every geom",
+    "friction": "sliding friction of every geom",
+}
+"""The scalar forms whose meaning is the same in every env."""
 
 
 def _is_number(value: Any) -> bool:
