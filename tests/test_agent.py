@@ -1,0 +1,112 @@
+"""The agent: action mapping, k schedule, transfer preparation, noise, replay, and the SB3 duck type."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+
+import mvc_envs  # noqa: F401 - registers the Xi ids
+from mvc_agent import MVC, MVCConfig
+from mvc_agent.noise import OrnsteinUhlenbeckNoise
+from mvc_agent.replay import ReplayBuffer
+
+torch.set_num_threads(1)
+
+TINY = dict(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
+            value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
+            buffer_size=500, value_td="replay")
+
+
+def short_env(env_id="PendulumXi-v0", steps=20, **kwargs):
+    return gym.make(env_id, max_episode_steps=steps, **kwargs)
+
+
+def test_actions_map_affinely_onto_the_env_bounds_and_back():
+    model = MVC(short_env(), config=MVCConfig(**TINY))
+    agent = model.agent
+    env_action = agent.to_env_action(torch.tensor([[-1.0], [0.0], [0.5], [1.0]]))
+    assert np.allclose(env_action[:, 0], [-2.0, 0.0, 1.0, 2.0])
+    assert env_action.dtype == np.float32
+    assert torch.allclose(agent.to_normalised(np.array([1.0])), torch.tensor([0.5]))
+    assert torch.equal(agent.to_normalised(np.array([7.0])), torch.tensor([1.0]))
+
+
+def test_k_grows_on_schedule_and_is_fixed_after_prepare_transfer():
+    config = MVCConfig(**TINY, k_initial=1, k_increase_every=10, k_max=3, transfer_k=7)
+    model = MVC(short_env(), seed=0, config=config)
+    seen = []
+    model.learn(45, callback=lambda info: seen.append(model.agent.k))
+    assert seen[8:12] == [1, 2, 2, 2] and seen[-1] == 3  # k after step 10 is 2; capped at 3
+    assert len(model.agent.replay) == 45 and model.num_timesteps == 45
+    model.agent.noise.sample()
+    model.prepare_transfer()
+    agent = model.agent
+    assert (agent.k, len(agent.replay), agent.steps, agent.noise.steps) == (7, 0, 0, 0)
+    assert torch.count_nonzero(agent.noise.x) == 0
+    assert agent.total_steps == 45 and agent.phase == "transfer"
+    assert model.run.source_env_id == "PendulumXi-v0"
+
+
+def test_termination_gate_turns_on_once_a_termination_is_seen():
+    env = gym.make("InvertedPendulumXi-v0")
+    model = MVC(env, seed=0, config=MVCConfig(**TINY, random_steps=50))
+    assert model.agent.gate is None
+    model.learn(50)  # random actions topple the pole within a few dozen steps
+    assert model.agent.replay.terminations_seen > 0
+    assert model.agent.gate is not None
+    episodes = [r for r in model.metrics if r["kind"] == "episode"]
+    assert episodes and all(r["length"] < 50 for r in episodes)
+
+
+def test_ou_noise_decays_linearly_and_resets():
+    noise = OrnsteinUhlenbeckNoise(2, sigma=0.15, decay_steps=10, final_scale=0.1)
+    g = torch.Generator().manual_seed(0)
+    scales = []
+    for _ in range(12):
+        scales.append(noise.scale)
+        noise.sample(g)
+    assert scales[0] == 1.0 and scales[5] == pytest.approx(0.55) and scales[11] == pytest.approx(0.1)
+    noise.reset_episode()
+    assert noise.steps == 12 and torch.count_nonzero(noise.x) == 0
+    noise.reset()
+    assert noise.steps == 0 and noise.scale == 1.0
+
+
+def test_replay_buffer_is_a_ring():
+    buffer = ReplayBuffer(1, 1, capacity=3)
+    for i in range(5):
+        buffer.add(torch.tensor([float(i)]), torch.zeros(1), float(i), torch.zeros(1), i == 4)
+    assert len(buffer) == 3 and sorted(buffer.obs[:, 0].tolist()) == [2.0, 3.0, 4.0]
+    assert buffer.terminations_seen == 1
+    state = buffer.state_dict()
+    other = ReplayBuffer(1, 1, capacity=3)
+    other.load_state_dict(state)
+    assert torch.equal(other.reward, buffer.reward) and other.position == buffer.position == 2
+
+
+def test_predict_takes_single_and_batched_observations_and_sb3_evaluate_policy_runs():
+    model = MVC(short_env(), seed=0, config=MVCConfig(**TINY))
+    model.learn(40)
+    single, state = model.predict(np.zeros(3, dtype=np.float32))
+    assert single.shape == (1,) and state is None
+    batch, _ = model.predict(np.zeros((4, 3), dtype=np.float32))
+    assert batch.shape == (4, 1) and np.all(np.abs(batch) <= 2.0)
+    venv = make_vec_env("PendulumXi-v0", n_envs=2, env_kwargs={"max_episode_steps": 20})
+    mean, std = evaluate_policy(model, venv, n_eval_episodes=2)
+    assert -20 * 16.3 <= mean <= 0.0 and np.isfinite(std)
+
+
+def test_learn_records_episodes_and_evaluations_including_step_zero():
+    model = MVC(short_env(), seed=0, config=MVCConfig(**TINY))
+    model.learn(50, eval_env=short_env(), eval_every=20, eval_episodes=1)
+    evals = [(r["step"], r["phase"]) for r in model.metrics if r["kind"] == "eval"]
+    assert evals == [(0, "train"), (20, "train"), (40, "train"), (50, "train")]
+    episodes = [r for r in model.metrics if r["kind"] == "episode"]
+    assert [r["step"] for r in episodes] == [20, 40] and all(r["length"] == 20 for r in episodes)
+
+
+def test_a_non_box_env_is_refused_with_a_clear_message():
+    with pytest.raises(ValueError, match="Box action space"):
+        MVC(gym.make("CartPole-v1"))

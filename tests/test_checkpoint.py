@@ -1,0 +1,160 @@
+"""Checkpoints: exact round trips, exact resume, and refusal of broken, foreign or unsafe files."""
+
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+import mvc_envs  # noqa: F401 - registers the Xi ids
+from mvc_agent import MVC, CheckpointError, MVCConfig
+from mvc_agent import checkpoint as ckpt
+
+torch.set_num_threads(1)
+
+TINY = MVCConfig(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
+                 value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
+                 buffer_size=500, value_td="replay", model_train_every=10, transfer_k=2)
+
+
+def env(steps=20):
+    return gym.make("PendulumXi-v0", max_episode_steps=steps)
+
+
+def params(model):
+    return {k: v.clone() for k, v in model.agent.nets.state_dict().items()}
+
+
+def trained(tmp_path: Path, steps=30, save_replay=True) -> tuple[MVC, Path]:
+    model = MVC(env(), seed=3, config=TINY, save_replay=save_replay)
+    model.learn(steps)
+    return model, model.save(tmp_path / "run")
+
+
+def test_save_then_load_gives_identical_parameters_and_actions(tmp_path):
+    model, path = trained(tmp_path)
+    loaded = MVC.load(path, env=env())
+    for name, value in params(model).items():
+        assert torch.equal(value, loaded.agent.nets.state_dict()[name]), name
+    obs = np.random.default_rng(0).normal(size=(5, 3)).astype(np.float32)
+    # Same planner generator state on both sides: same starts, so bit-identical actions.
+    state = torch.Generator().manual_seed(11).get_state()
+    for m in (model, loaded):
+        m._predict_generator.set_state(state)
+    assert np.array_equal(model.predict(obs)[0], loaded.predict(obs)[0])
+    assert loaded.agent.steps == 30 and loaded.run.episodes == 1
+    assert len(loaded.agent.replay) == 30
+    assert torch.equal(loaded.agent.replay.obs[:30], model.agent.replay.obs[:30])
+    manifest = json.loads((path / "checkpoint.json").read_text())
+    assert manifest["env_id"] == "PendulumXi-v0" and manifest["xi"]["mass"] == {"rod": 1.0}
+    assert manifest["format_version"] == ckpt.FORMAT_VERSION
+    assert torch.__version__.startswith(manifest["versions"]["torch"])
+    rows = (path / "metrics.csv").read_text().splitlines()
+    assert rows[0].startswith("kind,phase,step") and rows[1].startswith("episode,train,20,")
+
+
+def test_resumed_run_continues_counters_and_replay_exactly(tmp_path):
+    straight = MVC(env(), seed=5, config=TINY)
+    straight.learn(60)
+    first = MVC(env(), seed=5, config=TINY, save_replay=True)
+    first.learn(40)  # stops at an episode boundary (episodes of 20 steps)
+    path = first.save(tmp_path / "half")
+    resumed = MVC.load(path, env=env())
+    resumed.learn(20, reset_num_timesteps=False)
+    for name, value in params(straight).items():
+        assert torch.equal(value, resumed.agent.nets.state_dict()[name]), name
+    a, b = straight.agent.replay, resumed.agent.replay
+    assert len(a) == len(b) == 60 and torch.equal(a.obs[:60], b.obs[:60])
+    assert torch.equal(a.action[:60], b.action[:60]) and torch.equal(a.reward[:60], b.reward[:60])
+    assert resumed.agent.total_steps == resumed.num_timesteps == 60
+    assert [r["return"] for r in straight.metrics] == [r["return"] for r in resumed.metrics]
+
+
+def test_buffer_is_left_out_unless_asked_for(tmp_path):
+    _, path = trained(tmp_path, save_replay=False)
+    assert not list(path.glob("replay-*.pt"))
+    assert len(MVC.load(path, env=env()).agent.replay) == 0
+
+
+def test_resave_replaces_files_and_leaves_no_stale_data(tmp_path):
+    model, path = trained(tmp_path)
+    model.learn(10, reset_num_timesteps=False)
+    model.save(path)
+    assert len(list(path.glob("state-*.pt"))) == 1 and len(list(path.glob("replay-*.pt"))) == 1
+    assert not list(path.glob(".*tmp"))
+    assert MVC.load(path).agent.steps == 40
+
+
+def test_an_interrupted_save_leaves_the_previous_checkpoint_whole(tmp_path, monkeypatch):
+    model, path = trained(tmp_path)
+    model.learn(10, reset_num_timesteps=False)
+    real_replace = ckpt.os.replace
+
+    def crash_at_manifest(src, dst):
+        if Path(dst).name == ckpt.MANIFEST:
+            raise KeyboardInterrupt  # killed between writing the data and the manifest
+        real_replace(src, dst)
+
+    monkeypatch.setattr(ckpt.os, "replace", crash_at_manifest)
+    with pytest.raises(KeyboardInterrupt):
+        model.save(path)
+    monkeypatch.undo()
+    assert MVC.load(path).agent.steps == 30
+
+
+def test_truncated_state_file_is_refused(tmp_path):
+    _, path = trained(tmp_path)
+    state = next(path.glob("state-*.pt"))
+    state.write_bytes(state.read_bytes()[:1000])
+    with pytest.raises(CheckpointError, match="truncated or was modified"):
+        MVC.load(path)
+
+
+def test_tampered_manifest_and_foreign_directories_are_refused(tmp_path):
+    _, path = trained(tmp_path)
+    manifest = json.loads((path / "checkpoint.json").read_text())
+    (path / "checkpoint.json").write_text(json.dumps(dict(manifest, format_version=99)))
+    with pytest.raises(CheckpointError, match="format version 99"):
+        MVC.load(path)
+    (path / "checkpoint.json").write_text("{not json")
+    with pytest.raises(CheckpointError, match="corrupt"):
+        MVC.load(path)
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(CheckpointError, match="not an MVC checkpoint"):
+        MVC.load(tmp_path / "empty")
+    with pytest.raises(CheckpointError, match="does not exist"):
+        MVC.load(tmp_path / "nowhere")
+
+
+class Payload:
+    """Unpickling this would create a file: the proof that code ran."""
+
+    def __init__(self, marker: Path):
+        self.marker = marker
+
+    def __reduce__(self):
+        return (Path.touch, (self.marker,))
+
+
+def test_a_pickled_payload_is_not_executed(tmp_path):
+    _, path = trained(tmp_path)
+    marker = tmp_path / "pwned"
+    state = next(path.glob("state-*.pt"))
+    torch.save({"networks": Payload(marker)}, state)
+    # Make the hash match, so only weights_only=True stands between the file and execution.
+    manifest = json.loads((path / "checkpoint.json").read_text())
+    manifest["files"][state.name] = ckpt._sha256(state)
+    (path / "checkpoint.json").write_text(json.dumps(manifest))
+    with pytest.raises(CheckpointError, match="refused to load"):
+        MVC.load(path)
+    assert not marker.exists()
+
+
+def test_an_env_whose_spaces_do_not_fit_is_refused(tmp_path):
+    _, path = trained(tmp_path)
+    with pytest.raises(CheckpointError, match="observations of shape"):
+        MVC.load(path, env=gym.make("InvertedPendulumXi-v0"))
+    with pytest.raises(CheckpointError, match="actions"):
+        MVC.load(path, env=gym.wrappers.RescaleAction(env(), np.float32(-1.0), np.float32(1.0)))

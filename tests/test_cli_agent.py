@@ -1,0 +1,175 @@
+"""`mvc train | transfer | eval | demo` end to end, and every user mistake as exit code 2."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from cli import app
+from mvc_agent.checkpoint import read_manifest
+
+runner = CliRunner()
+torch.set_num_threads(1)
+ENV = {"COLUMNS": "200", "OMP_NUM_THREADS": "1"}
+
+TINY_YAML = """\
+base: pendulum-short
+transition_hidden: [16]
+reward_hidden: [16]
+termination_hidden: [16]
+value_hidden: [16]
+planner_starts: 8
+model_batch_size: 16
+value_batch_size: 16
+buffer_size: 2000
+transfer_k: 2
+"""
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("config") / "tiny.yaml"
+    path.write_text(TINY_YAML)
+    return path
+
+
+def mvc(*args):
+    return runner.invoke(app, [str(a) for a in args], env=ENV)
+
+
+@pytest.fixture(scope="module")
+def source(tmp_path_factory, tiny) -> Path:
+    out = tmp_path_factory.mktemp("runs") / "source"
+    result = mvc("train", "PendulumXi-v0", "--steps", 220, "--seed", 1, "--config", tiny,
+                 "--out", out, "--eval-every", 200, "--eval-episodes", 1, "--save-buffer")
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_train_writes_a_checkpoint_with_metrics(source):
+    manifest = read_manifest(source)
+    assert manifest["env_id"] == "PendulumXi-v0" and manifest["counters"]["steps"] == 220
+    assert manifest["has_replay"] and manifest["config"]["planner_starts"] == 8
+    lines = (source / "metrics.csv").read_text().splitlines()
+    kinds = [line.split(",")[0] + ":" + line.split(",")[2] for line in lines[1:]]
+    assert kinds == ["eval:0", "episode:200", "eval:200", "eval:220"]
+
+
+def test_transfer_to_a_variant_then_eval_as_json(source, tmp_path):
+    out = tmp_path / "harder"
+    result = mvc("transfer", source, "--variant", "harder", "--steps", 50, "--out", out,
+                 "--eval-every", 25, "--eval-episodes", 1)
+    assert result.exit_code == 0, result.output
+    manifest = read_manifest(out)
+    assert manifest["env_id"] == "PendulumXi-Harder-v0"
+    assert manifest["source_env_id"] == "PendulumXi-v0"
+    assert manifest["counters"] == {"phase": "transfer", "steps": 50, "total_steps": 270,
+                                    "episodes": 0}
+    assert manifest["xi"]["length"] == {"rod": 2.0}
+    lines = (out / "metrics.csv").read_text().splitlines()[1:]
+    assert [line.split(",")[2] for line in lines] == ["0", "25", "50"]  # zero-shot included
+
+    result = mvc("eval", out, "--episodes", 2, "--json")
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output)
+    assert report["env_id"] == "PendulumXi-Harder-v0" and len(report["returns"]) == 2
+    assert report["mean"] == pytest.approx(sum(report["returns"]) / 2)
+    # The variant is relative to the env the run started from.
+    result = mvc("eval", out, "--variant", "hard", "--episodes", 1, "--json")
+    assert json.loads(result.output)["env_id"] == "PendulumXi-Hard-v0"
+
+
+def test_transfer_by_env_id_and_xi(source, tmp_path):
+    result = mvc("transfer", source, "PendulumXi-v0", "--xi", "mass=1.5", "--steps", 10,
+                 "--out", tmp_path / "xi", "--eval-every", 0, "--eval-episodes", 1)
+    assert result.exit_code == 0, result.output
+    assert read_manifest(tmp_path / "xi")["xi"]["mass"] == {"rod": 1.5}
+
+
+def test_demo_prints_zero_shot_and_fine_tuned(tmp_path, tiny):
+    result = mvc("demo", "--steps", 40, "--transfer-steps", 20, "--episodes", 1,
+                 "--config", tiny, "--out", tmp_path)
+    assert result.exit_code == 0, result.output
+    assert "zero-shot" in result.output and "fine-tuned" in result.output
+    assert read_manifest(tmp_path / "transfer")["env_id"] == "PendulumXi-Harder-v0"
+
+
+def test_help_documents_every_option_with_its_default():
+    for command in ("train", "transfer", "eval", "demo"):
+        result = mvc(command, "--help")
+        assert result.exit_code == 0
+    text = mvc("train", "--help").output
+    for option in ("--xi", "--variant", "--steps", "--seed", "--config", "--out", "--device",
+                   "--eval-every", "--resume", "--overwrite", "--save-buffer"):
+        assert option in text
+    assert "default: 5000" in text
+
+
+def bad_inputs(source, tiny, tmp_path):
+    garbage = tmp_path / "garbage"
+    garbage.mkdir()
+    (garbage / "checkpoint.json").write_text("{oops")
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    train = ["train", "PendulumXi-v0", "--steps", 5, "--config", tiny]
+    return [
+        (["train", "Nope-v0", "--steps", 5, "--out", tmp_path / "a"], "Nope-v0"),
+        ([*train, "--variant", "hardest", "--out", tmp_path / "b"], "hardest"),
+        ([*train, "--xi", "mass", "--out", tmp_path / "c"], "bad xi assignment"),
+        ([*train, "--xi", "mass=-1", "--out", tmp_path / "d"], "mass"),
+        (["train", "PendulumXi-v0", "--steps", 0, "--out", tmp_path / "e"], "--steps"),
+        ([*train, "--config", "nope", "--out", tmp_path / "f"], "unknown config preset"),
+        ([*train, "--out", source], "already holds a run"),
+        ([*train, "--out", tmp_path / "g", "--resume"], "no checkpoint to resume"),
+        (["transfer", tmp_path / "missing", "--variant", "hard", "--steps", 5, "--out",
+          tmp_path / "h"], "does not exist"),
+        (["transfer", garbage, "--variant", "hard", "--steps", 5, "--out", tmp_path / "i"],
+         "corrupt"),
+        (["transfer", foreign, "--variant", "hard", "--steps", 5, "--out", tmp_path / "j"],
+         "not an MVC checkpoint"),
+        (["transfer", source, "InvertedPendulumXi-v0", "--steps", 5, "--out", tmp_path / "k"],
+         "observations of shape"),
+        (["transfer", source, "--steps", 5, "--out", tmp_path / "l"], "give the target"),
+        (["transfer", source, "--variant", "hard", "--steps", -3, "--out", tmp_path / "m"],
+         "--steps"),
+        (["eval", source, "--env", "InvertedPendulumXi-v0"], "observations of shape"),
+        (["eval", foreign], "not an MVC checkpoint"),
+        (["eval", source, "--episodes", 0], "--episodes"),
+    ]
+
+
+def test_every_bad_input_is_one_red_line_and_exit_code_2(source, tiny, tmp_path):
+    for args, message in bad_inputs(source, tiny, tmp_path):
+        result = mvc(*args)
+        assert result.exit_code == 2, (args, result.output)
+        assert "Traceback" not in result.output, args
+        assert message in result.output.replace("\n", " "), (args, result.output)
+    assert read_manifest(source)["counters"]["steps"] == 220  # nothing was replaced
+
+
+def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "cli", "train", "PendulumXi-v0", "--steps", "100000",
+           "--config", str(tiny), "--out", str(out), "--eval-every", "0", "--eval-episodes", "1"]
+    env = dict(os.environ, **ENV)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env, cwd=Path(__file__).parents[1])
+    assert "Ctrl-C" in proc.stdout.readline()  # the loop is about to start
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert "Resume with" in stderr and "--resume" in stderr
+    steps = read_manifest(out)["counters"]["steps"]
+    assert steps > 0 and steps % 200 == 0  # the episode in progress was finished first
+    result = mvc("train", "PendulumXi-v0", "--steps", steps + 30, "--config", tiny, "--out", out,
+                 "--resume", "--eval-every", "0", "--eval-episodes", "1")
+    assert result.exit_code == 0, result.output
+    assert read_manifest(out)["counters"]["steps"] == steps + 30

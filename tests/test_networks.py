@@ -1,0 +1,105 @@
+"""Networks: Appendix C's shapes and init, model nets fit a linear system, TD finds V* of a chain."""
+
+import numpy as np
+import torch
+from gymnasium import spaces
+
+from mvc_agent.agent import MVCAgent
+from mvc_agent.config import MVCConfig
+from mvc_agent.networks import MVCNetworks, linear_layers, mlp, soft_update
+
+torch.set_num_threads(1)
+
+
+def test_default_networks_have_the_papers_sizes_and_xavier_init():
+    nets = MVCNetworks(17, 6, MVCConfig())
+    sizes = {name: [layer.out_features for layer in linear_layers(getattr(nets, name).net)]
+             for name in ("transition", "reward", "termination")}
+    assert sizes == {"transition": [512, 512, 17], "reward": [512, 512, 1],
+                     "termination": [512, 512, 1]}
+    assert [m.out_features for m in linear_layers(nets.value)] == [256, 256, 128, 128, 1]
+    first = linear_layers(nets.transition.net)[0]
+    assert first.in_features == 23
+    bound = np.sqrt(6.0 / (23 + 512))  # Xavier-uniform
+    assert first.weight.abs().max() <= bound and first.weight.abs().max() > 0.9 * bound
+    assert all(torch.count_nonzero(m.bias) == 0 for m in linear_layers(nets.value))
+    assert all(torch.equal(a, b) for a, b in zip(nets.value.parameters(),
+                                                   nets.value_target.parameters(), strict=True))
+
+
+def test_soft_update_moves_the_target_by_tau():
+    source, target = mlp(3, [4], 1), mlp(3, [4], 1)
+    before = [p.clone() for p in target.parameters()]
+    soft_update(target, source, 0.25)
+    for t, b, s in zip(target.parameters(), before, source.parameters(), strict=True):
+        assert torch.allclose(t, 0.75 * b + 0.25 * s, atol=1e-7)
+
+
+def small_agent(obs_dim, act_dim, **overrides) -> MVCAgent:
+    config = MVCConfig(transition_hidden=[32, 32], reward_hidden=[32, 32],
+                       termination_hidden=[16], value_hidden=[32, 32], buffer_size=4096,
+                       **overrides)
+    obs_space = spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
+    act_space = spaces.Box(-1.0, 1.0, (act_dim,), np.float32)
+    return MVCAgent(obs_space, act_space, config, seed=0)
+
+
+def test_transition_and_reward_networks_fit_a_known_linear_system():
+    g = torch.Generator().manual_seed(0)
+    a_mat = torch.tensor([[0.9, 0.1, 0.0], [-0.2, 0.8, 0.1], [0.0, 0.3, 0.7]])
+    b_mat = torch.tensor([[0.5, 0.0], [0.0, -0.4], [0.2, 0.3]])
+    c, d = torch.tensor([1.0, -0.5, 0.25]), torch.tensor([0.3, -0.7])
+
+    def data(n):
+        s, a = torch.randn((n, 3), generator=g), torch.rand((n, 2), generator=g) * 2 - 1
+        return s, a, s @ a_mat.T + a @ b_mat.T, s @ c + a @ d
+
+    agent = small_agent(3, 2, model_lr=3e-3)
+    s, a, s2, r = data(1024)
+    for i in range(1024):
+        agent.replay.add(s[i], a[i], float(r[i]), s2[i], False)
+    for _ in range(300):
+        losses = agent.update_model(agent.replay.sample(128, g))
+    assert losses["termination"] < 0.05  # never terminated: P(done) learnt to be ~0
+    s, a, s2, r = data(512)
+    with torch.no_grad():
+        transition_error = ((agent.nets.transition(s, a) - (s2 - s)) ** 2).mean().item()
+        reward_error = ((agent.nets.reward(s, a)[:, 0] - r) ** 2).mean().item()
+    # Targets have variance ~1; a fit this close means the linear map was learnt.
+    assert transition_error < 5e-3 and reward_error < 5e-3
+
+
+def test_td_value_learning_converges_to_v_star_on_a_chain():
+    # States 0..4 one-hot; each step moves right; reward 1 on entering state 4, which terminates.
+    gamma, n = 0.9, 5
+    eye = torch.eye(n)
+    agent = small_agent(n, 1, gamma=gamma, value_lr=5e-3, tau=0.1)
+    batch = {"obs": eye[:-1], "next_obs": eye[1:], "reward": torch.tensor([0.0, 0.0, 0.0, 1.0]),
+             "terminated": torch.tensor([0.0, 0.0, 0.0, 1.0])}
+    for _ in range(800):
+        agent.update_value(batch)
+    v_star = torch.tensor([gamma**3, gamma**2, gamma, 1.0])
+    with torch.no_grad():
+        v = agent.nets.value(eye[:-1])[:, 0]
+    assert torch.allclose(v, v_star, atol=0.02), v
+
+
+def test_time_limit_truncation_bootstraps_and_termination_does_not():
+    agent = small_agent(2, 1, gamma=0.5, tau=1.0)
+    with torch.no_grad():
+        for p in agent.nets.value.parameters():
+            p.zero_()
+        linear_layers(agent.nets.value)[-1].bias.fill_(4.0)
+        for p, q in zip(agent.nets.value_target.parameters(), agent.nets.value.parameters(),
+                        strict=True):
+            p.copy_(q)
+    obs = torch.zeros(1, 2)
+    # V = 4 everywhere: the TD error is (r + 0.5 * 4 * (1 - done)) - 4.
+    truncated = {"obs": obs, "next_obs": obs, "reward": torch.tensor([1.0]),
+                 "terminated": torch.tensor([0.0])}
+    terminated = dict(truncated, terminated=torch.tensor([1.0]))
+    assert agent.update_value(truncated) == 1.0
+    with torch.no_grad():
+        linear_layers(agent.nets.value)[-1].bias.fill_(4.0)
+    agent.nets.value_target.load_state_dict(agent.nets.value.state_dict())
+    assert agent.update_value(terminated) == 9.0

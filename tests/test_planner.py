@@ -1,0 +1,171 @@
+"""The planner: multi-start Adam finds known maximisers, stays in bounds, is batched, and the
+fast path gives the eager autograd planner's result."""
+
+import pytest
+import torch
+
+from mvc_agent.config import MVCConfig
+from mvc_agent.networks import MVCNetworks, linear_layers
+from mvc_agent.planner import Gate, Planner, adam_ascent, objective, plan_reference
+
+torch.set_num_threads(1)
+
+
+def quadratic(center):
+    center = torch.tensor(center)
+
+    def value_and_grad(a):
+        return -((a - center) ** 2).sum(-1), -2.0 * (a - center)
+
+    return value_and_grad
+
+
+def test_adam_ascent_finds_the_maximiser_of_a_concave_quadratic():
+    starts = torch.rand((16, 2), generator=torch.Generator().manual_seed(0)) * 2 - 1
+    found = adam_ascent(quadratic([0.3, -0.5]), starts, k=300, lr=0.1)
+    assert torch.allclose(found, torch.tensor([0.3, -0.5]).expand(16, 2), atol=0.02)
+
+
+def test_adam_ascent_keeps_actions_inside_the_bounds():
+    seen = []
+    fn = quadratic([1.7, -3.0])
+
+    def spy(a):
+        seen.append(a.clone())
+        return fn(a)
+
+    starts = torch.rand((8, 2), generator=torch.Generator().manual_seed(1)) * 2 - 1
+    found = adam_ascent(spy, starts, k=50, lr=0.1)
+    assert torch.equal(found, torch.tensor([1.0, -1.0]).expand(8, 2))
+    assert all(a.abs().max() <= 1.0 for a in seen)
+    assert len(seen) == 50  # one evaluation of all starts per Adam step
+
+
+def test_adam_ascent_matches_torch_optim_adam():
+    starts = torch.rand((5, 3), generator=torch.Generator().manual_seed(2)) * 2 - 1
+    fn = quadratic([0.2, 0.1, -0.4])
+    ours = adam_ascent(fn, starts, k=7, lr=0.1)
+    a = starts.clone().requires_grad_(True)
+    opt = torch.optim.Adam([a], lr=0.1, maximize=True)
+    for _ in range(7):
+        opt.zero_grad()
+        fn(a)[0].sum().backward()
+        opt.step()
+        with torch.no_grad():
+            a.clamp_(-1, 1)
+    assert torch.allclose(ours, a.detach(), atol=1e-6)
+
+
+def tent_networks() -> MVCNetworks:
+    """Networks whose objective is f_R alone: two tents in a, heights 1 at -0.6 and 2 at 0.5.
+
+    f_R(a) = relu(1 - 5|a + 0.6|) + 2 relu(1 - 10|a - 0.5|), exact with ReLU layers:
+    |x| = relu(x) + relu(-x), then a second layer takes relu(1 - 5 * |.|).
+    """
+    config = MVCConfig(transition_hidden=[4], reward_hidden=[4, 2], termination_hidden=[4],
+                       value_hidden=[4])
+    nets = MVCNetworks(1, 1, config)
+    with torch.no_grad():
+        for p in nets.parameters():
+            p.zero_()  # f_T = 0 and f_V = 0: J(s, a) = f_R(s, a)
+        first, second, out = linear_layers(nets.reward.net)
+        # Inputs are [s, a]; hidden units: relu(a + .6), relu(-a - .6), relu(a - .5), relu(.5 - a)
+        first.weight[:, 1] = torch.tensor([1.0, -1.0, 1.0, -1.0])
+        first.bias[:] = torch.tensor([0.6, -0.6, -0.5, 0.5])
+        second.weight[:] = torch.tensor([[-5.0, -5.0, 0.0, 0.0], [0.0, 0.0, -10.0, -10.0]])
+        second.bias[:] = 1.0
+        out.weight[:] = torch.tensor([[1.0, 2.0]])
+    return nets
+
+
+def test_objective_of_the_tent_networks_is_the_known_two_peak_function():
+    nets = tent_networks()
+    a = torch.tensor([[-0.6], [0.5], [0.0], [-0.5], [0.55]])
+    j = objective(nets, torch.zeros(1, 1), a, gamma=0.9, gate=None)
+    assert torch.allclose(j, torch.tensor([1.0, 2.0, 0.0, 0.5, 1.0]), atol=1e-6)
+
+
+@pytest.mark.parametrize("bf16", [False, True])
+def test_multi_start_finds_the_global_peak_where_one_start_does_not(bf16):
+    nets = tent_networks()
+    obs = torch.zeros(1, 1)
+    planner = Planner(nets, starts=200, lr=0.1, bf16=bf16)
+    action, value = planner.plan(obs, k=10, gamma=0.9, generator=torch.Generator().manual_seed(0))
+    assert abs(action.item() - 0.5) < 0.02 and value.item() > 1.8
+    # A single start in the first tent's basin climbs to the lower peak.
+    single = adam_ascent(
+        lambda a: (objective(nets, obs, a, 0.9, None), _autograd_grad(nets, obs, a)),
+        torch.tensor([[-0.75]]), k=30, lr=0.05,
+    )
+    assert abs(single.item() + 0.6) < 0.1
+
+
+def _autograd_grad(nets, obs, a):
+    a = a.clone().requires_grad_(True)
+    objective(nets, obs, a, 0.9, None).sum().backward()
+    return a.grad
+
+
+def random_networks(seed=0) -> MVCNetworks:
+    torch.manual_seed(seed)
+    config = MVCConfig(transition_hidden=[32, 32], reward_hidden=[32, 32],
+                       termination_hidden=[32, 32], value_hidden=[32, 16])
+    return MVCNetworks(5, 3, config)
+
+
+@pytest.mark.parametrize("gate", [None, Gate(0.5, 0.2)])
+def test_hand_written_gradient_equals_autograd(gate):
+    nets = random_networks()
+    obs = torch.randn(1, 5)
+    a = torch.rand(1, 40, 3) * 2 - 1
+    planner = Planner(nets, bf16=False)
+    w = planner._weights(torch.float32, gate is not None)
+    first = obs[:, None, :] @ w["w_state"].t() + w["b_first"]
+    value, grad = planner._evaluate(w, first, obs[:, None, :], a, 0.9, gate, False, True)
+    a_ref = a.clone().requires_grad_(True)
+    j = objective(nets, obs[:, None, :], a_ref, 0.9, gate)
+    j.sum().backward()
+    assert torch.allclose(value, j.detach(), atol=1e-5)
+    assert torch.allclose(grad, a_ref.grad, atol=1e-5)
+
+
+@pytest.mark.parametrize("gate", [None, Gate()])
+def test_fast_planner_chooses_the_reference_planners_actions_for_a_batch(gate):
+    nets = random_networks(1)
+    obs = torch.randn(3, 5)
+    ref_a, ref_j = plan_reference(nets, obs, 10, 0.99, gate, starts=64,
+                                  generator=torch.Generator().manual_seed(3))
+    fast_a, fast_j = Planner(nets, starts=64, bf16=False).plan(
+        obs, 10, 0.99, gate, generator=torch.Generator().manual_seed(3))
+    assert fast_a.shape == (3, 3) and fast_j.shape == (3,)
+    assert torch.allclose(fast_a, ref_a, atol=1e-5)
+    assert torch.allclose(fast_j, ref_j, atol=1e-5)
+
+
+def test_bf16_planner_objective_within_one_percent_of_fp32():
+    nets = random_networks(2)
+    obs = torch.randn(4, 5)
+    _, j32 = Planner(nets, starts=200, bf16=False).plan(
+        obs, 10, 0.99, generator=torch.Generator().manual_seed(4))
+    _, j16 = Planner(nets, starts=200, bf16=True).plan(
+        obs, 10, 0.99, generator=torch.Generator().manual_seed(4))
+    assert torch.all((j16 - j32).abs() <= 0.01 * j32.abs() + 1e-4)
+
+
+def test_reference_planner_runs_each_network_once_per_adam_step_for_all_starts():
+    nets = random_networks()
+    calls = []
+    nets.reward.register_forward_hook(lambda m, args, out: calls.append(out.shape))
+    plan_reference(nets, torch.randn(1, 5), k=4, gamma=0.9, starts=200)
+    assert calls == [torch.Size([1, 200, 1])] * 5  # 4 Adam steps + the final scoring
+
+
+def test_planner_reads_updated_weights():
+    nets = random_networks()
+    planner = Planner(nets, bf16=False)
+    obs = torch.randn(1, 5)
+    before = planner.plan(obs, 0, 0.9, generator=torch.Generator().manual_seed(0))[1]
+    with torch.no_grad():
+        linear_layers(nets.reward.net)[-1].bias.add_(1.0)
+    after = planner.plan(obs, 0, 0.9, generator=torch.Generator().manual_seed(0))[1]
+    assert torch.allclose(after, before + 1.0, atol=1e-5)
