@@ -142,6 +142,18 @@ _XI_HELP = ("Physics parameter NAME=VALUE or NAME.ELEMENT=VALUE, e.g. mass=2 or 
             "(repeatable).")
 _VARIANT_HELP = "Table 2 variant of the env: hard or harder."
 _DEVICE_HELP = "Where the networks run: auto (CUDA if available), cpu or cuda."
+_THREADS_HELP = "CPU threads for torch (1 is fastest for these network sizes on a busy machine)."
+
+
+def _torch_setup(threads: int) -> None:
+    """Thread count and denormal flushing, set once per command before any network runs."""
+    import torch
+
+    if threads <= 0:
+        fail(f"--threads must be a positive number, got {threads}")
+    torch.set_num_threads(threads)
+    # Tiny Adam moments and TD errors go denormal; flushing them avoids a 10x slow path on CPU.
+    torch.set_flush_denormal(True)
 
 
 def _agent_env(env_id: str, variant: str | None, xi: list[str] | None) -> Any:
@@ -211,6 +223,8 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
                TextColumn("return last {task.fields[last]} mean {task.fields[mean]}"),
                TextColumn("eval {task.fields[eval]}")]
     start, done0 = time.perf_counter(), model.agent.steps
+    console.print(f"{label}: steps {done0} -> {steps}; Ctrl-C finishes the episode and saves",
+                  highlight=False)
 
     def fmt(x: float | None) -> str:
         return "-" if x is None else f"{x:.1f}"
@@ -257,6 +271,7 @@ def train(
     save_buffer: Annotated[bool, typer.Option(help="Also save the replay buffer.")] = False,
     resume: Annotated[bool, typer.Option(help="Continue the run saved in --out.")] = False,
     overwrite: Annotated[bool, typer.Option(help="Replace a run already in --out.")] = False,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
     _check_positive("--steps", steps)
@@ -264,12 +279,10 @@ def train(
     if eval_every < 0:
         fail(f"--eval-every must be >= 0, got {eval_every}")
     _check_out(out, resume, overwrite)
-    import torch
-
     from mvc_agent import MVC, load_config
     from mvc_agent.agent import resolve_device
 
-    torch.set_flush_denormal(True)
+    _torch_setup(threads)
     env, eval_env = _agent_env(env_id, variant, xi), _agent_env(env_id, variant, xi)
     try:
         resolve_device(device)
@@ -309,6 +322,7 @@ def transfer(
     save_buffer: Annotated[bool, typer.Option(help="Also save the replay buffer.")] = False,
     resume: Annotated[bool, typer.Option(help="Continue the transfer run saved in --out.")] = False,
     overwrite: Annotated[bool, typer.Option(help="Replace a run already in --out.")] = False,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Fine-tune a checkpoint on a target env: empty replay buffer, fresh noise, k = transfer_k."""
     _check_positive("--steps", steps)
@@ -327,9 +341,7 @@ def transfer(
         fail("give the target: an ENV_ID, or --variant hard|harder (and/or --xi) of the "
              f"checkpoint's env {manifest['env_id']}")
     _check_out(out, resume, overwrite)
-    import torch
-
-    torch.set_flush_denormal(True)
+    _torch_setup(threads)
     # Variants are named relative to the env a run started from, also for a transfer's checkpoint.
     target_id = env_id or manifest.get("source_env_id") or manifest["env_id"]
     env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
@@ -362,6 +374,7 @@ def eval_(
     seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 0,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Evaluate a checkpoint: mean return of deterministic episodes (no exploration noise)."""
     import json
@@ -372,6 +385,7 @@ def eval_(
     from mvc_agent.loop import env_xi, eval_summary, evaluate
 
     _check_positive("--episodes", episodes)
+    _torch_setup(threads)
     try:
         manifest = read_manifest(checkpoint)
     except CheckpointError as exc:
@@ -403,6 +417,8 @@ def demo(
     out: Annotated[Path | None, typer.Option(
         help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
     overwrite: Annotated[bool, typer.Option(help="Replace runs already in --out.")] = False,
+    config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum-short",
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Train on PendulumXi-v0, transfer to PendulumXi-Harder-v0, print zero-shot vs fine-tuned."""
     import tempfile
@@ -413,12 +429,8 @@ def demo(
     _check_positive("--episodes", episodes)
     transfer_steps = steps // 2 if transfer_steps is None else transfer_steps
     _check_positive("--transfer-steps", transfer_steps)
-    import torch
-
+    _torch_setup(threads)
     from mvc_agent import MVC, load_config
-    from mvc_agent.loop import evaluate
-
-    torch.set_flush_denormal(True)
     root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
     source_dir, target_dir = root / "source", root / "transfer"
     for d in (source_dir, target_dir):
@@ -426,23 +438,26 @@ def demo(
     source, source_eval = _agent_env("PendulumXi-v0", None, None), _agent_env("PendulumXi-v0", None, None)
     target, target_eval = (_agent_env("PendulumXi-Harder-v0", None, None),
                            _agent_env("PendulumXi-Harder-v0", None, None))
-    model = MVC(source, seed=seed, config=load_config("pendulum-short"))
-    _learn_with_progress(model, steps, source_eval, 0, episodes, "train PendulumXi-v0")
+    try:
+        cfg = load_config(config)
+    except ValueError as exc:
+        fail(str(exc))
+    model = MVC(source, seed=seed, config=cfg)
+    # eval_every = the whole run: one evaluation before training and one after.
+    _learn_with_progress(model, steps, source_eval, steps, episodes, "train PendulumXi-v0")
     model.save(source_dir)
-    source_score = model.metrics[-1]["eval_mean"]
-    from_scratch = evaluate(MVC(target, seed=seed, config=load_config("pendulum-short")).agent,
-                            target_eval, episodes, seed)
+    untrained, trained = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
     model.set_env(target, transfer=True)
     model.run.metrics, model.run.episodes = [], 0
-    _learn_with_progress(model, transfer_steps, target_eval, 0, episodes,
+    _learn_with_progress(model, transfer_steps, target_eval, transfer_steps, episodes,
                          "transfer PendulumXi-Harder-v0")
     model.save(target_dir)
     zero_shot, tuned = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
     table = Table(title=f"MVC on Pendulum, seed {seed}: mean return over {episodes} episodes")
     for col, justify in (("agent", "left"), ("env", "left"), ("steps", "right"), ("return", "right")):
         table.add_column(col, justify=justify)
-    table.add_row("untrained", "PendulumXi-Harder-v0", "0", f"{sum(from_scratch) / episodes:.1f}")
-    table.add_row("trained on source", "PendulumXi-v0", str(steps), f"{source_score:.1f}")
+    table.add_row("untrained", "PendulumXi-v0", "0", f"{untrained:.1f}")
+    table.add_row("trained", "PendulumXi-v0", str(steps), f"{trained:.1f}")
     table.add_row("zero-shot", "PendulumXi-Harder-v0", "0", f"{zero_shot:.1f}")
     table.add_row("fine-tuned", "PendulumXi-Harder-v0", str(transfer_steps), f"{tuned:.1f}")
     console.print(table)
