@@ -131,21 +131,28 @@ def _split(net: nn.Sequential, obs_dim: int) -> _SplitNet:
     )
 
 
+def _linear(h: torch.Tensor, w_t: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    return torch.addmm(b, h, w_t) if h.dim() == 2 else h @ w_t + b
+
+
 def _mlp_forward(
-    layers: list[tuple[torch.Tensor, torch.Tensor]], h: torch.Tensor
+    layers: list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]], h: torch.Tensor
 ) -> tuple[torch.Tensor, list[torch.Tensor]]:
-    """Forward through ReLU layers then a linear output; returns output and hidden activations."""
+    """Forward through ReLU layers then a linear output; returns output and hidden activations.
+
+    Each layer is (weight, bias, weight transposed and contiguous): the forward pass reads the
+    transposed copy, which bf16 GEMMs run about a third faster on than on a transposed view.
+    """
     hidden = []
-    for w, b in layers[:-1]:
-        h = torch.relu(torch.addmm(b, h, w.t()) if h.dim() == 2 else h @ w.t() + b)
+    for _, b, w_t in layers[:-1]:
+        h = torch.relu(_linear(h, w_t, b))
         hidden.append(h)
-    w, b = layers[-1]
-    out = torch.addmm(b, h, w.t()) if h.dim() == 2 else h @ w.t() + b
-    return out, hidden
+    _, b, w_t = layers[-1]
+    return _linear(h, w_t, b), hidden
 
 
 def _mlp_backward(
-    layers: list[tuple[torch.Tensor, torch.Tensor]],
+    layers: list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]],
     hidden: list[torch.Tensor],
     grad: torch.Tensor,
     to_input: bool = True,
@@ -155,7 +162,7 @@ def _mlp_backward(
     With `to_input=False`, `hidden[0]` is the activation of a layer outside `layers` and the
     gradient stops at that layer's pre-activation.
     """
-    for (w, _), h in zip(reversed(layers), reversed(hidden), strict=False):
+    for (w, _, _), h in zip(reversed(layers), reversed(hidden), strict=False):
         # ReLU's own backward kernel: vectorised for bf16, unlike a compare-and-multiply.
         grad = torch.ops.aten.threshold_backward(grad @ w, h, 0)
     return grad @ layers[0][0] if to_input else grad
@@ -192,7 +199,10 @@ class Planner:
         split = [_split(getattr(self.nets, name).net, obs_dim) for name in names]
 
         def cast(layers):
-            return [(w.to(dtype), b.to(dtype)) for w, b in layers]
+            return [(w.to(dtype), b.to(dtype), w.t().to(dtype).contiguous()) for w, b in layers]
+
+        def cast32(layers):
+            return [(w, b, w.t().contiguous()) for w, b in layers]
 
         value = [(m.weight.detach(), m.bias.detach()) for m in linear_layers(self.nets.value)]
         self._cache = {
@@ -201,9 +211,9 @@ class Planner:
             "b_first": torch.cat([s.b_first for s in split]),
             "w_action": torch.cat([s.w_action for s in split]),
             "w_action_low": torch.cat([s.w_action for s in split]).to(dtype),
-            "rest32": [s.rest for s in split],
+            "rest32": [cast32(s.rest) for s in split],
             "rest": [cast(s.rest) for s in split],
-            "value32": value,
+            "value32": cast32(value),
             "value": cast(value),
         }
         self._key = key

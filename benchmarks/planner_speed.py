@@ -1,0 +1,100 @@
+"""Milliseconds per MVC decision: 200 starts x 10 Adam steps, paper network sizes, HalfCheetah dims.
+
+Compares, at 1 and 2 threads, the eager autograd planner (`plan_reference`) with the fast
+planner in fp32 and in bf16, and optionally `torch.compile` of the fast fp32 step. Each row
+reports the objective of the chosen action (scored in fp32) relative to the eager result over
+the same random starts, so a faster path is only kept if it chooses as well.
+
+    .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+import torch
+
+from mvc_agent.config import MVCConfig
+from mvc_agent.networks import MVCNetworks
+from mvc_agent.planner import Planner, objective, plan_reference
+
+OBS_DIM, ACT_DIM, STARTS, K, GAMMA = 17, 6, 200, 10, 0.99
+
+
+def timed(fn, repeats: int) -> float:
+    """Median wall time of `fn()` in ms after two warm-up calls."""
+    fn()
+    fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append((time.perf_counter() - start) * 1e3)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=30)
+    parser.add_argument("--states", type=int, default=20, help="States to compare objectives on.")
+    parser.add_argument("--compile", action="store_true", help="Also time torch.compile.")
+    args = parser.parse_args()
+    torch.set_flush_denormal(True)
+    torch.manual_seed(0)
+    nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
+    states = torch.randn(args.states, 1, OBS_DIM)
+
+    def reference(obs, seed):
+        return plan_reference(nets, obs, K, GAMMA, starts=STARTS,
+                              generator=torch.Generator().manual_seed(seed))
+
+    fast32, fast16 = Planner(nets, STARTS, bf16=False), Planner(nets, STARTS, bf16=True)
+    variants = {
+        "eager autograd (fp32)": reference,
+        "fast fp32": lambda obs, seed: fast32.plan(obs, K, GAMMA,
+                                                   generator=torch.Generator().manual_seed(seed)),
+        "fast bf16 (default)": lambda obs, seed: fast16.plan(
+            obs, K, GAMMA, generator=torch.Generator().manual_seed(seed)),
+    }
+    if args.compile:
+        compiled = torch.compile(fast32._evaluate)
+        fast32c = Planner(nets, STARTS, bf16=False)
+        fast32c._evaluate = compiled
+        variants["fast fp32 + torch.compile"] = lambda obs, seed: fast32c.plan(
+            obs, K, GAMMA, generator=torch.Generator().manual_seed(seed))
+
+    # Quality: objective of each variant's choice, rescored in fp32, against the eager choice.
+    quality = {}
+    ref_values = [reference(s, i)[1].item() for i, s in enumerate(states)]
+    for name, fn in variants.items():
+        gaps, same = [], 0
+        for i, s in enumerate(states):
+            action, _ = fn(s, i)
+            ref_action, _ = reference(s, i)
+            with torch.no_grad():
+                value = objective(nets, s, action, GAMMA, None).item()
+            gaps.append(abs(value - ref_values[i]) / max(abs(ref_values[i]), 1e-8))
+            same += int(torch.allclose(action, ref_action, atol=1e-3))
+        quality[name] = (max(gaps), same)
+
+    print(f"planner speed: {STARTS} starts x {K} Adam steps, obs {OBS_DIM}, act {ACT_DIM}, "
+          f"paper sizes (f_T, f_R 2x512; f_V 256-256-128-128); torch {torch.__version__}, "
+          f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}")
+    print(f"{'variant':28s} {'1 thread ms':>12s} {'2 threads ms':>13s} "
+          f"{'max objective gap':>18s} {'same action':>12s}")
+    obs = states[0]
+    for name, fn in variants.items():
+        ms = []
+        for threads in (1, 2):
+            torch.set_num_threads(threads)
+            ms.append(timed(lambda fn=fn: fn(obs, 0), args.repeats))
+        gap, same = quality[name]
+        print(f"{name:28s} {ms[0]:12.1f} {ms[1]:13.1f} {gap * 100:17.3f}% "
+              f"{same:>6d}/{len(states)}")
+
+
+if __name__ == "__main__":
+    main()
