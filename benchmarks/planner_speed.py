@@ -5,7 +5,11 @@ planner in fp32 and in bf16, and optionally `torch.compile` of the fast fp32 ste
 reports the objective of the chosen action (scored in fp32) relative to the eager result over
 the same random starts, so a faster path is only kept if it chooses as well.
 
-    .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile]
+    .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR]
+
+Untrained networks give objectives near 0, where a relative gap is large for a tiny absolute
+one; `--checkpoint` also compares the chosen objectives on a trained run's networks and states
+from its replay buffer (saved with --save-buffer) or from N(0, 1).
 """
 
 from __future__ import annotations
@@ -36,12 +40,40 @@ def timed(fn, repeats: int) -> float:
     return statistics.median(times)
 
 
+def trained_quality(path: str, n: int) -> None:
+    """Objective gap of the bf16 planner's choices against fp32 on a trained checkpoint."""
+    from mvc_agent.checkpoint import load_checkpoint
+
+    agent, _, manifest = load_checkpoint(path)
+    nets = agent.nets
+    if len(agent.replay) >= n:
+        states = agent.replay.obs[torch.linspace(0, len(agent.replay) - 1, n).long()]
+    else:
+        states = torch.randn(n, agent.obs_dim)
+    gaps, same = [], 0
+    for i, s in enumerate(states):
+        s = s[None]
+        a32, j32 = Planner(nets, STARTS, bf16=False).plan(
+            s, K, GAMMA, generator=torch.Generator().manual_seed(i))
+        a16, _ = Planner(nets, STARTS, bf16=True).plan(
+            s, K, GAMMA, generator=torch.Generator().manual_seed(i))
+        with torch.no_grad():
+            j16 = objective(nets, s[:, None, :], a16[:, None, :], GAMMA, None).item()
+        gaps.append(abs(j16 - j32.item()) / max(abs(j32.item()), 1e-8))
+        same += int(torch.allclose(a16, a32, atol=1e-3))
+    print(f"trained networks of {manifest['env_id']} ({path}), {n} states: bf16 vs fp32 choice, "
+          f"max objective gap {max(gaps) * 100:.4f}%, same action {same}/{n}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=30)
     parser.add_argument("--states", type=int, default=20, help="States to compare objectives on.")
     parser.add_argument("--compile", action="store_true", help="Also time torch.compile.")
+    parser.add_argument("--checkpoint", help="Also compare objectives on this run's networks.")
     args = parser.parse_args()
+    if args.checkpoint:
+        trained_quality(args.checkpoint, args.states)
     torch.set_flush_denormal(True)
     torch.manual_seed(0)
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())

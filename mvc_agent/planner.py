@@ -29,6 +29,10 @@ from torch import nn
 from mvc_agent.networks import MVCNetworks, linear_layers
 
 
+LOW_PRECISION_MIN_WIDTH = 128
+"""Layers whose both sizes are at least this run in bf16 when the planner's bf16 is on."""
+
+
 @dataclass
 class Gate:
     """Eq. 10's soft termination gate: sigmoid((threshold - sigmoid(logit)) / temperature)."""
@@ -132,6 +136,7 @@ def _split(net: nn.Sequential, obs_dim: int) -> _SplitNet:
 
 
 def _linear(h: torch.Tensor, w_t: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    h = h.to(w_t.dtype)
     return torch.addmm(b, h, w_t) if h.dim() == 2 else h @ w_t + b
 
 
@@ -164,8 +169,8 @@ def _mlp_backward(
     """
     for (w, _, _), h in zip(reversed(layers), reversed(hidden), strict=False):
         # ReLU's own backward kernel: vectorised for bf16, unlike a compare-and-multiply.
-        grad = torch.ops.aten.threshold_backward(grad @ w, h, 0)
-    return grad @ layers[0][0] if to_input else grad
+        grad = torch.ops.aten.threshold_backward((grad.to(w.dtype) @ w).to(h.dtype), h, 0)
+    return grad.to(layers[0][0].dtype) @ layers[0][0] if to_input else grad
 
 
 class Planner:
@@ -199,7 +204,13 @@ class Planner:
         split = [_split(getattr(self.nets, name).net, obs_dim) for name in names]
 
         def cast(layers):
-            return [(w.to(dtype), b.to(dtype), w.t().to(dtype).contiguous()) for w, b in layers]
+            # Only the wide hidden-to-hidden GEMMs, where the time goes, run in low precision;
+            # the thin input and output layers stay fp32 and keep the gradient accurate.
+            out = []
+            for w, b in layers:
+                d = dtype if min(w.shape) >= LOW_PRECISION_MIN_WIDTH else torch.float32
+                out.append((w.to(d), b.to(d), w.t().to(d).contiguous()))
+            return out
 
         def cast32(layers):
             return [(w, b, w.t().contiguous()) for w, b in layers]
@@ -210,7 +221,6 @@ class Planner:
             "w_state": torch.cat([s.w_state for s in split]),
             "b_first": torch.cat([s.b_first for s in split]),
             "w_action": torch.cat([s.w_action for s in split]),
-            "w_action_low": torch.cat([s.w_action for s in split]).to(dtype),
             "rest32": [cast32(s.rest) for s in split],
             "rest": [cast(s.rest) for s in split],
             "value32": cast32(value),
@@ -227,9 +237,8 @@ class Planner:
         """Objective (n, S) and, if asked, its gradient w.r.t. the actions (n, S, act_dim)."""
         rest = w["rest"] if low else w["rest32"]
         value_layers = w["value"] if low else w["value32"]
-        w_action = w["w_action_low"] if low else w["w_action"]
-        dtype = w_action.dtype
-        pre = first.to(dtype) + action.to(dtype) @ w_action.t()
+        w_action = w["w_action"]
+        pre = first + action @ w_action.t()
         chunks = pre.split(w["sizes"], dim=-1)
         outs, hiddens = [], []
         for chunk, layers in zip(chunks, rest, strict=True):
@@ -238,7 +247,7 @@ class Planner:
             outs.append(out)
             hiddens.append([h, *hidden])
         delta, reward = outs[0], outs[1][..., 0]
-        value, value_hidden = _mlp_forward(value_layers, obs.to(dtype) + delta)
+        value, value_hidden = _mlp_forward(value_layers, obs + delta.float())
         value = value[..., 0]
         if gate is None:
             g = None
