@@ -28,7 +28,6 @@ from torch import nn
 
 from mvc_agent.networks import MVCNetworks, linear_layers
 
-
 LOW_PRECISION_MIN_WIDTH = 128
 """Layers whose both sizes are at least this run in bf16 when the planner's bf16 is on."""
 
