@@ -409,11 +409,11 @@ def eval_(
 
 @app.command()
 def demo(
-    steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 8000,
+    steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 6000,
     transfer_steps: Annotated[int | None, typer.Option(
-        help="Fine-tuning steps on PendulumXi-Harder-v0; default: half of --steps.")] = None,
+        help="Fine-tuning steps on PendulumXi-Harder-v0; default: a third of --steps.")] = None,
     seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
-    episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 5,
     out: Annotated[Path | None, typer.Option(
         help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
     overwrite: Annotated[bool, typer.Option(help="Replace runs already in --out.")] = False,
@@ -427,7 +427,7 @@ def demo(
 
     _check_positive("--steps", steps)
     _check_positive("--episodes", episodes)
-    transfer_steps = steps // 2 if transfer_steps is None else transfer_steps
+    transfer_steps = steps // 3 if transfer_steps is None else transfer_steps
     _check_positive("--transfer-steps", transfer_steps)
     _torch_setup(threads)
     from mvc_agent import MVC, load_config
