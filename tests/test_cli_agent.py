@@ -167,7 +167,9 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
     assert "Resume with" in stderr and "--resume" in stderr
-    steps = read_manifest(out)["counters"]["steps"]
+    manifest = read_manifest(out)
+    steps = manifest["counters"]["steps"]
+    assert manifest["has_replay"]  # needed to resume exactly
     assert steps > 0 and steps % 200 == 0  # the episode in progress was finished first
     result = mvc("train", "PendulumXi-v0", "--steps", steps + 30, "--config", tiny, "--out", out,
                  "--resume", "--eval-every", "0", "--eval-episodes", "1")
