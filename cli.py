@@ -245,6 +245,9 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
 
 
 def _finish(model: Any, out: Path, resume_command: str) -> None:
+    if model.interrupted:
+        # Resuming exactly needs the replay buffer, whatever --save-buffer said.
+        model.save_replay = True
     model.save(out)
     if model.interrupted:
         err_console.print(f"[yellow]interrupted[/] at step {model.agent.steps}; checkpoint saved "
