@@ -67,7 +67,11 @@ class MVCAgent:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(seed)
             self.nets = MVCNetworks(self.obs_dim, self.act_dim, config).to(self.device)
-        adam = torch.optim.Adam
+        # The multi-tensor (foreach) Adam: one kernel per step for all of a network's tensors,
+        # where the default on CPU loops over them, a few small ops each.
+        def adam(params, lr):
+            return torch.optim.Adam(params, lr=lr, foreach=True)
+
         self.optimizers = {
             "transition": adam(self.nets.transition.parameters(), lr=config.model_lr),
             "reward": adam(self.nets.reward.parameters(), lr=config.model_lr),

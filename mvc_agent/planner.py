@@ -172,6 +172,17 @@ def _mlp_backward(
     return grad.to(layers[0][0].dtype) @ layers[0][0] if to_input else grad
 
 
+def _cast(layers: list[tuple[torch.Tensor, torch.Tensor]], dtype: torch.dtype) -> list:
+    """(weight, bias, weight transposed) per layer; only the wide hidden-to-hidden GEMMs, where
+    the time goes, take `dtype`: the thin input and output layers stay fp32 and keep the gradient
+    accurate."""
+    out = []
+    for w, b in layers:
+        d = dtype if min(w.shape) >= LOW_PRECISION_MIN_WIDTH else torch.float32
+        out.append((w.to(d), b.to(d), w.t().to(d).contiguous()))
+    return out
+
+
 class Planner:
     """Fast multi-start Adam planner on an `MVCNetworks` (see the module docstring).
 
@@ -190,43 +201,42 @@ class Planner:
     ):
         self.nets, self.starts, self.lr, self.bf16 = nets, starts, lr, bf16
         self.betas, self.eps = betas, eps
-        self._key: tuple | None = None
+        self._keys: dict[str, tuple] = {}
+        self._caches: dict[str, dict] = {}
 
     def _weights(self, dtype: torch.dtype, gated: bool) -> dict:
-        """Split and cast weights, cached until a parameter's in-place version counter moves."""
-        params = list(self.nets.parameters())
-        key = (dtype, gated, *(p._version for p in params), *(id(p) for p in params))
-        if key == self._key:
-            return self._cache
-        obs_dim = self.nets.obs_dim
+        """Split and cast weights, each network group cached until its parameters change.
+
+        The value network changes at every env step, the (s, a) networks only every
+        `model_train_every` steps, so the two groups are prepared and cached apart.
+        """
         names = ["transition", "reward"] + (["termination"] if gated else [])
-        split = [_split(getattr(self.nets, name).net, obs_dim) for name in names]
+        sa = self._cached("sa", [getattr(self.nets, n) for n in names], (dtype, gated),
+                          lambda: self._prepare_sa(names, dtype))
+        value = self._cached("value", [self.nets.value], (dtype,), lambda: self._prepare_value(dtype))
+        return {**sa, **value}
 
-        def cast(layers):
-            # Only the wide hidden-to-hidden GEMMs, where the time goes, run in low precision;
-            # the thin input and output layers stay fp32 and keep the gradient accurate.
-            out = []
-            for w, b in layers:
-                d = dtype if min(w.shape) >= LOW_PRECISION_MIN_WIDTH else torch.float32
-                out.append((w.to(d), b.to(d), w.t().to(d).contiguous()))
-            return out
+    def _cached(self, group: str, modules: list[nn.Module], extra: tuple, build: Callable) -> dict:
+        params = [p for m in modules for p in m.parameters()]
+        key = (*extra, *(p._version for p in params), *(id(p) for p in params))
+        if self._keys.get(group) != key:
+            self._caches[group], self._keys[group] = build(), key
+        return self._caches[group]
 
-        def cast32(layers):
-            return [(w, b, w.t().contiguous()) for w, b in layers]
-
-        value = [(m.weight.detach(), m.bias.detach()) for m in linear_layers(self.nets.value)]
-        self._cache = {
+    def _prepare_sa(self, names: list[str], dtype: torch.dtype) -> dict:
+        split = [_split(getattr(self.nets, name).net, self.nets.obs_dim) for name in names]
+        return {
             "sizes": [s.b_first.shape[0] for s in split],
             "w_state": torch.cat([s.w_state for s in split]),
             "b_first": torch.cat([s.b_first for s in split]),
             "w_action": torch.cat([s.w_action for s in split]),
-            "rest32": [cast32(s.rest) for s in split],
-            "rest": [cast(s.rest) for s in split],
-            "value32": cast32(value),
-            "value": cast(value),
+            "rest32": [_cast(s.rest, torch.float32) for s in split],
+            "rest": [_cast(s.rest, dtype) for s in split],
         }
-        self._key = key
-        return self._cache
+
+    def _prepare_value(self, dtype: torch.dtype) -> dict:
+        value = [(m.weight.detach(), m.bias.detach()) for m in linear_layers(self.nets.value)]
+        return {"value32": _cast(value, torch.float32), "value": _cast(value, dtype)}
 
     @staticmethod
     def _evaluate(
