@@ -184,6 +184,13 @@ def _check_positive(name: str, value: int) -> None:
         fail(f"{name} must be a positive number, got {value}")
 
 
+def _check_schedule(steps: int, eval_every: int, eval_episodes: int) -> None:
+    _check_positive("--steps", steps)
+    _check_positive("--eval-episodes", eval_episodes)
+    if eval_every < 0:
+        fail(f"--eval-every must be >= 0, got {eval_every}")
+
+
 def _check_out(out: Path, resume: bool, overwrite: bool) -> None:
     """Refuse to replace an existing run unless --overwrite; --resume needs one."""
     from mvc_agent.checkpoint import is_checkpoint
@@ -277,10 +284,7 @@ def train(
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
-    _check_positive("--steps", steps)
-    _check_positive("--eval-episodes", eval_episodes)
-    if eval_every < 0:
-        fail(f"--eval-every must be >= 0, got {eval_every}")
+    _check_schedule(steps, eval_every, eval_episodes)
     _check_out(out, resume, overwrite)
     from mvc_agent import MVC, load_config
     from mvc_agent.agent import resolve_device
@@ -328,10 +332,7 @@ def transfer(
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Fine-tune a checkpoint on a target env: empty replay buffer, fresh noise, k = transfer_k."""
-    _check_positive("--steps", steps)
-    _check_positive("--eval-episodes", eval_episodes)
-    if eval_every < 0:
-        fail(f"--eval-every must be >= 0, got {eval_every}")
+    _check_schedule(steps, eval_every, eval_episodes)
     from mvc_agent.agent import resolve_device
     from mvc_agent.checkpoint import CheckpointError, read_manifest
 
