@@ -60,6 +60,7 @@ def envs(
     """List the Xi envs: every id, its physics parameters, their meaning, units and defaults."""
     import json
 
+    import gymnasium as gym
     from rich.table import Table
 
     import mvc_envs
@@ -71,9 +72,9 @@ def envs(
         request = mvc_envs.parse_xi(xi or [])
         ids = [env_id] if env_id else list(mvc_envs.ENVS)
         infos = [describe(i, request) for i in ids]
-    except (ValueError, TypeError) as exc:
+    except ValueError as exc:
         fail(str(exc))
-    except Exception as exc:  # gymnasium's unknown-id errors
+    except gym.error.Error as exc:  # unknown id
         fail(str(exc).splitlines()[0])
     if json_out:
         print(json.dumps([

@@ -67,6 +67,7 @@ def describe(env_id: str, xi: dict[str, Any] | None = None) -> EnvInfo:
             ParameterInfo(p, PARAMETERS[p], schema.scalar_meaning(p), default[p], resolved[p])
             for p in schema.params
         ]
+        # As gym.make does: a keyword replaces the registered one (a mapping is not merged).
         kwargs = {**gym.spec(env_id).kwargs, **(xi or {})}
         return EnvInfo(env_id, base, reference_id(base), kwargs, params)
     finally:
