@@ -62,7 +62,7 @@ def random_starts(
 
 def _best(action: torch.Tensor, value: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     index = value.argmax(dim=1)
-    rows = torch.arange(action.shape[0])
+    rows = torch.arange(action.shape[0], device=action.device)
     return action[rows, index], value[rows, index]
 
 
@@ -183,6 +183,12 @@ def _cast(layers: list[tuple[torch.Tensor, torch.Tensor]], dtype: torch.dtype) -
     return out
 
 
+def _fp32_and_low(layers: list[tuple[torch.Tensor, torch.Tensor]], dtype: torch.dtype) -> tuple:
+    """`_cast` to fp32 and to `dtype`; the fp32 list serves for both when `dtype` is fp32."""
+    fp32 = _cast(layers, torch.float32)
+    return fp32, fp32 if dtype == torch.float32 else _cast(layers, dtype)
+
+
 class Planner:
     """Fast multi-start Adam planner on an `MVCNetworks` (see the module docstring).
 
@@ -225,18 +231,20 @@ class Planner:
 
     def _prepare_sa(self, names: list[str], dtype: torch.dtype) -> dict:
         split = [_split(getattr(self.nets, name).net, self.nets.obs_dim) for name in names]
+        rest = [_fp32_and_low(s.rest, dtype) for s in split]
         return {
             "sizes": [s.b_first.shape[0] for s in split],
             "w_state": torch.cat([s.w_state for s in split]),
             "b_first": torch.cat([s.b_first for s in split]),
             "w_action": torch.cat([s.w_action for s in split]),
-            "rest32": [_cast(s.rest, torch.float32) for s in split],
-            "rest": [_cast(s.rest, dtype) for s in split],
+            "rest32": [fp32 for fp32, _ in rest],
+            "rest": [low for _, low in rest],
         }
 
     def _prepare_value(self, dtype: torch.dtype) -> dict:
         value = [(m.weight.detach(), m.bias.detach()) for m in linear_layers(self.nets.value)]
-        return {"value32": _cast(value, torch.float32), "value": _cast(value, dtype)}
+        value32, value_low = _fp32_and_low(value, dtype)
+        return {"value32": value32, "value": value_low}
 
     @staticmethod
     def _evaluate(
@@ -267,10 +275,9 @@ class Planner:
             total = reward + g * gamma * value
         if not need_grad:
             return total.float(), None
-        scale = gamma * (g if g is not None else 1.0)
         grad_next = _mlp_backward(value_layers, value_hidden, torch.ones_like(value)[..., None])
-        upstream = [grad_next * (scale[..., None] if g is not None else scale),
-                    torch.ones_like(reward)[..., None]]
+        scale = gamma if g is None else gamma * g[..., None]
+        upstream = [grad_next * scale, torch.ones_like(reward)[..., None]]
         if g is not None:
             dg = -g * (1 - g) / gate.temperature * done * (1 - done)
             upstream.append((gamma * value * dg)[..., None])
@@ -291,8 +298,9 @@ class Planner:
         generator: torch.Generator | None = None,
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """Best normalised action (n, act_dim) and its fp32 objective (n,) for obs (n, obs_dim)."""
+        # With k = 0 there are no Adam steps, so no bf16 copies of the weights are needed.
         low = self.bf16 and k > 0
-        w = self._weights(torch.bfloat16 if self.bf16 else torch.float32, gate is not None)
+        w = self._weights(torch.bfloat16 if low else torch.float32, gate is not None)
         obs = obs.float()[:, None, :]
         # The state's part of the first layers does not change across Adam steps.
         first = obs @ w["w_state"].t() + w["b_first"]
