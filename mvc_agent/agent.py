@@ -157,12 +157,15 @@ class MVCAgent:
         self.total_steps += 1
         losses = {}
         c = self.config
+        if c.value_td == "online":
+            # Eq. 5 on the current transition: one batch, on the device once, for every update.
+            online = self._to_device({
+                "obs": obs_t[None], "reward": torch.tensor([float(reward)]),
+                "next_obs": next_t[None], "terminated": torch.tensor([float(terminated)]),
+            })
         for _ in range(c.value_updates_per_step):
-            if c.value_td == "online":
-                batch = {"obs": obs_t[None], "reward": torch.tensor([float(reward)]),
-                         "next_obs": next_t[None], "terminated": torch.tensor([float(terminated)])}
-            else:
-                batch = self.replay.sample(c.value_batch_size, self.generator)
+            batch = (online if c.value_td == "online"
+                     else self.replay.sample(c.value_batch_size, self.generator))
             losses["value"] = self.update_value(batch)
         if self.steps % c.model_train_every == 0:
             for _ in range(c.model_updates):
