@@ -222,10 +222,12 @@ class MVC:
             raise ValueError(f"total_timesteps must be >= 0, got {total_timesteps}")
         if reset_num_timesteps:
             self.num_timesteps = 0
-        if eval_every > 0 and eval_env is None:
-            eval_env = gym.make(self.env.spec) if self.env.spec is not None else None
         if self.env is None:
             raise ValueError("this model has no env: pass env= to MVC.load or call set_env")
+        if eval_every > 0 and eval_env is None:
+            if self.env.spec is None:
+                raise ValueError("eval_every needs eval_env for an env not made by gym.make")
+            eval_env = gym.make(self.env.spec)
         self.run.env_id, self.run.xi = env_id_of(self.env), env_xi(self.env)
         agent = self.agent
         target = agent.steps + total_timesteps
