@@ -195,6 +195,9 @@ def read_manifest(directory: str | Path) -> dict[str, Any]:
     missing = [key for key in required if key not in manifest]
     if missing:
         raise CheckpointError(f"checkpoint manifest {path} lacks {', '.join(missing)}")
+    files = manifest["files"]
+    if not isinstance(files, dict) or not all(isinstance(h, str) for h in files.values()):
+        raise CheckpointError(f"checkpoint manifest {path} has no mapping of file names to sha256")
     return manifest
 
 
