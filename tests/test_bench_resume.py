@@ -61,3 +61,17 @@ def test_a_results_directory_refuses_other_settings(tmp_path: Path):
     with pytest.raises(ValueError, match="target_steps 100 != 200"):
         run_transfer(SPEC, TASK, seeds=1, source_steps=100, target_steps=200, eval_every=50,
                      eval_episodes=1, out=tmp_path)
+
+
+def test_unpacking_a_run_replaces_its_record_but_never_a_finished_phase(tmp_path: Path):
+    # A later bench that adds a target computes that phase and rewrites results.json; the
+    # driver must take the new record, as the local backend writes it, and keep finished phases.
+    run = tmp_path / "run"
+    store.write_json(run / "source" / "metrics.json", {"final_return": 1.0})
+    store.write_json(run / "results.json", {"phases": ["source"]})
+    source = (run / "source" / "metrics.json").read_bytes()
+    store.unpack_dir(run, {"source/metrics.json": b"{}", "hard/metrics.json": b"{}\n",
+                           "results.json": b'{"phases": ["source", "hard"]}\n'})
+    assert (run / "source" / "metrics.json").read_bytes() == source
+    assert (run / "hard" / "metrics.json").read_bytes() == b"{}\n"
+    assert store.read_json(run / "results.json") == {"phases": ["source", "hard"]}

@@ -122,13 +122,15 @@ def pack_dir(directory: Path) -> dict[str, bytes]:
 
 
 def unpack_dir(directory: Path, files: dict[str, bytes], keep_finished: bool = True) -> None:
-    """Write ``files`` under ``directory``; with ``keep_finished`` never touch a finished phase."""
+    """Write ``files`` under ``directory``; with ``keep_finished`` never touch a finished phase
+    nor a file that already holds the same bytes (a run's ``results.json`` changes only when
+    the run computed a phase, and then it must be replaced)."""
     directory = Path(directory)
     for rel, data in sorted(files.items(), key=lambda item: item[0].endswith("metrics.json")):
         target = directory / rel
         if keep_finished and target.parent != directory and phase_done(target.parent):
             continue
-        if keep_finished and target.name == "results.json" and target.is_file():
+        if keep_finished and target.is_file() and target.read_bytes() == data:
             continue
         target.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
