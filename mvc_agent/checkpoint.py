@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import io
 import json
 import os
 import platform
@@ -111,22 +112,12 @@ def _write_atomic(path: Path, write) -> None:
 
 def write_metrics_csv(path: Path, rows: list[dict[str, Any]]) -> None:
     """Write metric rows to a CSV file atomically."""
-
-    def write(handle):
-        text = _csv_text(rows)
-        handle.write(text.encode())
-
-    _write_atomic(path, write)
-
-
-def _csv_text(rows: list[dict[str, Any]]) -> str:
-    import io
-
     out = io.StringIO()
     writer = csv.DictWriter(out, fieldnames=METRIC_FIELDS, extrasaction="ignore")
     writer.writeheader()
     writer.writerows(rows)
-    return out.getvalue()
+    text = out.getvalue().encode()
+    _write_atomic(path, lambda handle: handle.write(text))
 
 
 def save_checkpoint(
