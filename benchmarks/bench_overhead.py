@@ -49,7 +49,7 @@ def main() -> None:
             model.learn(args.steps)
             plain = min(plain, time.perf_counter() - tic)
 
-            config = ProtocolConfig(source_steps=args.steps, target_steps=1,
+            config = ProtocolConfig(source_steps=args.steps, target_steps=args.eval_every,
                                     eval_every=args.eval_every, eval_episodes=1)
             run = plan_runs([task], [spec], [0], config, variants=[])[0]
             with tempfile.TemporaryDirectory() as out:

@@ -28,6 +28,8 @@ SMALL_RUN = ["--env", "PendulumXi-v0", "--source-steps", "100", "--target-steps"
     (["--agent", TINY, "--env", "CartPoleXi-v0"], "suite 'table2' has no task for 'CartPoleXi-v0'"),
     (["--agent", TINY, "--variant", "hardest"], "PendulumXi-v0 has no target 'hardest'"),
     (["--agent", "sb3:PPO"], "n_steps=2048"),
+    (["--agent", "sb3:PPO", "--eval-every", "2048", "--source-steps", "2048", "--target-steps",
+      "3000"], "the target budget (3000) must be a multiple of it"),
     (["--agent", TINY, "--backend", "spark"], "--backend must be local or ray"),
     (["--agent", TINY, "--source-from", "nowhere"], "--source-from: no checkpoint in nowhere"),
 ])

@@ -229,19 +229,24 @@ def _env_name(env: gym.Env) -> str:
     return env.spec.id if env.spec is not None else type(env.unwrapped).__name__
 
 
-def validate_eval_every(spec: AgentSpec, eval_every: int) -> None:
-    """On-policy SB3 agents learn in whole rollouts: ``eval_every`` must be a multiple of one."""
+def validate_schedule(spec: AgentSpec, eval_every: int, source_steps: int,
+                      target_steps: int) -> None:
+    """On-policy SB3 agents learn in whole rollouts: the evaluation interval and both step
+    budgets must be multiples of one, or a chunk would overrun and the agent learn more steps."""
     from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 
     if spec.kind in ("sb3", "sb3-contrib") and issubclass(spec.factory, OnPolicyAlgorithm):
         n_steps = int(spec.kwargs.get("n_steps", inspect.signature(spec.factory).parameters[
             "n_steps"].default))
-        if eval_every % n_steps:
-            raise ValueError(
-                f"agent {spec.text!r} collects n_steps={n_steps} env steps per update, so the "
-                f"evaluation interval ({eval_every}) must be a multiple of it; set n_steps in the "
-                "agent config or change --eval-every"
-            )
+        for name, option, value in (("evaluation interval", "--eval-every", eval_every),
+                                    ("source budget", "--source-steps", source_steps),
+                                    ("target budget", "--target-steps", target_steps)):
+            if value % n_steps:
+                raise ValueError(
+                    f"agent {spec.text!r} collects n_steps={n_steps} env steps per update, so "
+                    f"the {name} ({value}) must be a multiple of it; set n_steps in the agent "
+                    f"config or change {option}"
+                )
 
 
 def prepare_transfer(

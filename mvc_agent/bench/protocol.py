@@ -30,7 +30,7 @@ from mvc_agent.bench.agents import (
     make_agent,
     parse_agent_spec,
     prepare_transfer,
-    validate_eval_every,
+    validate_schedule,
 )
 
 SOURCE = "source"
@@ -317,8 +317,12 @@ def as_agent_spec(agent: str | AgentSpec | Callable[..., Any],
 def plan_runs(tasks: Iterable[Any], agents: Iterable[AgentSpec], seeds: Iterable[int],
               config: ProtocolConfig, variants: list[str] | None = None, suite: str | None = None,
               source_from: Path | None = None) -> list[RunSpec]:
-    """Every (env, agent, seed) run of a bench, in the order the local backend runs them."""
+    """Every (env, agent, seed) run of a bench, in the order the local backend runs them;
+    ``ValueError`` for an unknown variant or a schedule an agent cannot keep."""
     seeds = list(seeds)
+    agents = list(agents)
+    for agent in agents:
+        validate_schedule(agent, config.eval_every, config.source_steps, config.target_steps)
     runs = []
     for task in tasks:
         chosen = list(task.targets) if variants is None else list(variants)
@@ -357,7 +361,6 @@ def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: l
     runs = plan_runs(tasks, specs, seeds, config, variants=variants or None,
                      suite=loaded.name, source_from=source_from)
     for spec in specs:
-        validate_eval_every(spec, config.eval_every)
         for task in tasks:
             env = task.make(None)
             try:
