@@ -131,14 +131,10 @@ def _xi(env: gym.Env) -> dict[str, Any] | None:
     return getattr(env.unwrapped, "xi", None)
 
 
-def _env_id(task: Any, variant: str | None) -> str:
+def _env_id(task: Any, variant: str | None, env: gym.Env) -> str:
     if variant is not None and hasattr(task, "variant_id"):
         return task.variant_id(variant)
-    env = task.make(variant)
-    try:
-        return env.spec.id if env.spec is not None else task.env_id
-    finally:
-        env.close()
+    return env.spec.id if env.spec is not None else task.env_id
 
 
 def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
@@ -198,7 +194,7 @@ def _phase_record(run: RunSpec, phase: str, pdir: Path, env: gym.Env,
     return {
         "schema_version": store.SCHEMA_VERSION,
         "phase": phase,
-        "env_id": _env_id(run.task, variant),
+        "env_id": _env_id(run.task, variant, env),
         "xi": _xi(env),
         "agent": run.agent.to_record(),
         "seed": run.seed,
@@ -367,10 +363,14 @@ def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: l
                 check_agent_fits(spec, env)
             finally:
                 env.close()
+    _check_source_checkpoints(runs)
+    return runs
+
+
+def _check_source_checkpoints(runs: list[RunSpec]) -> None:
     for run in runs:
         if run.source_from is not None and not store.checkpoint_files(source_checkpoint(run)):
             raise ValueError(f"--source-from: no checkpoint in {source_checkpoint(run)}")
-    return runs
 
 
 def source_checkpoint(run: RunSpec) -> Path:
@@ -392,9 +392,7 @@ def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
     """Execute ``runs`` into ``out`` with the local or the Ray backend; resume what is there."""
     out = Path(out)
     if runs:
-        for run in runs:
-            if run.source_from is not None and not store.checkpoint_files(source_checkpoint(run)):
-                raise ValueError(f"--source-from: no checkpoint in {source_checkpoint(run)}")
+        _check_source_checkpoints(runs)
         store.check_bench_settings(out, asdict(runs[0].config))
         import_source_checkpoints(runs, out)
     if backend == "local":
