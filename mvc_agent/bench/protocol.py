@@ -237,26 +237,27 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local") -> RunOut
         store.write_json(pdir / "metrics.json", metrics)
         phases[phase] = metrics
         outcome.computed.append(phase)
-    record = {
-        "schema_version": store.SCHEMA_VERSION,
-        "suite": run.suite,
-        "env_id": run.task.env_id,
-        "agent": run.agent.to_record(),
-        "seed": run.seed,
-        "seeds": list(run.seeds),
-        "protocol": asdict(run.config),
-        "source_from": None if run.source_from is None else str(run.source_from),
-        "source_score": phases[SOURCE]["final_return"],
-        "phases": {name: {k: v for k, v in m.items() if k not in ("schema_version", "agent",
-                                                                  "seed")}
-                   for name, m in phases.items()},
-        "versions": versions(),
-        "timing": {"wall_time_s": sum(m["timing"]["wall_time_s"] for m in phases.values()),
-                   "this_call_s": time.time() - started, "backend": backend},
-    }
-    if outcome.computed or not (directory / "results.json").is_file():
-        store.write_json(directory / "results.json", record)
-    outcome.record = store.read_json(directory / "results.json")
+    results = directory / "results.json"
+    if outcome.computed or not results.is_file():
+        record = {
+            "schema_version": store.SCHEMA_VERSION,
+            "suite": run.suite,
+            "env_id": run.task.env_id,
+            "agent": run.agent.to_record(),
+            "seed": run.seed,
+            "seeds": list(run.seeds),
+            "protocol": asdict(run.config),
+            "source_from": None if run.source_from is None else str(run.source_from),
+            "source_score": phases[SOURCE]["final_return"],
+            "phases": {name: {k: v for k, v in m.items() if k not in ("schema_version", "agent",
+                                                                      "seed")}
+                       for name, m in phases.items()},
+            "versions": versions(),
+            "timing": {"wall_time_s": sum(m["timing"]["wall_time_s"] for m in phases.values()),
+                       "this_call_s": time.time() - started, "backend": backend},
+        }
+        store.write_json(results, record)
+    outcome.record = store.read_json(results)
     return outcome
 
 
