@@ -68,7 +68,8 @@ def main() -> None:
 
     rows = []
     for base in mvc_envs.ENVS:
-        ids = {"xi": base, "xi-harder": mvc_envs.variant_id(base, "harder"), "ref": mvc_envs.reference_id(base)}
+        ids = {"xi": base, "xi-harder": mvc_envs.variant_id(base, "harder"),
+               "ref": mvc_envs.reference_id(base)}
         envs = {k: gym.make(v) for k, v in ids.items()}
         envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
         space = envs["ref"].action_space

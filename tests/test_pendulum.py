@@ -7,17 +7,17 @@ import pytest
 import mvc_envs  # noqa: F401  (registers the ids)
 
 
-def classic(m: float, l: float, g: float) -> gym.Env:
+def classic(m: float, length: float, g: float) -> gym.Env:
     env = gym.make("Pendulum-v1")
-    env.unwrapped.m, env.unwrapped.l, env.unwrapped.g = m, l, g
+    env.unwrapped.m, env.unwrapped.l, env.unwrapped.g = m, length, g
     return env
 
 
-@pytest.mark.parametrize(("m", "l", "g"), [(1.0, 1.0, 10.0), (2.0, 1.0, 10.0), (2.0, 2.0, 10.0),
+@pytest.mark.parametrize(("m", "length", "g"), [(1.0, 1.0, 10.0), (2.0, 1.0, 10.0), (2.0, 2.0, 10.0),
                                            (0.5, 1.5, 15.0), (1.3, 0.7, 9.81)])
-def test_one_step_dynamics_and_reward_match_classic(m, l, g):
-    env = gym.make("PendulumXi-v0", mass=m, length=l, gravity=-g)
-    ref = classic(m, l, g)
+def test_one_step_dynamics_and_reward_match_classic(m, length, g):
+    env = gym.make("PendulumXi-v0", mass=m, length=length, gravity=-g)
+    ref = classic(m, length, g)
     assert env.observation_space == ref.observation_space
     assert env.action_space == ref.action_space
     assert env.spec.max_episode_steps == ref.spec.max_episode_steps == 200

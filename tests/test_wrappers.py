@@ -8,7 +8,8 @@ from mvc_envs import Choice, LogUniform, RandomizedXi, Uniform, XiObservation, m
 
 
 def test_same_seed_same_draws_and_the_draw_reaches_the_model():
-    dists = {"mass": Uniform(0.5, 2.0), "damping.hinge": LogUniform(0.01, 1.0), "gravity": Choice([-9.81, -15.0])}
+    dists = {"mass": Uniform(0.5, 2.0), "damping.hinge": LogUniform(0.01, 1.0),
+             "gravity": Choice([-9.81, -15.0])}
     a = RandomizedXi(gym.make("PendulumXi-v0"), dists)
     b = RandomizedXi(gym.make("PendulumXi-v0"), dists)
     draws_a = [a.reset(seed=s)[1]["xi"] for s in (1, 2, 1)]
