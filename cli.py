@@ -578,8 +578,9 @@ def report(
     out: Annotated[Path | None, typer.Option(
         help="Markdown file to write (default: RESULTS/report.md).")] = None,
 ) -> None:
-    """Print and write the transfer tables: zero-shot, final, AUC, steps to threshold."""
-    from mvc_agent.bench.report import markdown, rich_tables, summarize
+    """Print and write the tables: from scratch (final, AUC) and transfer (zero-shot, final, AUC,
+    steps to threshold)."""
+    from mvc_agent.bench.report import markdown, rich_tables, summarize, summarize_source
     from mvc_agent.bench.store import load_records
 
     if not 0.0 < threshold <= 1.0:
@@ -590,11 +591,11 @@ def report(
         fail(str(exc))
     if not records:
         fail(f"no finished runs under {results}")
-    rows = summarize(records, threshold)
-    for table in rich_tables(rows):
+    rows, sources = summarize(records, threshold), summarize_source(records)
+    for table in rich_tables(rows, sources):
         console.print(table)
     path = out if out is not None else results / "report.md"
-    path.write_text(markdown(rows, threshold))
+    path.write_text(markdown(rows, threshold, sources))
     console.print(f"wrote {path}")
 
 

@@ -96,9 +96,36 @@ def test_report_numbers_equal_those_computed_by_hand(results_dir: Path, tmp_path
         assert row[3:] == _by_hand(results_dir, variant, 0.8)
     rows = summarize(store.load_records(results_dir), 0.8)
     assert [(r.phase, r.seeds) for r in rows] == [("hard", [0, 1]), ("harder", [0, 1])]
+    # The from-scratch table: the source curve's last point and its trapezoidal average.
+    section = text.split("## PendulumXi-v0\n")[1]
+    row = [c.strip() for c in section.splitlines()[3].strip("|").split("|")]
+    finals, aucs = [], []
+    for seed in (0, 1):
+        run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / f"seed_{seed}"
+        curve = store.read_json(run / "source" / "metrics.json")["curve"]
+        x, y = np.array([p["step"] for p in curve], dtype=float), np.array([p["mean"] for p in curve])
+        finals.append(y[-1])
+        aucs.append(np.trapezoid(y, x) / (x[-1] - x[0]))
+    assert row == [TINY, "2", "100", f"{np.mean(finals):.1f} ± {np.std(finals):.1f}",
+                   f"{np.mean(aucs):.1f} ± {np.std(aucs):.1f}", ", ".join(f"{v:.1f}" for v in finals)]
 
 
 def test_plot_and_report_refuse_a_missing_directory(tmp_path: Path):
     for command in ("plot", "report"):
         result = runner.invoke(app, [command, str(tmp_path / "none")])
         assert result.exit_code == 2 and "no results directory" in result.stderr
+
+
+def test_agent_config_may_name_other_agents_but_not_misspelt_ones(tmp_path: Path):
+    config = tmp_path / "agents.yaml"
+    config.write_text("sb3:TD3: {learning_starts: 10}\nsb3:TD4: {learning_starts: 10}\n")
+    out = tmp_path / "results"
+    result = runner.invoke(app, ["bench", *SMALL_RUN, "--agent", TINY, "--agent-config", str(config),
+                                 "--out", str(out)])
+    assert result.exit_code == 2 and "unknown agent spec 'sb3:TD4'" in " ".join(result.stderr.split())
+    assert not out.exists()
+    config.write_text("sb3:TD3: {learning_starts: 10}\n")  # an agent of another bench: allowed
+    result = runner.invoke(app, ["bench", *SMALL_RUN, "--agent", TINY, "--agent-config", str(config),
+                                 "--out", str(out), "--variant", "hard", "--seeds", "1"])
+    assert result.exit_code == 0, result.output
+    assert "1 runs in" in result.output and "2 phases computed, 0 reused" in result.output

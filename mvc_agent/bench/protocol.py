@@ -349,9 +349,8 @@ def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: l
     loaded = mvc_envs.suites.load(suite)
     tasks = [loaded.task(env_id) for env_id in env_ids] or list(loaded.tasks.values())
     agent_config = agent_config or {}
-    unused = set(agent_config) - set(agents)
-    if unused:
-        raise ValueError(f"agent config names agents not in --agent: {', '.join(sorted(unused))}")
+    for text in set(agent_config) - set(agents):  # one file may serve several benches
+        parse_agent_spec(text, agent_config[text])  # but a misspelt spec is still an error
     specs = [parse_agent_spec(text, agent_config.get(text)) for text in agents]
     if len({spec.slug for spec in specs}) < len(specs):
         raise ValueError(f"an agent is named twice: {', '.join(agents)}")

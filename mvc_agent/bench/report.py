@@ -1,4 +1,5 @@
-"""Transfer tables: zero-shot return, final return, area under the curve, steps to a threshold.
+"""Bench tables: training from scratch on the source, and transfer to each target (zero-shot
+return, final return, area under the curve, steps to a threshold).
 
 Every number is computed per seed from the stored curves and then reported as mean ± std over
 seeds (population std, ``numpy.std``):
@@ -91,13 +92,54 @@ def summarize(records: list[dict[str, Any]], fraction: float = 0.9) -> list[Row]
     return rows
 
 
+@dataclass
+class SourceRow:
+    """One agent trained from scratch on one env's source, aggregated over seeds."""
+
+    env_id: str
+    agent: str
+    steps: int
+    finals: dict[int, float]
+    final: tuple[float, float]
+    auc: tuple[float, float]
+
+
+def summarize_source(records: list[dict[str, Any]]) -> list[SourceRow]:
+    """One ``SourceRow`` per (env, agent) whose source was trained in the bench (not taken
+    from ``--source-from``): its last evaluation and the average return while training."""
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for rec in records:
+        if rec["phases"].get(SOURCE, {}).get("steps", 0) > 0:
+            groups.setdefault((rec["env_id"], rec["agent"]["spec"]), []).append(rec)
+    rows = []
+    for (env_id, agent), recs in sorted(groups.items()):
+        curves = {r["seed"]: r["phases"][SOURCE]["curve"] for r in recs}
+        rows.append(SourceRow(
+            env_id=env_id, agent=agent, steps=recs[0]["phases"][SOURCE]["steps"],
+            finals={seed: c[-1]["mean"] for seed, c in sorted(curves.items())},
+            final=_mean_std([c[-1]["mean"] for c in curves.values()]),
+            auc=_mean_std([area_under_curve(c) for c in curves.values()]),
+        ))
+    return rows
+
+
+SOURCE_HEADERS = ["agent", "seeds", "steps", "final", "AUC", "final per seed"]
+
+
+def _source_cells(row: SourceRow) -> list[str]:
+    per_seed = ", ".join(f"{value:.1f}" for value in row.finals.values())
+    return [row.agent, str(len(row.finals)), str(row.steps), _fmt(row.final), _fmt(row.auc), per_seed]
+
+
+def _fmt(pair: tuple[float, float]) -> str:
+    return f"{pair[0]:.1f} ± {pair[1]:.1f}"
+
+
 HEADERS = ["agent", "seeds", "source", "zero-shot", "final", "AUC", "steps to threshold"]
 
 
 def _cells(row: Row) -> list[str]:
-    def fmt(pair: tuple[float, float]) -> str:
-        return f"{pair[0]:.1f} ± {pair[1]:.1f}"
-
+    fmt = _fmt
     steps = "not reached" if row.steps is None else f"{row.steps[0]:.0f} ± {row.steps[1]:.0f}"
     return [row.agent, str(len(row.seeds)), fmt(row.source), fmt(row.zero_shot), fmt(row.final),
             fmt(row.auc), f"{steps} ({row.reached}/{len(row.seeds)})"]
@@ -110,9 +152,20 @@ def _tables(rows: list[Row]) -> dict[tuple[str, str], list[Row]]:
     return tables
 
 
-def markdown(rows: list[Row], fraction: float = 0.9) -> str:
-    """The rows as Markdown, one table per (env, target)."""
-    lines = ["# Transfer results", "",
+def markdown(rows: list[Row], fraction: float = 0.9, sources: list[SourceRow] = ()) -> str:
+    """The tables as Markdown: from scratch per env, then one transfer table per (env, target)."""
+    lines = []
+    if sources:
+        lines += ["# Training from scratch", "",
+                  "Final: the last evaluation on the source; AUC: average return over training. "
+                  "Mean ± std over seeds.", ""]
+        for env_id in dict.fromkeys(row.env_id for row in sources):
+            lines += [f"## {env_id}", "", "| " + " | ".join(SOURCE_HEADERS) + " |",
+                      "|" + "---|" * len(SOURCE_HEADERS)]
+            lines += ["| " + " | ".join(_source_cells(row)) + " |" for row in sources
+                      if row.env_id == env_id]
+            lines.append("")
+    lines += ["# Transfer results", "",
              (f"Mean ± std over seeds. Threshold: {fraction:g} of each run's own source score "
              "(source - (1 - fraction)·|source|); AUC: average return over fine-tuning."), ""]
     for (env_id, phase), group in _tables(rows).items():
@@ -123,11 +176,19 @@ def markdown(rows: list[Row], fraction: float = 0.9) -> str:
     return "\n".join(lines)
 
 
-def rich_tables(rows: list[Row]) -> list[Any]:
-    """The rows as rich ``Table`` objects, one per (env, target)."""
+def rich_tables(rows: list[Row], sources: list[SourceRow] = ()) -> list[Any]:
+    """The tables as rich ``Table`` objects: from scratch per env, then one per (env, target)."""
     from rich.table import Table
 
     tables = []
+    for env_id in dict.fromkeys(row.env_id for row in sources):
+        table = Table(title=f"{env_id} from scratch")
+        for header in SOURCE_HEADERS:
+            table.add_column(header, justify="left" if header == "agent" else "right")
+        for row in sources:
+            if row.env_id == env_id:
+                table.add_row(*_source_cells(row))
+        tables.append(table)
     for (env_id, phase), group in _tables(rows).items():
         table = Table(title=f"{env_id} → {phase}")
         for header in HEADERS:
