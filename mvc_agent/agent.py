@@ -13,6 +13,8 @@ Actions are handled internally in [-1, 1] and mapped affinely onto the env's bou
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import numpy as np
 import torch
 import torch.nn.functional as F
@@ -25,6 +27,10 @@ from mvc_agent.planner import Gate, Planner
 from mvc_agent.replay import ReplayBuffer
 
 PHASES = ("train", "transfer")
+RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_bf16", "value_td",
+             "value_batch_size", "value_updates_per_step", "tau")
+"""Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
+and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
 
 
 def resolve_device(device: str) -> torch.device:
@@ -215,6 +221,26 @@ class MVCAgent:
         self.noise.reset()
         self.phase = "transfer"
         self.steps = 0
+
+    def reconfigure(self, config: MVCConfig) -> None:
+        """Go on with `config`, e.g. to fine-tune a loaded agent with other planner settings.
+
+        Only the `RETUNABLE` fields may differ from the current config; `ValueError` names any
+        other field that does.
+        """
+        config = config.validate()
+        changed = [f.name for f in fields(MVCConfig)
+                   if getattr(config, f.name) != getattr(self.config, f.name)]
+        fixed = [name for name in changed if name not in RETUNABLE]
+        if fixed:
+            details = ", ".join(f"{name} (agent: {getattr(self.config, name)!r}, asked: "
+                                f"{getattr(config, name)!r})" for name in fixed)
+            raise ValueError(f"a trained agent cannot change {details}; fields it can change: "
+                             f"{', '.join(RETUNABLE)}")
+        self.config = config
+        if any(name.startswith("planner_") for name in changed):
+            self.planner = Planner(self.nets, config.planner_starts, config.planner_lr,
+                                   config.planner_bf16)
 
     def state_dict(self, include_replay: bool = True) -> dict:
         """Everything needed to continue exactly, as tensors, numbers and strings only."""

@@ -282,13 +282,18 @@ class MVC:
         return save_checkpoint(path, self.agent, self.run, include_replay=self.save_replay)
 
     @classmethod
-    def load(cls, path: str | Path, env: gym.Env | None = None, device: str = "cpu") -> MVC:
+    def load(cls, path: str | Path, env: gym.Env | None = None, device: str = "cpu",
+             config: MVCConfig | None = None) -> MVC:
         """Load a checkpoint directory; with `env`, check its spaces and train on it next.
 
-        Raises `mvc_agent.checkpoint.CheckpointError` for a missing, corrupt, foreign or
-        unfitting checkpoint.
+        With `config`, go on with it (`MVCAgent.reconfigure`: only the planner's and the value
+        update's fields may differ from the checkpoint's). Raises
+        `mvc_agent.checkpoint.CheckpointError` for a missing, corrupt, foreign or unfitting
+        checkpoint, `ValueError` for a config the trained agent cannot take.
         """
         agent, run, manifest = load_checkpoint(path, device=device)
+        if config is not None:
+            agent.reconfigure(config)
         model = cls.__new__(cls)
         model.agent, model.run, model.seed = agent, run, run.seed
         model.save_replay = bool(manifest.get("has_replay", False))

@@ -158,3 +158,28 @@ def test_an_env_whose_spaces_do_not_fit_is_refused(tmp_path):
         MVC.load(path, env=gym.make("InvertedPendulumXi-v0"))
     with pytest.raises(CheckpointError, match="actions"):
         MVC.load(path, env=gym.wrappers.RescaleAction(env(), np.float32(-1.0), np.float32(1.0)))
+
+
+def test_a_loaded_agent_takes_new_planner_and_value_settings_but_not_new_shapes(tmp_path):
+    from dataclasses import replace
+
+    _, path = trained(tmp_path)
+    same = MVC.load(path, env=env(), config=TINY)  # the checkpoint's own config: a no-op
+    retuned = MVC.load(path, env=env(), config=replace(TINY, transfer_k=5, planner_starts=3,
+                                                       value_td="online"))
+    for m in (same, retuned):
+        m.prepare_transfer()
+    assert (same.agent.k, same.agent.planner.starts) == (2, 8)
+    assert (retuned.agent.k, retuned.agent.planner.starts) == (5, 3)
+    # value_td online: a value update reads the current transition only, not a replay batch.
+    state = retuned.agent.generator.get_state()
+    retuned.agent.observe(np.zeros(3), np.zeros(1), -1.0, np.zeros(3), False)
+    assert torch.equal(retuned.agent.generator.get_state(), state)  # no replay sample was drawn
+    state = same.agent.generator.get_state()
+    same.agent.observe(np.zeros(3), np.zeros(1), -1.0, np.zeros(3), False)
+    assert not torch.equal(same.agent.generator.get_state(), state)  # value_td replay samples
+    saved = retuned.save(tmp_path / "retuned")
+    assert MVC.load(saved).agent.config.transfer_k == 5
+    with pytest.raises(ValueError, match=r"cannot change value_hidden \(agent: \[16\], asked: "
+                                         r"\[32\]\); fields it can change: transfer_k"):
+        MVC.load(path, env=env(), config=replace(TINY, value_hidden=[32]))

@@ -193,7 +193,10 @@ def load_agent(spec: AgentSpec, path: str, env: gym.Env, seed: int) -> Agent:
     if spec.kind in ("sb3", "sb3-contrib"):
         return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
     if spec.kind == "mvc":
-        return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
+        # The spec's settings apply to what follows: a no-op on the bench's own source
+        # checkpoint, other planner or value-update settings on one from --source-from.
+        return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"),
+                                 config=mvc_config(spec.kwargs))
     fresh = make_agent(spec, env, seed)
     load = inspect.getattr_static(type(fresh), "load", None)
     if isinstance(load, (classmethod, staticmethod)):
