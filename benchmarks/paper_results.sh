@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The runs behind docs/RESULTS.md's reproduction of the paper (Table 3, Fig. 3, Sec. 6.3).
+#
+#   bash benchmarks/paper_results.sh STAGE...      stages: pendulum invpend cheetah
+#                                                  ablation-planner ablation-value export
+#
+# Each stage is one or more `mvc bench` commands writing under results/ (checkpoints included,
+# not in git). A bench resumes: run a stage again after an interruption and only its unfinished
+# phases run. `export` copies the result files (JSON, no checkpoints) to docs/data/ and redraws
+# the tables (`mvc report`) and curves (`mvc plot`) there. Budgets are those of a shared 2-core
+# CPU; the full-scale commands for a bigger machine are in docs/RESULTS.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+MVC=${MVC:-.venv/bin/mvc}
+DATA=docs/data
+
+pendulum() {  # Table 3 and Fig. 3 on PendulumXi-v0: 6 agents x 3 seeds, Hard and Harder
+    "$MVC" bench --env PendulumXi-v0 --agent mvc --agent sb3-contrib:TRPO --agent sb3:PPO \
+        --agent sb3:TD3 --agent sb3:SAC --agent sb3:DDPG \
+        --agent-config "$DATA/table3_pendulum/agents.yaml" --seeds 3 --source-steps 8000 \
+        --target-steps 3000 --eval-every 1000 --eval-episodes 5 --out results/table3_pendulum
+}
+
+invpend() {  # Table 3 and Fig. 3 on InvertedPendulumXi-v0: 6 agents x 3 seeds, Harder
+    "$MVC" bench --env InvertedPendulumXi-v0 --variant harder --agent mvc \
+        --agent sb3-contrib:TRPO --agent sb3:PPO --agent sb3:TD3 --agent sb3:SAC --agent sb3:DDPG \
+        --agent-config "$DATA/table3_invpend/agents.yaml" --seeds 3 --source-steps 6000 \
+        --target-steps 2000 --eval-every 1000 --eval-episodes 3 --out results/table3_invpend
+}
+
+cheetah() {  # the bigger task at a reduced budget: HalfCheetahXi-v0 -> Harder, 1 seed
+    "$MVC" bench --env HalfCheetahXi-v0 --variant harder --agent mvc --agent sb3:TD3 \
+        --agent-config "$DATA/cheetah/agents.yaml" --seeds 1 --source-steps 20000 \
+        --target-steps 5000 --eval-every 2500 --eval-episodes 3 --out results/cheetah
+}
+
+ablation_planner() {  # Sec. 6.3: planner starts x Adam steps, fine-tuning the pendulum sources
+    for setting in "1000 0" "200 0" "200 4"; do
+        read -r starts k <<<"$setting"
+        local name="starts${starts}_k${k}" config
+        config=$(mktemp --suffix .yaml)
+        printf 'mvc: {preset: pendulum-short, planner_starts: %s, transfer_k: %s}\n' "$starts" "$k" >"$config"
+        "$MVC" bench --env PendulumXi-v0 --variant harder --agent mvc --agent-config "$config" \
+            --source-from results/table3_pendulum --seeds 3 --source-steps 0 --target-steps 3000 \
+            --eval-every 1000 --eval-episodes 5 --out "results/ablation_planner/$name"
+        rm -f "$config"
+    done
+}
+
+ablation_value() {  # value TD on the current transition (paper Eq. 5) instead of replay batches
+    "$MVC" bench --env PendulumXi-v0 --variant harder --agent mvc \
+        --agent-config "$DATA/ablation_value/agents.yaml" --seeds 3 --source-steps 8000 \
+        --target-steps 3000 --eval-every 1000 --eval-episodes 5 --out results/ablation_value
+}
+
+export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables and curves
+    local name
+    for dir in results/table3_pendulum results/table3_invpend results/cheetah \
+               results/ablation_planner/* results/ablation_value; do
+        [ -f "$dir/bench.json" ] || continue
+        name=${dir#results/}
+        (cd "$dir" && find . -name '*.json' -print0) | while IFS= read -r -d '' file; do
+            install -D -m 644 "$dir/$file" "$DATA/$name/$file"
+        done
+        "$MVC" report "$DATA/$name" >/dev/null
+        "$MVC" plot "$DATA/$name" >/dev/null
+        echo "exported $DATA/$name"
+    done
+}
+
+[ $# -gt 0 ] || { sed -n 2,11p "$0"; exit 2; }
+for stage in "$@"; do
+    case "$stage" in
+        pendulum) pendulum ;;
+        invpend) invpend ;;
+        cheetah) cheetah ;;
+        ablation-planner) ablation_planner ;;
+        ablation-value) ablation_value ;;
+        export) export_results ;;
+        *) echo "unknown stage $stage; stages: pendulum invpend cheetah ablation-planner ablation-value export" >&2
+           exit 2 ;;
+    esac
+done
