@@ -237,6 +237,7 @@ class Planner:
             "w_state": torch.cat([s.w_state for s in split]),
             "b_first": torch.cat([s.b_first for s in split]),
             "w_action": torch.cat([s.w_action for s in split]),
+            "w_action_t": torch.cat([s.w_action for s in split]).t().contiguous(),
             "rest32": [fp32 for fp32, _ in rest],
             "rest": [low for _, low in rest],
         }
@@ -255,11 +256,16 @@ class Planner:
         rest = w["rest"] if low else w["rest32"]
         value_layers = w["value"] if low else w["value32"]
         w_action = w["w_action"]
-        pre = first + action @ w_action.t()
+        if action.dim() == 2:
+            pre = torch.addmm(first, action, w["w_action_t"])
+        else:
+            pre = first + action @ w["w_action_t"]
         chunks = pre.split(w["sizes"], dim=-1)
         outs, hiddens = [], []
         for chunk, layers in zip(chunks, rest, strict=True):
-            h = torch.relu(chunk)
+            # Cast once to the next layer's dtype, then ReLU in place: the backward pass masks
+            # with this tensor, and ReLU has the same zeros in either dtype.
+            h = chunk.to(layers[0][0].dtype).relu_()
             out, hidden = _mlp_forward(layers, h)
             outs.append(out)
             hiddens.append([h, *hidden])
@@ -285,8 +291,8 @@ class Planner:
             _mlp_backward(layers, hidden, up, to_input=False)
             for up, layers, hidden in zip(upstream, rest, hiddens, strict=True)
         ]
-        grad_action = torch.cat(grads, dim=-1) @ w_action
-        return total.float(), grad_action.float()
+        grad_action = torch.cat(grads, dim=-1).float() @ w_action
+        return total.float(), grad_action
 
     @torch.no_grad()
     def plan(
