@@ -143,6 +143,7 @@ class MVCAgent:
         """The env action for one observation: planned, plus OU noise when exploring."""
         if explore and self.phase == "train" and self.steps < self.config.random_steps:
             action = torch.rand(self.act_dim, generator=self.generator) * 2.0 - 1.0
+            self.noise.skip()
         else:
             action = self.plan(np.asarray(obs)[None])[0].cpu()
             if explore:

@@ -21,6 +21,7 @@ second one stops after the current step.
 
 from __future__ import annotations
 
+import copy
 import math
 import signal
 import threading
@@ -267,15 +268,32 @@ class MVC:
         episode_start: Any = None,
         deterministic: bool = True,
     ) -> tuple[np.ndarray, None]:
-        """Actions for one observation (obs_dim,) or a batch (n, obs_dim), as SB3's `predict`."""
+        """Actions for one observation (obs_dim,) or a batch (n, obs_dim), as SB3's `predict`.
+
+        `deterministic=False` adds exploration noise as training would now (same sigma, theta
+        and decay scale) from an OU process of its own, one per batch row, so predicting never
+        changes what training does next.
+        """
         obs = np.asarray(observation, dtype=np.float32)
         batch = obs[None] if obs.ndim == 1 else obs
         action = self.agent.plan(batch, self._predict_generator).cpu()
         if not deterministic:
-            noise = torch.stack([self.agent.noise.sample(self._predict_generator) for _ in batch])
-            action = (action + noise).clamp(-1.0, 1.0)
+            action = (action + self._predict_noise(len(batch))).clamp(-1.0, 1.0)
         env_action = self.agent.to_env_action(action)
         return (env_action[0] if obs.ndim == 1 else env_action), None
+
+    def _predict_noise(self, n: int) -> torch.Tensor:
+        train = self.agent.noise
+        processes = getattr(self, "_predict_processes", [])
+        while len(processes) < n:
+            processes.append(copy.deepcopy(train))
+            processes[-1].reset()
+        self._predict_processes = processes
+        samples = []
+        for process in processes[:n]:
+            process.steps = train.steps  # the training noise's current decay scale
+            samples.append(process.sample(self._predict_generator))
+        return torch.stack(samples)
 
     def save(self, path: str | Path) -> Path:
         """Save a checkpoint directory at `path` (the replay buffer if `save_replay`)."""

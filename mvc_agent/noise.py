@@ -11,7 +11,8 @@ class OrnsteinUhlenbeckNoise:
     """Temporally correlated noise x <- x + theta (mu - x) dt + sigma sqrt(dt) N(0, 1), mu = 0.
 
     The sample returned is `scale * x`, where `scale` falls linearly from 1 to `final_scale`
-    over `decay_steps` calls of `sample`. `reset_episode` zeroes x (a new episode);
+    over `decay_steps` env steps (calls of `sample`, plus `skip` for steps that drew no noise,
+    such as uniformly random warm-up actions). `reset_episode` zeroes x (a new episode);
     `reset` also restarts the decay (a transfer starts exploring afresh).
     """
 
@@ -42,6 +43,10 @@ class OrnsteinUhlenbeckNoise:
         scale = self.scale
         self.steps += 1
         return scale * self.x
+
+    def skip(self) -> None:
+        """Count an env step that drew no noise: the decay goes on, the process state stays."""
+        self.steps += 1
 
     def reset_episode(self) -> None:
         """Zero the process state at an episode start; the decay goes on."""

@@ -110,3 +110,24 @@ def test_learn_records_episodes_and_evaluations_including_step_zero():
 def test_a_non_box_env_is_refused_with_a_clear_message():
     with pytest.raises(ValueError, match="Box action space"):
         MVC(gym.make("CartPole-v1"))
+
+
+def test_stochastic_predict_leaves_the_training_noise_alone():
+    model = MVC(gym.make("PendulumXi-v0"), seed=0, config=MVCConfig(**TINY))
+    model.learn(30)
+    noise = model.agent.noise
+    x, steps, generator = noise.x.clone(), noise.steps, model.agent.generator.get_state()
+    obs = np.zeros((4, 3), dtype=np.float32)
+    state = model._predict_generator.get_state()
+    quiet = model.predict(obs, deterministic=True)[0]
+    model._predict_generator.set_state(state)
+    noisy = model.predict(obs, deterministic=False)[0]
+    assert not np.array_equal(quiet, noisy)
+    assert torch.equal(noise.x, x) and noise.steps == steps
+    assert torch.equal(model.agent.generator.get_state(), generator)
+
+
+def test_noise_decay_counts_random_warm_up_steps():
+    model = MVC(gym.make("PendulumXi-v0"), seed=0, config=MVCConfig(**TINY, random_steps=20))
+    model.learn(30)
+    assert model.agent.noise.steps == 30
