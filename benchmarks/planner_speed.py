@@ -28,18 +28,6 @@ from mvc_agent.planner import Planner, objective, plan_reference
 OBS_DIM, ACT_DIM, STARTS, K, GAMMA = 17, 6, 200, 10, 0.99
 
 
-def timed(fn, repeats: int) -> float:
-    """Median wall time of `fn()` in ms after two warm-up calls."""
-    fn()
-    fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append((time.perf_counter() - start) * 1e3)
-    return statistics.median(times)
-
-
 def trained_quality(path: str, n: int) -> None:
     """Objective gap of the bf16 planner's choices against fp32 on a trained checkpoint."""
     from mvc_agent.checkpoint import load_checkpoint
@@ -92,11 +80,12 @@ def main() -> None:
             obs, K, GAMMA, generator=torch.Generator().manual_seed(seed)),
     }
     if args.compile:
-        compiled = torch.compile(fast32._evaluate)
-        fast32c = Planner(nets, STARTS, bf16=False)
-        fast32c._evaluate = compiled
-        variants["fast fp32 + torch.compile"] = lambda obs, seed: fast32c.plan(
-            obs, K, GAMMA, generator=torch.Generator().manual_seed(seed))
+        for bf16, label in ((False, "fp32"), (True, "bf16")):
+            planner = Planner(nets, STARTS, bf16=bf16)
+            planner._evaluate = torch.compile(Planner._evaluate, dynamic=False)
+            variants[f"fast {label} + torch.compile"] = (
+                lambda obs, seed, planner=planner: planner.plan(
+                    obs, K, GAMMA, generator=torch.Generator().manual_seed(seed)))
 
     # Quality: objective of each variant's choice, rescored in fp32, against the eager choice.
     quality = {}
@@ -115,14 +104,23 @@ def main() -> None:
     print(f"planner speed: {STARTS} starts x {K} Adam steps, obs {OBS_DIM}, act {ACT_DIM}, "
           f"paper sizes (f_T, f_R 2x512; f_V 256-256-128-128); torch {torch.__version__}, "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}")
+    print(f"medians of {args.repeats} interleaved rounds")
     print(f"{'variant':28s} {'1 thread ms':>12s} {'2 threads ms':>13s} "
           f"{'max objective gap':>18s} {'same action':>12s}")
     obs = states[0]
-    for name, fn in variants.items():
-        ms = []
-        for threads in (1, 2):
-            torch.set_num_threads(threads)
-            ms.append(timed(lambda fn=fn: fn(obs, 0), args.repeats))
+    # Interleaved rounds (each variant once per round), so a change of load hits all alike.
+    times = {(name, threads): [] for name in variants for threads in (1, 2)}
+    for threads in (1, 2):
+        torch.set_num_threads(threads)
+        for name, fn in variants.items():
+            fn(obs, 0), fn(obs, 0)  # warm-up
+        for _ in range(args.repeats):
+            for name, fn in variants.items():
+                start = time.perf_counter()
+                fn(obs, 0)
+                times[name, threads].append((time.perf_counter() - start) * 1e3)
+    for name in variants:
+        ms = [statistics.median(times[name, threads]) for threads in (1, 2)]
         gap, same = quality[name]
         print(f"{name:28s} {ms[0]:12.1f} {ms[1]:13.1f} {gap * 100:17.3f}% "
               f"{same:>6d}/{len(states)}")
