@@ -3,6 +3,7 @@
 #
 #   bash benchmarks/paper_results.sh STAGE...      stages: pendulum invpend cheetah
 #                                                  ablation-planner ablation-value export
+#   AGENTS="mvc" bash benchmarks/paper_results.sh invpend     only these agents of a stage
 #
 # Each stage is one or more `mvc bench` commands writing under results/ (checkpoints included,
 # not in git). A bench resumes: run a stage again after an interruption and only its unfinished
@@ -13,25 +14,32 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 MVC=${MVC:-.venv/bin/mvc}
 DATA=docs/data
+BASELINES="sb3-contrib:TRPO sb3:PPO sb3:TD3 sb3:SAC sb3:DDPG"
+
+agents() {  # --agent flags: $AGENTS if set (agents of a stage run apart, e.g. in two processes)
+    local spec
+    for spec in ${AGENTS:-$*}; do printf -- '--agent %s ' "$spec"; done
+}
 
 pendulum() {  # Table 3 and Fig. 3 on PendulumXi-v0: 6 agents x 3 seeds, Hard and Harder
-    "$MVC" bench --env PendulumXi-v0 --agent mvc --agent sb3-contrib:TRPO --agent sb3:PPO \
-        --agent sb3:TD3 --agent sb3:SAC --agent sb3:DDPG \
+    # shellcheck disable=SC2046
+    "$MVC" bench --env PendulumXi-v0 $(agents mvc $BASELINES) \
         --agent-config "$DATA/table3_pendulum/agents.yaml" --seeds 3 --source-steps 8000 \
         --target-steps 3000 --eval-every 1000 --eval-episodes 5 --out results/table3_pendulum
 }
 
 invpend() {  # Table 3 and Fig. 3 on InvertedPendulumXi-v0: 6 agents x 3 seeds, Harder
-    "$MVC" bench --env InvertedPendulumXi-v0 --variant harder --agent mvc \
-        --agent sb3-contrib:TRPO --agent sb3:PPO --agent sb3:TD3 --agent sb3:SAC --agent sb3:DDPG \
+    # shellcheck disable=SC2046
+    "$MVC" bench --env InvertedPendulumXi-v0 --variant harder $(agents mvc $BASELINES) \
         --agent-config "$DATA/table3_invpend/agents.yaml" --seeds 3 --source-steps 6000 \
-        --target-steps 2000 --eval-every 1000 --eval-episodes 3 --out results/table3_invpend
+        --target-steps 2000 --eval-every 1000 --eval-episodes 2 --out results/table3_invpend
 }
 
 cheetah() {  # the bigger task at a reduced budget: HalfCheetahXi-v0 -> Harder, 1 seed
-    "$MVC" bench --env HalfCheetahXi-v0 --variant harder --agent mvc --agent sb3:TD3 \
+    # shellcheck disable=SC2046
+    "$MVC" bench --env HalfCheetahXi-v0 --variant harder $(agents mvc sb3:TD3) \
         --agent-config "$DATA/cheetah/agents.yaml" --seeds 1 --source-steps 20000 \
-        --target-steps 5000 --eval-every 2500 --eval-episodes 3 --out results/cheetah
+        --target-steps 5000 --eval-every 5000 --eval-episodes 2 --out results/cheetah
 }
 
 ablation_planner() {  # Sec. 6.3: planner starts x Adam steps, fine-tuning the pendulum sources
@@ -49,7 +57,7 @@ ablation_planner() {  # Sec. 6.3: planner starts x Adam steps, fine-tuning the p
 
 ablation_value() {  # value TD on the current transition (paper Eq. 5) instead of replay batches
     "$MVC" bench --env PendulumXi-v0 --variant harder --agent mvc \
-        --agent-config "$DATA/ablation_value/agents.yaml" --seeds 3 --source-steps 8000 \
+        --agent-config "$DATA/ablation_value/agents.yaml" --seeds 2 --source-steps 8000 \
         --target-steps 3000 --eval-every 1000 --eval-episodes 5 --out results/ablation_value
 }
 
