@@ -3,6 +3,7 @@
 #
 #   bash benchmarks/paper_results.sh STAGE...      stages: pendulum invpend cheetah
 #                                                  ablation-planner ablation-value export
+#                                                  cheetah-full (the paper's scale, Ray)
 #   AGENTS="mvc" bash benchmarks/paper_results.sh invpend     only these agents of a stage
 #
 # Each stage is one or more `mvc bench` commands writing under results/ (checkpoints included,
@@ -42,6 +43,14 @@ cheetah() {  # the bigger task at a reduced budget: HalfCheetahXi-v0 -> Harder, 
         --target-steps 5000 --eval-every 5000 --eval-episodes 2 --out results/cheetah
 }
 
+cheetah_full() {  # the paper's scale, for a bigger machine: RAY_ADDRESS=auto joins a cluster
+    # shellcheck disable=SC2046
+    "$MVC" bench --env HalfCheetahXi-v0 $(agents mvc sb3:DDPG sb3-contrib:TRPO sb3:TD3 sb3:SAC) \
+        --agent-config "$DATA/cheetah/agents_full.yaml" --seeds 3 --source-steps 1000000 \
+        --target-steps 200000 --eval-every 10000 --eval-episodes 10 --backend ray \
+        ${RAY_ADDRESS:+--ray-address "$RAY_ADDRESS"} --out results/cheetah_full
+}
+
 ablation_planner() {  # Sec. 6.3: planner starts x Adam steps, fine-tuning the pendulum sources
     for setting in "1000 0" "200 0" "200 4"; do
         read -r starts k <<<"$setting"
@@ -76,16 +85,17 @@ export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables
     done
 }
 
-[ $# -gt 0 ] || { sed -n 2,11p "$0"; exit 2; }
+[ $# -gt 0 ] || { sed -n 2,13p "$0"; exit 2; }
 for stage in "$@"; do
     case "$stage" in
         pendulum) pendulum ;;
         invpend) invpend ;;
         cheetah) cheetah ;;
+        cheetah-full) cheetah_full ;;
         ablation-planner) ablation_planner ;;
         ablation-value) ablation_value ;;
         export) export_results ;;
-        *) echo "unknown stage $stage; stages: pendulum invpend cheetah ablation-planner ablation-value export" >&2
+        *) echo "unknown stage $stage; stages: pendulum invpend cheetah cheetah-full ablation-planner ablation-value export" >&2
            exit 2 ;;
     esac
 done
