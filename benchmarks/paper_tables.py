@@ -1,14 +1,16 @@
-"""The ablation tables of docs/RESULTS.md (paper Sec. 6.3), from the exported result files.
+"""The tables of docs/RESULTS.md's reproduction of the paper, from the exported result files.
 
-Reads the bench results that `bash benchmarks/paper_results.sh ablation-planner ablation-value
-export` writes under docs/data/ and prints two Markdown tables:
+Reads the bench results that `bash benchmarks/paper_results.sh ... export` writes under
+docs/data/ and prints Markdown tables:
 
+- Table 3: the final evaluation after training from scratch, per agent, beside the paper's;
+- Fig. 3 in numbers: zero-shot, final, AUC and steps to 90 % of the source score per target;
 - planner starts x Adam steps, fine-tuning MVC's PendulumXi-v0 sources on Harder (the 200 x 10
   row is the `pendulum` stage's own Harder phase: the same sources and protocol);
 - value TD on the current transition (paper Eq. 5) against replay minibatches, from scratch and
   on Harder (the replay row is again the `pendulum` stage's MVC).
 
-    .venv/bin/python benchmarks/ablations.py [--data docs/data]
+    .venv/bin/python benchmarks/paper_tables.py [--data docs/data]
 """
 
 from __future__ import annotations
@@ -22,6 +24,41 @@ from mvc_agent.bench.report import summarize, summarize_source
 from mvc_agent.bench.store import load_records
 
 ENV, TARGET = "PendulumXi-v0", "harder"
+BENCHES = ["table3_pendulum", "table3_invpend", "cheetah"]
+PAPER_TABLE3 = {  # paper Table 3: scores of the source agents, mean of 10 evaluations
+    "PendulumXi-v0": {"mvc": -163.1, "sb3:DDPG": -124.7, "sb3-contrib:TRPO": -110.9},
+    "InvertedPendulumXi-v0": {"mvc": 1000.0, "sb3:DDPG": 1000.0, "sb3-contrib:TRPO": 1000.0},
+    "HalfCheetahXi-v0": {"mvc": 3276.3, "sb3:DDPG": 3391.6, "sb3-contrib:TRPO": 4273.4},
+}
+
+
+def _records(data: Path, directory: str) -> list[dict]:
+    path = data / directory
+    return load_records(path) if path.is_dir() else []
+
+
+def table3(data: Path) -> str:
+    rows = []
+    for directory in BENCHES:
+        for row in summarize_source(_records(data, directory)):
+            paper = PAPER_TABLE3.get(row.env_id, {}).get(row.agent)
+            rows.append([row.env_id, row.agent, str(len(row.finals)), str(row.steps),
+                         _fmt(row.final), ", ".join(f"{v:.1f}" for v in row.finals.values()),
+                         "" if paper is None else f"{paper:.1f}"])
+    head = ["env", "agent", "seeds", "steps", "final (ours)", "per seed", "paper Table 3"]
+    return _markdown(head, rows)
+
+
+def transfer(data: Path) -> str:
+    rows = []
+    for directory in BENCHES:
+        for row in summarize(_records(data, directory)):
+            steps = "—" if row.steps is None else f"{row.steps[0]:.0f}"
+            rows.append([f"{row.env_id} → {row.phase}", row.agent, str(len(row.seeds)),
+                         _fmt(row.source), _fmt(row.zero_shot), _fmt(row.final), _fmt(row.auc),
+                         f"{steps} ({row.reached}/{len(row.seeds)})"])
+    head = ["target", "agent", "seeds", "source", "zero-shot", "final", "AUC", "steps to 90 %"]
+    return _markdown(head, rows)
 
 
 def _mvc(records: list[dict]) -> list[dict]:
@@ -52,8 +89,7 @@ def planner_table(data: Path) -> str:
                                  (200, 0, "ablation_planner/starts200_k0"),
                                  (200, 4, "ablation_planner/starts200_k4"),
                                  (200, 10, "table3_pendulum")]:
-        path = data / directory
-        records = _mvc(load_records(path)) if path.is_dir() else []
+        records = _mvc(_records(data, directory))
         if records:
             rows.append([f"{starts} × {k}", *_transfer_cells(records)])
     head = ["starts × Adam steps", "seeds", "zero-shot", "final", "AUC", "steps to 90 %",
@@ -65,8 +101,7 @@ def value_table(data: Path) -> str:
     rows = []
     for name, directory in [("replay minibatches of 256 (`pendulum-short`)", "table3_pendulum"),
                             ("current transition only (paper Eq. 5)", "ablation_value")]:
-        path = data / directory
-        records = _mvc(load_records(path)) if path.is_dir() else []
+        records = _mvc(_records(data, directory))
         if not records:
             continue
         (source,) = [s for s in summarize_source(records) if s.env_id == ENV]
@@ -85,7 +120,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=Path, default=Path("docs/data"))
     args = parser.parse_args()
-    print(f"Planner starts x Adam steps, {ENV} -> {TARGET} (mean ± std over seeds):\n")
+    print("Training from scratch (paper Table 3), mean ± std over seeds:\n")
+    print(table3(args.data))
+    print("\nTransfer (paper Fig. 3), mean ± std over seeds; steps to 90 %: mean over the seeds "
+          "that reach it (reached/seeds):\n")
+    print(transfer(args.data))
+    print(f"\nPlanner starts x Adam steps, {ENV} -> {TARGET} (mean ± std over seeds):\n")
     print(planner_table(args.data))
     print(f"\nValue learning, {ENV} from scratch and -> {TARGET}:\n")
     print(value_table(args.data))
