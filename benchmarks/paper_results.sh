@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The runs behind docs/RESULTS.md's reproduction of the paper (Table 3, Fig. 3, Sec. 6.3).
 #
-#   bash benchmarks/paper_results.sh STAGE...      stages: pendulum invpend cheetah
+#   bash benchmarks/paper_results.sh STAGE...      stages: pendulum pendulum-onpolicy invpend cheetah
 #                                                  ablation-planner ablation-value export
 #                                                  cheetah-full (the paper's scale, Ray)
 #   AGENTS="mvc" bash benchmarks/paper_results.sh invpend     only these agents of a stage
@@ -27,6 +27,13 @@ pendulum() {  # Table 3 and Fig. 3 on PendulumXi-v0: 6 agents x 3 seeds, Hard an
     "$MVC" bench --env PendulumXi-v0 $(agents mvc $BASELINES) \
         --agent-config "$DATA/table3_pendulum/agents.yaml" --seeds 3 --source-steps 8000 \
         --target-steps 3000 --eval-every 1000 --eval-episodes 5 --out results/table3_pendulum
+}
+
+pendulum_onpolicy() {  # TRPO and PPO with a source budget that lets them reach the others' score
+    # shellcheck disable=SC2046
+    "$MVC" bench --env PendulumXi-v0 $(agents sb3-contrib:TRPO sb3:PPO) \
+        --agent-config "$DATA/table3_pendulum/agents.yaml" --seeds 3 --source-steps 100000 \
+        --target-steps 3000 --eval-every 1000 --eval-episodes 5 --out results/pendulum_onpolicy
 }
 
 invpend() {  # Table 3 and Fig. 3 on InvertedPendulumXi-v0: 6 agents x 3 seeds, Harder
@@ -72,7 +79,7 @@ ablation_value() {  # value TD on the current transition (paper Eq. 5) instead o
 
 export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables and curves
     local name
-    for dir in results/table3_pendulum results/table3_invpend results/cheetah \
+    for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/cheetah \
                results/ablation_planner/* results/ablation_value; do
         [ -f "$dir/bench.json" ] || continue
         name=${dir#results/}
@@ -89,13 +96,14 @@ export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables
 for stage in "$@"; do
     case "$stage" in
         pendulum) pendulum ;;
+        pendulum-onpolicy) pendulum_onpolicy ;;
         invpend) invpend ;;
         cheetah) cheetah ;;
         cheetah-full) cheetah_full ;;
         ablation-planner) ablation_planner ;;
         ablation-value) ablation_value ;;
         export) export_results ;;
-        *) echo "unknown stage $stage; stages: pendulum invpend cheetah cheetah-full ablation-planner ablation-value export" >&2
+        *) echo "unknown stage $stage; stages: pendulum pendulum-onpolicy invpend cheetah cheetah-full ablation-planner ablation-value export" >&2
            exit 2 ;;
     esac
 done

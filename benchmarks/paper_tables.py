@@ -24,7 +24,7 @@ from mvc_agent.bench.report import summarize, summarize_source
 from mvc_agent.bench.store import load_records
 
 ENV, TARGET = "PendulumXi-v0", "harder"
-BENCHES = ["table3_pendulum", "table3_invpend", "cheetah"]
+BENCHES = ["table3_pendulum", "pendulum_onpolicy", "table3_invpend", "cheetah"]
 PAPER_TABLE3 = {  # paper Table 3: scores of the source agents, mean of 10 evaluations
     "PendulumXi-v0": {"mvc": -163.1, "sb3:DDPG": -124.7, "sb3-contrib:TRPO": -110.9},
     "InvertedPendulumXi-v0": {"mvc": 1000.0, "sb3:DDPG": 1000.0, "sb3-contrib:TRPO": 1000.0},
