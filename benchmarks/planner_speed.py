@@ -112,7 +112,7 @@ def main() -> None:
     times = {(name, threads): [] for name in variants for threads in (1, 2)}
     for threads in (1, 2):
         torch.set_num_threads(threads)
-        for name, fn in variants.items():
+        for fn in variants.values():
             fn(obs, 0), fn(obs, 0)  # warm-up
         for _ in range(args.repeats):
             for name, fn in variants.items():

@@ -7,11 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 from typer.testing import CliRunner
 
 from cli import app
 from mvc_agent.bench import store
-from mvc_agent.bench.report import summarize
+from mvc_agent.bench.report import summarize, summarize_source
 
 runner = CliRunner()
 TINY = "test_bench_agents:make_tiny_agent"
@@ -129,3 +130,48 @@ def test_agent_config_may_name_other_agents_but_not_misspelt_ones(tmp_path: Path
                                  "--out", str(out), "--variant", "hard", "--seeds", "1"])
     assert result.exit_code == 0, result.output
     assert "1 runs in" in result.output and "2 phases computed, 0 reused" in result.output
+
+
+MVC_TINY = ("{transition_hidden: [16], reward_hidden: [16], termination_hidden: [16], "
+            "value_hidden: [16], planner_starts: 8, model_batch_size: 16, value_batch_size: 16, "
+            "buffer_size: 500, value_td: replay, model_train_every: 10, transfer_k: 2")
+
+
+def test_source_from_fine_tunes_the_given_sources_with_the_specs_planner_settings(tmp_path: Path):
+    first, second = tmp_path / "first", tmp_path / "second"
+    config = tmp_path / "agents.yaml"
+    config.write_text(f"mvc: {MVC_TINY}}}\n")
+    small = [*SMALL_RUN, "--variant", "harder", "--seeds", "1", "--agent", "mvc",
+             "--agent-config", str(config)]
+    assert runner.invoke(app, ["bench", *small, "--out", str(first)]).exit_code == 0
+    config.write_text(f"mvc: {MVC_TINY}, planner_starts: 5, transfer_k: 3}}\n")
+    result = runner.invoke(app, ["bench", *small, "--source-from", str(first), "--out", str(second)])
+    assert result.exit_code == 0, result.output
+    from mvc_agent import MVC
+
+    run = second / "PendulumXi-v0" / "mvc" / "seed_0"
+    record = store.read_json(run / "results.json")
+    assert record["phases"]["source"]["steps"] == 0
+    assert record["phases"]["source"]["source_from"].startswith(str(first))
+    tuned = MVC.load(run / "harder" / "model").agent
+    assert (tuned.config.planner_starts, tuned.config.transfer_k, tuned.k) == (5, 3, 3)
+    original = MVC.load(first / "PendulumXi-v0" / "mvc" / "seed_0" / "source" / "model").agent
+    copied = MVC.load(run / "source" / "model").agent
+    for name, value in original.nets.state_dict().items():
+        assert torch.equal(value, copied.nets.state_dict()[name]), name
+    # The from-scratch table counts only sources trained in the bench.
+    assert summarize_source(store.load_records(second)) == []
+    assert [r.agent for r in summarize_source(store.load_records(first))] == ["mvc"]
+
+
+def test_source_from_refuses_settings_a_trained_agent_cannot_take(tmp_path: Path):
+    first, second = tmp_path / "first", tmp_path / "second"
+    config = tmp_path / "agents.yaml"
+    config.write_text(f"mvc: {MVC_TINY}}}\n")
+    small = [*SMALL_RUN, "--variant", "harder", "--seeds", "1", "--agent", "mvc",
+             "--agent-config", str(config)]
+    assert runner.invoke(app, ["bench", *small, "--out", str(first)]).exit_code == 0
+    config.write_text(f"mvc: {MVC_TINY.replace('value_hidden: [16]', 'value_hidden: [32]')}}}\n")
+    result = runner.invoke(app, ["bench", *small, "--source-from", str(first), "--out", str(second)])
+    assert result.exit_code == 2 and "Traceback" not in result.stderr
+    assert "cannot change value_hidden (agent: [16], asked: [32])" in " ".join(result.stderr.split())
