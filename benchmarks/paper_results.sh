@@ -81,7 +81,7 @@ export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables
     local name
     for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/cheetah \
                results/ablation_planner/* results/ablation_value; do
-        [ -f "$dir/bench.json" ] || continue
+        [ -n "$(find "$dir" -name results.json 2>/dev/null | head -1)" ] || continue  # no finished run
         name=${dir#results/}
         (cd "$dir" && find . -name '*.json' -print0) | while IFS= read -r -d '' file; do
             install -D -m 644 "$dir/$file" "$DATA/$name/$file"
