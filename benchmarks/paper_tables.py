@@ -10,12 +10,17 @@ docs/data/ and prints Markdown tables:
 - value TD on the current transition (paper Eq. 5) against replay minibatches, from scratch and
   on Harder (the replay row is again the `pendulum` stage's MVC).
 
-    .venv/bin/python benchmarks/paper_tables.py [--data docs/data]
+    .venv/bin/python benchmarks/paper_tables.py [--data docs/data] [--write docs/RESULTS.md]
+
+With `--write`, each block of the file between `<!-- table:NAME -->` and `<!-- /table -->` is
+replaced by the table NAME (table3, transfer-<env id>, planner, value), so the file's tables are
+regenerated in place.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 from pathlib import Path
 
 import numpy as np
@@ -49,10 +54,12 @@ def table3(data: Path) -> str:
     return _markdown(head, rows)
 
 
-def transfer(data: Path) -> str:
+def transfer(data: Path, env_id: str | None = None) -> str:
     rows = []
     for directory in BENCHES:
         for row in summarize(_records(data, directory)):
+            if env_id is not None and row.env_id != env_id:
+                continue
             steps = "—" if row.steps is None else f"{row.steps[0]:.0f}"
             rows.append([f"{row.env_id} → {row.phase}", row.agent, str(len(row.seeds)),
                          _fmt(row.source), _fmt(row.zero_shot), _fmt(row.final), _fmt(row.auc),
@@ -116,19 +123,45 @@ def _markdown(head: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
 
 
+def tables(data: Path) -> dict[str, str]:
+    """Every table by name."""
+    named = {"table3": table3(data), "planner": planner_table(data), "value": value_table(data)}
+    for env_id in PAPER_TABLE3:
+        named[f"transfer-{env_id}"] = transfer(data, env_id)
+    return named
+
+
+def write(path: Path, named: dict[str, str]) -> None:
+    """Replace the marked table blocks of ``path``; ``ValueError`` for an unknown name."""
+    def replace(match: re.Match) -> str:
+        name = match.group(1)
+        if name not in named:
+            raise ValueError(f"{path}: unknown table {name!r}; tables: {', '.join(named)}")
+        return f"<!-- table:{name} -->\n{named[name]}\n<!-- /table -->"
+
+    text = path.read_text()
+    path.write_text(re.sub(r"<!-- table:(\S+) -->\n.*?<!-- /table -->", replace, text, flags=re.S))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=Path, default=Path("docs/data"))
+    parser.add_argument("--write", type=Path, help="Markdown file whose marked tables to refresh.")
     args = parser.parse_args()
+    named = tables(args.data)
+    if args.write:
+        write(args.write, named)
+        print(f"refreshed the tables of {args.write}")
+        return
     print("Training from scratch (paper Table 3), mean ± std over seeds:\n")
-    print(table3(args.data))
+    print(named["table3"])
     print("\nTransfer (paper Fig. 3), mean ± std over seeds; steps to 90 %: mean over the seeds "
           "that reach it (reached/seeds):\n")
     print(transfer(args.data))
     print(f"\nPlanner starts x Adam steps, {ENV} -> {TARGET} (mean ± std over seeds):\n")
-    print(planner_table(args.data))
+    print(named["planner"])
     print(f"\nValue learning, {ENV} from scratch and -> {TARGET}:\n")
-    print(value_table(args.data))
+    print(named["value"])
 
 
 if __name__ == "__main__":
