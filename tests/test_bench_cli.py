@@ -137,15 +137,22 @@ MVC_TINY = ("{transition_hidden: [16], reward_hidden: [16], termination_hidden: 
             "buffer_size: 500, value_td: replay, model_train_every: 10, transfer_k: 2")
 
 
-def test_source_from_fine_tunes_the_given_sources_with_the_specs_planner_settings(tmp_path: Path):
+def _fine_tune_from_a_tiny_mvc_bench(tmp_path: Path, settings: str):
+    """Run a tiny MVC bench, then a second one from its sources with ``settings`` (YAML)."""
     first, second = tmp_path / "first", tmp_path / "second"
     config = tmp_path / "agents.yaml"
     config.write_text(f"mvc: {MVC_TINY}}}\n")
     small = [*SMALL_RUN, "--variant", "harder", "--seeds", "1", "--agent", "mvc",
              "--agent-config", str(config)]
     assert runner.invoke(app, ["bench", *small, "--out", str(first)]).exit_code == 0
-    config.write_text(f"mvc: {MVC_TINY}, planner_starts: 5, transfer_k: 3}}\n")
+    config.write_text(f"mvc: {settings}\n")
     result = runner.invoke(app, ["bench", *small, "--source-from", str(first), "--out", str(second)])
+    return first, second, result
+
+
+def test_source_from_fine_tunes_the_given_sources_with_the_specs_planner_settings(tmp_path: Path):
+    first, second, result = _fine_tune_from_a_tiny_mvc_bench(
+        tmp_path, f"{MVC_TINY}, planner_starts: 5, transfer_k: 3}}")
     assert result.exit_code == 0, result.output
     from mvc_agent import MVC
 
@@ -165,13 +172,7 @@ def test_source_from_fine_tunes_the_given_sources_with_the_specs_planner_setting
 
 
 def test_source_from_refuses_settings_a_trained_agent_cannot_take(tmp_path: Path):
-    first, second = tmp_path / "first", tmp_path / "second"
-    config = tmp_path / "agents.yaml"
-    config.write_text(f"mvc: {MVC_TINY}}}\n")
-    small = [*SMALL_RUN, "--variant", "harder", "--seeds", "1", "--agent", "mvc",
-             "--agent-config", str(config)]
-    assert runner.invoke(app, ["bench", *small, "--out", str(first)]).exit_code == 0
-    config.write_text(f"mvc: {MVC_TINY.replace('value_hidden: [16]', 'value_hidden: [32]')}}}\n")
-    result = runner.invoke(app, ["bench", *small, "--source-from", str(first), "--out", str(second)])
+    _, _, result = _fine_tune_from_a_tiny_mvc_bench(
+        tmp_path, f"{MVC_TINY.replace('value_hidden: [16]', 'value_hidden: [32]')}}}")
     assert result.exit_code == 2 and "Traceback" not in result.stderr
     assert "cannot change value_hidden (agent: [16], asked: [32])" in " ".join(result.stderr.split())
