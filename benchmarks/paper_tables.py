@@ -29,7 +29,9 @@ from mvc_agent.bench.report import summarize, summarize_source
 from mvc_agent.bench.store import load_records
 
 ENV, TARGET = "PendulumXi-v0", "harder"
-BENCHES = ["table3_pendulum", "pendulum_onpolicy", "table3_invpend", "cheetah"]
+BENCHES = {"table3_pendulum": "", "pendulum_onpolicy": " (100k source steps)",
+           "table3_invpend": "", "cheetah": ""}
+"""Bench directories under the data directory, and what their agent names get appended."""
 PAPER_TABLE3 = {  # paper Table 3: scores of the source agents, mean of 10 evaluations
     "PendulumXi-v0": {"mvc": -163.1, "sb3:DDPG": -124.7, "sb3-contrib:TRPO": -110.9},
     "InvertedPendulumXi-v0": {"mvc": 1000.0, "sb3:DDPG": 1000.0, "sb3-contrib:TRPO": 1000.0},
@@ -44,10 +46,10 @@ def _records(data: Path, directory: str) -> list[dict]:
 
 def table3(data: Path) -> str:
     rows = []
-    for directory in BENCHES:
+    for directory, label in BENCHES.items():
         for row in summarize_source(_records(data, directory)):
             paper = PAPER_TABLE3.get(row.env_id, {}).get(row.agent)
-            rows.append([row.env_id, row.agent, str(len(row.finals)), str(row.steps),
+            rows.append([row.env_id, row.agent + label, str(len(row.finals)), str(row.steps),
                          _fmt(row.final), ", ".join(f"{v:.1f}" for v in row.finals.values()),
                          "" if paper is None else f"{paper:.1f}"])
     head = ["env", "agent", "seeds", "steps", "final (ours)", "per seed", "paper Table 3"]
@@ -56,12 +58,12 @@ def table3(data: Path) -> str:
 
 def transfer(data: Path, env_id: str | None = None) -> str:
     rows = []
-    for directory in BENCHES:
+    for directory, label in BENCHES.items():
         for row in summarize(_records(data, directory)):
             if env_id is not None and row.env_id != env_id:
                 continue
             steps = "—" if row.steps is None else f"{row.steps[0]:.0f}"
-            rows.append([f"{row.env_id} → {row.phase}", row.agent, str(len(row.seeds)),
+            rows.append([f"{row.env_id} → {row.phase}", row.agent + label, str(len(row.seeds)),
                          _fmt(row.source), _fmt(row.zero_shot), _fmt(row.final), _fmt(row.auc),
                          f"{steps} ({row.reached}/{len(row.seeds)})"])
     head = ["target", "agent", "seeds", "source", "zero-shot", "final", "AUC", "steps to 90 %"]
