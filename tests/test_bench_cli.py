@@ -151,8 +151,9 @@ def _fine_tune_from_a_tiny_mvc_bench(tmp_path: Path, settings: str):
 
 
 def test_source_from_fine_tunes_the_given_sources_with_the_specs_planner_settings(tmp_path: Path):
+    # Only the fields set explicitly apply: the paper preset's 512-wide networks do not.
     first, second, result = _fine_tune_from_a_tiny_mvc_bench(
-        tmp_path, f"{MVC_TINY}, planner_starts: 5, transfer_k: 3}}")
+        tmp_path, "{preset: paper, planner_starts: 5, transfer_k: 3}")
     assert result.exit_code == 0, result.output
     from mvc_agent import MVC
 

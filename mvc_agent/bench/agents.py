@@ -193,10 +193,19 @@ def load_agent(spec: AgentSpec, path: str, env: gym.Env, seed: int) -> Agent:
     if spec.kind in ("sb3", "sb3-contrib"):
         return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
     if spec.kind == "mvc":
-        # The spec's settings apply to what follows: a no-op on the bench's own source
-        # checkpoint, other planner or value-update settings on one from --source-from.
-        return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"),
-                                 config=mvc_config(spec.kwargs))
+        model = spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
+        # The fields the spec sets explicitly apply to what follows: a no-op on the bench's own
+        # source, other planner or value-update settings on one from --source-from.
+        fields = {k: v for k, v in spec.kwargs.items() if k not in ("preset", "device")}
+        if fields:
+            from dataclasses import replace
+
+            try:
+                config = replace(model.agent.config, **fields)
+            except TypeError as exc:
+                raise ValueError(f"agent 'mvc': {exc}") from None
+            model.agent.reconfigure(config)
+        return model
     fresh = make_agent(spec, env, seed)
     load = inspect.getattr_static(type(fresh), "load", None)
     if isinstance(load, (classmethod, staticmethod)):
