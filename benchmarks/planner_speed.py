@@ -5,7 +5,10 @@ planner in fp32 and in bf16, and optionally `torch.compile` of the fast fp32 ste
 reports the objective of the chosen action (scored in fp32) relative to the eager result over
 the same random starts, so a faster path is only kept if it chooses as well.
 
-    .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR]
+    .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR] [--gemm]
+
+`--gemm` also prints the throughput of the planner's widest GEMM (M x 512 by 512 x 512) in fp32
+and bf16 for M = 50 ... 3200, the floor under any planner on this CPU.
 
 Untrained networks give objectives near 0, where a relative gap is large for a tiny absolute
 one; `--checkpoint` also compares the chosen objectives on a trained run's networks and states
@@ -26,6 +29,27 @@ from mvc_agent.networks import MVCNetworks
 from mvc_agent.planner import Planner, objective, plan_reference
 
 OBS_DIM, ACT_DIM, STARTS, K, GAMMA = 17, 6, 200, 10, 0.99
+
+
+def gemm_throughput(repeats: int) -> None:
+    """Median time and GFLOP/s of an (M, 512) x (512, 512) GEMM, fp32 and bf16, 1 thread."""
+    torch.set_num_threads(1)
+    print("GEMM (M x 512) @ (512 x 512), 1 thread:")
+    for m in (50, 200, 800, 3200):
+        cells = []
+        for dtype in (torch.float32, torch.bfloat16):
+            a, w = torch.randn(m, 512).to(dtype), torch.randn(512, 512).to(dtype)
+            for _ in range(3):
+                a @ w
+            times = []
+            for _ in range(repeats):
+                start = time.perf_counter()
+                a @ w
+                times.append(time.perf_counter() - start)
+            seconds = statistics.median(times)
+            cells.append(f"{str(dtype).split('.')[1]} {seconds * 1e3:7.3f} ms "
+                         f"{2 * m * 512 * 512 / seconds / 1e9:6.0f} GFLOP/s")
+        print(f"  M = {m:4d}: " + "   ".join(cells))
 
 
 def trained_quality(path: str, n: int) -> None:
@@ -59,7 +83,10 @@ def main() -> None:
     parser.add_argument("--states", type=int, default=20, help="States to compare objectives on.")
     parser.add_argument("--compile", action="store_true", help="Also time torch.compile.")
     parser.add_argument("--checkpoint", help="Also compare objectives on this run's networks.")
+    parser.add_argument("--gemm", action="store_true", help="Also time the widest GEMM alone.")
     args = parser.parse_args()
+    if args.gemm:
+        gemm_throughput(args.repeats)
     if args.checkpoint:
         trained_quality(args.checkpoint, args.states)
     torch.set_flush_denormal(True)

@@ -232,12 +232,13 @@ class Planner:
     def _prepare_sa(self, names: list[str], dtype: torch.dtype) -> dict:
         split = [_split(getattr(self.nets, name).net, self.nets.obs_dim) for name in names]
         rest = [_fp32_and_low(s.rest, dtype) for s in split]
+        w_action = torch.cat([s.w_action for s in split])
         return {
             "sizes": [s.b_first.shape[0] for s in split],
             "w_state": torch.cat([s.w_state for s in split]),
             "b_first": torch.cat([s.b_first for s in split]),
-            "w_action": torch.cat([s.w_action for s in split]),
-            "w_action_t": torch.cat([s.w_action for s in split]).t().contiguous(),
+            "w_action": w_action,
+            "w_action_t": w_action.t().contiguous(),
             "rest32": [fp32 for fp32, _ in rest],
             "rest": [low for _, low in rest],
         }

@@ -170,14 +170,16 @@ def make_agent(spec: AgentSpec, env: gym.Env, seed: int) -> Agent:
     return spec.factory(env, seed, **spec.kwargs)
 
 
-def mvc_config(kwargs: dict[str, Any]) -> Any:
-    """The MVC config of a spec's keywords: ``preset`` (name or YAML path) plus field overrides."""
+def mvc_config(kwargs: dict[str, Any], base: Any = None) -> Any:
+    """The MVC config of a spec's keywords: ``preset`` (name or YAML path) plus field overrides;
+    with ``base``, the overrides apply to that config and the preset is not read."""
     from dataclasses import replace
 
     from mvc_agent import load_config
 
     fields = dict(kwargs)
-    config = load_config(fields.pop("preset", None))
+    preset = fields.pop("preset", None)
+    config = load_config(preset) if base is None else base
     try:
         return replace(config, **fields).validate()
     except TypeError as exc:
@@ -196,15 +198,9 @@ def load_agent(spec: AgentSpec, path: str, env: gym.Env, seed: int) -> Agent:
         model = spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
         # The fields the spec sets explicitly apply to what follows: a no-op on the bench's own
         # source, other planner or value-update settings on one from --source-from.
-        fields = {k: v for k, v in spec.kwargs.items() if k not in ("preset", "device")}
-        if fields:
-            from dataclasses import replace
-
-            try:
-                config = replace(model.agent.config, **fields)
-            except TypeError as exc:
-                raise ValueError(f"agent 'mvc': {exc}") from None
-            model.agent.reconfigure(config)
+        if set(spec.kwargs) - {"preset", "device"}:
+            fields = {k: v for k, v in spec.kwargs.items() if k != "device"}
+            model.agent.reconfigure(mvc_config(fields, base=model.agent.config))
         return model
     fresh = make_agent(spec, env, seed)
     load = inspect.getattr_static(type(fresh), "load", None)
