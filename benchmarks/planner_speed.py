@@ -1,18 +1,20 @@
 """Milliseconds per MVC decision: 200 starts x 10 Adam steps, paper network sizes, HalfCheetah dims.
 
 Compares, at 1 and 2 threads, the eager autograd planner (`plan_reference`) with the fast
-planner in fp32 and in bf16, and optionally `torch.compile` of the fast fp32 step. Each row
-reports the objective of the chosen action (scored in fp32) relative to the eager result over
-the same random starts, so a faster path is only kept if it chooses as well.
+planner in fp32 and in bf16, and optionally `torch.compile` of the fast planner's step; a
+faster path is only worth keeping if it chooses as well (see "Choice quality" below). The
+run also prints how much CPU time a hypervisor took meanwhile, which skews timings on a VM.
 
     .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR] [--gemm]
 
 `--gemm` also prints the throughput of the planner's widest GEMM (M x 512 by 512 x 512) in fp32
 and bf16 for M = 50 ... 3200, the floor under any planner on this CPU.
 
+Choice quality: the objective of each planner's choices, rescored in fp32, against the eager
+planner's from the same random starts, as a relative gap of the mean and the share of states
+within 1 %. The eager planner from other starts shows how much the choice varies by itself.
 Untrained networks give objectives near 0, where a relative gap is large for a tiny absolute
-one; `--checkpoint` also compares the chosen objectives on a trained run's networks and states
-from its replay buffer (saved with --save-buffer) or from N(0, 1).
+one; `--checkpoint DIR` also compares on a trained run's networks, at states its env visits.
 """
 
 from __future__ import annotations
@@ -52,105 +54,130 @@ def gemm_throughput(repeats: int) -> None:
         print(f"  M = {m:4d}: " + "   ".join(cells))
 
 
-def trained_quality(path: str, n: int) -> None:
-    """Objective gap of the bf16 planner's choices against fp32 on a trained checkpoint."""
+def visited_states(path: str, n: int) -> tuple[MVCNetworks, torch.Tensor, str]:
+    """A trained run's networks and `n` states its env id visits under the run's noisy policy."""
     from mvc_agent.checkpoint import load_checkpoint
+    from mvc_agent.loop import make_env
 
     agent, _, manifest = load_checkpoint(path)
-    nets = agent.nets
-    if len(agent.replay) >= n:
-        states = agent.replay.obs[torch.linspace(0, len(agent.replay) - 1, n).long()]
-    else:
-        states = torch.randn(n, agent.obs_dim)
-    gaps, same = [], 0
-    for i, s in enumerate(states):
-        s = s[None]
-        a32, j32 = Planner(nets, STARTS, bf16=False).plan(
-            s, K, GAMMA, generator=torch.Generator().manual_seed(i))
-        a16, _ = Planner(nets, STARTS, bf16=True).plan(
-            s, K, GAMMA, generator=torch.Generator().manual_seed(i))
+    env = make_env(manifest["env_id"])  # its default physics: the states only need to be typical
+    obs, _ = env.reset(seed=0)
+    states = []
+    while len(states) < n:
+        for _ in range(10):  # states 10 steps apart
+            obs, _, terminated, truncated, _ = env.step(agent.act(obs, explore=True))
+            if terminated or truncated:
+                obs, _ = env.reset()
+        states.append(torch.as_tensor(obs, dtype=torch.float32)[None])
+    return agent.nets, torch.stack(states), f"trained networks of {manifest['env_id']} ({path})"
+
+
+def quality(nets: MVCNetworks, states: torch.Tensor, variants: dict, k: int) -> dict:
+    """Per variant: mean objective of its choices (rescored in fp32) over the states, relative to
+    the eager planner's from the same starts, and on how many states it is within 1 % of it."""
+    def score(action, obs):
         with torch.no_grad():
-            j16 = objective(nets, s[:, None, :], a16[:, None, :], GAMMA, None).item()
-        gaps.append(abs(j16 - j32.item()) / max(abs(j32.item()), 1e-8))
-        same += int(torch.allclose(a16, a32, atol=1e-3))
-    print(f"trained networks of {manifest['env_id']} ({path}), {n} states: bf16 vs fp32 choice, "
-          f"max objective gap {max(gaps) * 100:.4f}%, same action {same}/{n}")
+            return objective(nets, obs, action, GAMMA, None).item()
+
+    ref = [score(plan_reference(nets, s, k, GAMMA, starts=STARTS,
+                                generator=torch.Generator().manual_seed(i))[0], s)
+           for i, s in enumerate(states)]
+    out = {}
+    for name, fn in variants.items():
+        got = [score(fn(s, i)[0], s) for i, s in enumerate(states)]
+        within = sum(abs(g - r) <= 0.01 * abs(r) for g, r in zip(got, ref, strict=True))
+        out[name] = (sum(got) / sum(ref) - 1.0, within)
+    return out
+
+
+def steal_ticks() -> int:
+    """CPU time the hypervisor took from this machine so far (/proc/stat), 0 where unknown."""
+    try:
+        with open("/proc/stat") as f:
+            return int(f.readline().split()[8])
+    except (OSError, IndexError, ValueError):
+        return 0
+
+
+def planners(nets: MVCNetworks, compile_too: bool) -> dict:
+    """The planners to compare, each as fn(obs, seed) -> (action, objective)."""
+    def seeded(plan):
+        return lambda obs, seed: plan(obs, K, GAMMA, generator=torch.Generator().manual_seed(seed))
+
+    variants = {
+        "eager autograd (fp32)": seeded(lambda obs, k, gamma, generator: plan_reference(
+            nets, obs, k, gamma, starts=STARTS, generator=generator)),
+        "fast fp32": seeded(Planner(nets, STARTS, bf16=False).plan),
+        "fast bf16 (default)": seeded(Planner(nets, STARTS, bf16=True).plan),
+    }
+    if compile_too:
+        for bf16, label in ((False, "fp32"), (True, "bf16")):
+            planner = Planner(nets, STARTS, bf16=bf16)
+            planner._evaluate = torch.compile(Planner._evaluate, dynamic=False)
+            variants[f"fast {label} + torch.compile"] = seeded(planner.plan)
+    return variants
+
+
+def print_quality(title: str, nets: MVCNetworks, states: torch.Tensor, compile_too: bool) -> None:
+    variants = planners(nets, compile_too)
+    reference = variants["eager autograd (fp32)"]
+    # The eager planner from other random starts: how much the choice varies by itself.
+    variants["eager, other starts"] = lambda obs, seed: reference(obs, seed + 1_000_000)
+    print(f"choice quality on {title}, {len(states)} states, against the eager planner "
+          f"from the same starts:")
+    print(f"  {'variant':28s} {'mean objective':>15s} {'within 1 %':>11s}")
+    for name, (mean_gap, within) in quality(nets, states, variants, K).items():
+        print(f"  {name:28s} {mean_gap * 100:+14.2f}% {within:>6d}/{len(states)}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=30)
-    parser.add_argument("--states", type=int, default=20, help="States to compare objectives on.")
+    parser.add_argument("--states", type=int, default=20, help="States to compare choices on.")
     parser.add_argument("--compile", action="store_true", help="Also time torch.compile.")
-    parser.add_argument("--checkpoint", help="Also compare objectives on this run's networks.")
+    parser.add_argument("--checkpoint", help="Also compare choices on this run's networks.")
     parser.add_argument("--gemm", action="store_true", help="Also time the widest GEMM alone.")
     args = parser.parse_args()
+    torch.set_flush_denormal(True)
     if args.gemm:
         gemm_throughput(args.repeats)
-    if args.checkpoint:
-        trained_quality(args.checkpoint, args.states)
-    torch.set_flush_denormal(True)
     torch.manual_seed(0)
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
-    states = torch.randn(args.states, 1, OBS_DIM)
-
-    def reference(obs, seed):
-        return plan_reference(nets, obs, K, GAMMA, starts=STARTS,
-                              generator=torch.Generator().manual_seed(seed))
-
-    fast32, fast16 = Planner(nets, STARTS, bf16=False), Planner(nets, STARTS, bf16=True)
-    variants = {
-        "eager autograd (fp32)": reference,
-        "fast fp32": lambda obs, seed: fast32.plan(obs, K, GAMMA,
-                                                   generator=torch.Generator().manual_seed(seed)),
-        "fast bf16 (default)": lambda obs, seed: fast16.plan(
-            obs, K, GAMMA, generator=torch.Generator().manual_seed(seed)),
-    }
-    if args.compile:
-        for bf16, label in ((False, "fp32"), (True, "bf16")):
-            planner = Planner(nets, STARTS, bf16=bf16)
-            planner._evaluate = torch.compile(Planner._evaluate, dynamic=False)
-            variants[f"fast {label} + torch.compile"] = (
-                lambda obs, seed, planner=planner: planner.plan(
-                    obs, K, GAMMA, generator=torch.Generator().manual_seed(seed)))
-
-    # Quality: objective of each variant's choice, rescored in fp32, against the eager choice.
-    quality = {}
-    ref_values = [reference(s, i)[1].item() for i, s in enumerate(states)]
-    for name, fn in variants.items():
-        gaps, same = [], 0
-        for i, s in enumerate(states):
-            action, _ = fn(s, i)
-            ref_action, _ = reference(s, i)
-            with torch.no_grad():
-                value = objective(nets, s, action, GAMMA, None).item()
-            gaps.append(abs(value - ref_values[i]) / max(abs(ref_values[i]), 1e-8))
-            same += int(torch.allclose(action, ref_action, atol=1e-3))
-        quality[name] = (max(gaps), same)
+    variants = planners(nets, args.compile)
+    obs = torch.randn(1, OBS_DIM)
 
     print(f"planner speed: {STARTS} starts x {K} Adam steps, obs {OBS_DIM}, act {ACT_DIM}, "
           f"paper sizes (f_T, f_R 2x512; f_V 256-256-128-128); torch {torch.__version__}, "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}")
-    print(f"medians of {args.repeats} interleaved rounds")
-    print(f"{'variant':28s} {'1 thread ms':>12s} {'2 threads ms':>13s} "
-          f"{'max objective gap':>18s} {'same action':>12s}")
-    obs = states[0]
     # Interleaved rounds (each variant once per round), so a change of load hits all alike.
     times = {(name, threads): [] for name in variants for threads in (1, 2)}
+    steal = {}
     for threads in (1, 2):
         torch.set_num_threads(threads)
         for fn in variants.values():
             fn(obs, 0), fn(obs, 0)  # warm-up
+        ticks, start_all = steal_ticks(), time.perf_counter()
         for _ in range(args.repeats):
             for name, fn in variants.items():
                 start = time.perf_counter()
                 fn(obs, 0)
                 times[name, threads].append((time.perf_counter() - start) * 1e3)
+        ticks_per_s = os.sysconf("SC_CLK_TCK") * (os.cpu_count() or 1)
+        steal[threads] = (steal_ticks() - ticks) / ticks_per_s / (time.perf_counter() - start_all)
+    print(f"medians of {args.repeats} interleaved rounds; CPU time stolen by the hypervisor "
+          f"meanwhile: {steal[1] * 100:.0f} % (1 thread), {steal[2] * 100:.0f} % (2 threads)")
+    print(f"  {'variant':28s} {'1 thread ms':>12s} {'2 threads ms':>13s} {'x eager (1 thread)':>19s}")
+    eager = statistics.median(times["eager autograd (fp32)", 1])
     for name in variants:
         ms = [statistics.median(times[name, threads]) for threads in (1, 2)]
-        gap, same = quality[name]
-        print(f"{name:28s} {ms[0]:12.1f} {ms[1]:13.1f} {gap * 100:17.3f}% "
-              f"{same:>6d}/{len(states)}")
+        print(f"  {name:28s} {ms[0]:12.1f} {ms[1]:13.1f} {eager / ms[0]:18.2f}x")
+
+    torch.set_num_threads(1)
+    print_quality("untrained networks (objectives near 0)", nets,
+                  torch.randn(args.states, 1, OBS_DIM), args.compile)
+    if args.checkpoint:
+        trained, states, title = visited_states(args.checkpoint, args.states)
+        print_quality(title, trained, states, args.compile)
 
 
 if __name__ == "__main__":

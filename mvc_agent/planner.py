@@ -5,7 +5,7 @@
 
 `Planner.plan` draws `starts` random actions in [-1, 1] per state, takes k Adam steps of
 gradient ascent on J for all of them at once (one batched tensor), clips them to the bounds after
-each step, scores every start once more in fp32, and returns the best one.
+each step, scores the starts once more in fp32, and returns the best one.
 
 Two implementations give the same result:
 
@@ -13,9 +13,11 @@ Two implementations give the same result:
   right, it is what the tests and the speed benchmark compare against.
 - `Planner`: the fast path used by the agent. It differentiates J by hand, which skips the
   weight gradients autograd would compute; evaluates the state's part of every first layer once
-  per decision (only the action part changes across Adam steps); runs the first layers of the
-  (s, a) networks, which share their input, as one matmul; and optionally runs the Adam steps
-  in bfloat16 (AMX on recent Xeons), keeping Adam's state and the final scoring in fp32.
+  per decision (only the action part changes across Adam steps); and stacks the (s, a) networks,
+  which share their input and, by default, their sizes, so that each of their layers is one
+  batched matmul for all of them, forward and backward. With bf16 on, networks at least
+  `LOW_PRECISION_MIN_WIDTH` wide take their Adam steps in bfloat16 (AMX on recent Xeons); Adam's
+  state stays fp32, the starts are ranked in bf16 and the best `RESCORE` rescored in fp32.
 """
 
 from __future__ import annotations
@@ -27,9 +29,6 @@ import torch
 from torch import nn
 
 from mvc_agent.networks import MVCNetworks, linear_layers
-
-LOW_PRECISION_MIN_WIDTH = 128
-"""Layers whose both sizes are at least this run in bf16 when the planner's bf16 is on."""
 
 
 @dataclass
@@ -115,78 +114,92 @@ def adam_ascent(
     return action
 
 
-@dataclass
-class _SplitNet:
-    """An (s, a) MLP with its first layer split into a state part and an action part."""
+Layer = tuple[torch.Tensor, torch.Tensor, torch.Tensor]
+"""One linear layer of a stack: weight (G, out, in), bias (G, 1, out), weight transposed (G, in, out)."""
 
-    w_state: torch.Tensor
-    b_first: torch.Tensor
-    w_action: torch.Tensor
-    rest: list[tuple[torch.Tensor, torch.Tensor]]
+LOW_PRECISION_MIN_WIDTH = 128
+"""A network runs in bf16 when the planner's bf16 is on and its widest hidden layer has at least
+this many units; narrower ones gain nothing from AMX and stay fp32."""
 
-
-def _split(net: nn.Sequential, obs_dim: int) -> _SplitNet:
-    layers = linear_layers(net)
-    w = layers[0].weight.detach()
-    return _SplitNet(
-        w[:, :obs_dim], layers[0].bias.detach(), w[:, obs_dim:],
-        [(m.weight.detach(), m.bias.detach()) for m in layers[1:]],
-    )
+RESCORE = 8
+"""With bf16 Adam steps, the starts are ranked in bf16 and the best `RESCORE` rescored in fp32."""
 
 
-def _linear(h: torch.Tensor, w_t: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    h = h.to(w_t.dtype)
-    return torch.addmm(b, h, w_t) if h.dim() == 2 else h @ w_t + b
-
-
-def _mlp_forward(
-    layers: list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]], h: torch.Tensor
-) -> tuple[torch.Tensor, list[torch.Tensor]]:
-    """Forward through ReLU layers then a linear output; returns output and hidden activations.
-
-    Each layer is (weight, bias, weight transposed and contiguous): the forward pass reads the
-    transposed copy, which bf16 GEMMs run about a third faster on than on a transposed view.
-    """
-    hidden = []
-    for _, b, w_t in layers[:-1]:
-        h = torch.relu(_linear(h, w_t, b))
-        hidden.append(h)
-    _, b, w_t = layers[-1]
-    return _linear(h, w_t, b), hidden
-
-
-def _mlp_backward(
-    layers: list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]],
-    hidden: list[torch.Tensor],
-    grad: torch.Tensor,
-    to_input: bool = True,
-) -> torch.Tensor:
-    """Gradient w.r.t. the input of `layers` given the output gradient (weights get none).
-
-    With `to_input=False`, `hidden[0]` is the activation of a layer outside `layers` and the
-    gradient stops at that layer's pre-activation.
-    """
-    for (w, _, _), h in zip(reversed(layers), reversed(hidden), strict=False):
-        # ReLU's own backward kernel: vectorised for bf16, unlike a compare-and-multiply.
-        grad = torch.ops.aten.threshold_backward((grad.to(w.dtype) @ w).to(h.dtype), h, 0)
-    return grad.to(layers[0][0].dtype) @ layers[0][0] if to_input else grad
-
-
-def _cast(layers: list[tuple[torch.Tensor, torch.Tensor]], dtype: torch.dtype) -> list:
-    """(weight, bias, weight transposed) per layer; only the wide hidden-to-hidden GEMMs, where
-    the time goes, take `dtype`: the thin input and output layers stay fp32 and keep the gradient
-    accurate."""
+def _stack(nets: list[nn.Sequential], bf16: bool) -> list[Layer]:
+    """The layers of MLPs of equal sizes, stacked; outputs zero-padded to the widest one."""
+    per_net = [linear_layers(net) for net in nets]
+    wide = max(m.weight.shape[0] for m in per_net[0][:-1]) >= LOW_PRECISION_MIN_WIDTH
+    dtype = torch.bfloat16 if bf16 and wide else torch.float32
     out = []
-    for w, b in layers:
-        d = dtype if min(w.shape) >= LOW_PRECISION_MIN_WIDTH else torch.float32
-        out.append((w.to(d), b.to(d), w.t().to(d).contiguous()))
+    for layers in zip(*per_net, strict=True):
+        rows = max(m.weight.shape[0] for m in layers)
+        w = layers[0].weight.new_zeros(len(layers), rows, layers[0].weight.shape[1])
+        b = layers[0].bias.new_zeros(len(layers), 1, rows)
+        for g, m in enumerate(layers):
+            w[g, : m.weight.shape[0]] = m.weight.detach()
+            b[g, 0, : m.weight.shape[0]] = m.bias.detach()
+        out.append((w.to(dtype), b.to(dtype), w.transpose(1, 2).to(dtype).contiguous()))
     return out
 
 
-def _fp32_and_low(layers: list[tuple[torch.Tensor, torch.Tensor]], dtype: torch.dtype) -> tuple:
-    """`_cast` to fp32 and to `dtype`; the fp32 list serves for both when `dtype` is fp32."""
-    fp32 = _cast(layers, torch.float32)
-    return fp32, fp32 if dtype == torch.float32 else _cast(layers, dtype)
+def _forward(layers: list[Layer], h: torch.Tensor) -> tuple[torch.Tensor, list[torch.Tensor]]:
+    """A stack's ReLU layers then its linear output, one `baddbmm` per layer for all networks.
+
+    `h` is (rows, in), shared by the stack's networks, or (G, rows, in). Returns the output
+    (G, rows, out) in fp32 and the hidden activations the backward pass masks with.
+    """
+    hidden = []
+    for i, (_, b, w_t) in enumerate(layers):
+        h = h.to(w_t.dtype)
+        h = torch.baddbmm(b, h.expand(w_t.shape[0], *h.shape[-2:]) if h.dim() == 2 else h, w_t)
+        if i < len(layers) - 1:
+            hidden.append(h.relu_())
+    return h.float(), hidden
+
+
+def _backward(layers: list[Layer], hidden: list[torch.Tensor], grad: torch.Tensor) -> torch.Tensor:
+    """Gradient w.r.t. a stack's input (G, rows, in) from its output's (G, rows, out); weights get
+    none. ReLU's own backward kernel masks, vectorised for bf16 unlike a compare-and-multiply."""
+    for (w, _, _), h in zip(reversed(layers[1:]), reversed(hidden), strict=True):
+        grad = torch.ops.aten.threshold_backward(torch.bmm(grad.to(w.dtype), w), h, 0)
+    return torch.bmm(grad.to(layers[0][0].dtype), layers[0][0]).float()
+
+
+@dataclass
+class _StateActionStack:
+    """(s, a) networks of equal layer sizes, stacked, with their first layer split in two: the
+    state's part, evaluated once per decision, and the action's part, the stack's first layer."""
+
+    names: list[str]
+    out_dims: list[int]
+    w_state_t: torch.Tensor
+    b_first: torch.Tensor
+    layers: list[Layer]
+
+    def first(self, obs: torch.Tensor) -> torch.Tensor:
+        """The state's part of the first layer plus its bias: (G, n, hidden) for obs (n, obs_dim)."""
+        return torch.baddbmm(self.b_first, obs.expand(len(self.names), *obs.shape), self.w_state_t)
+
+
+def _state_action_stacks(nets: MVCNetworks, names: list[str], bf16: bool) -> list:
+    groups: dict[tuple, list[str]] = {}
+    for name in names:
+        sizes = tuple(m.weight.shape[0] for m in linear_layers(getattr(nets, name).net)[:-1])
+        groups.setdefault(sizes, []).append(name)
+    stacks = []
+    for group in groups.values():
+        seqs = [getattr(nets, name).net for name in group]
+        layers = _stack(seqs, bf16)
+        w_first = torch.stack([linear_layers(seq)[0].weight.detach() for seq in seqs])
+        b_first = torch.stack([linear_layers(seq)[0].bias.detach() for seq in seqs])
+        w_action = w_first[:, :, nets.obs_dim :]
+        layers[0] = (w_action.to(layers[1][0].dtype), None, w_action.transpose(1, 2)
+                     .to(layers[1][0].dtype).contiguous())
+        stacks.append(_StateActionStack(
+            group, [linear_layers(seq)[-1].weight.shape[0] for seq in seqs],
+            w_first[:, :, : nets.obs_dim].transpose(1, 2).contiguous(), b_first[:, None, :], layers,
+        ))
+    return stacks
 
 
 class Planner:
@@ -207,93 +220,71 @@ class Planner:
     ):
         self.nets, self.starts, self.lr, self.bf16 = nets, starts, lr, bf16
         self.betas, self.eps = betas, eps
-        self._keys: dict[str, tuple] = {}
-        self._caches: dict[str, dict] = {}
+        self._keys: dict[tuple, tuple] = {}
+        self._caches: dict[tuple, object] = {}
 
-    def _weights(self, dtype: torch.dtype, gated: bool) -> dict:
-        """Split and cast weights, each network group cached until its parameters change.
-
-        The value network changes at every env step, the (s, a) networks only every
-        `model_train_every` steps, so the two groups are prepared and cached apart.
-        """
+    def _weights(self, bf16: bool, gated: bool) -> tuple[list[_StateActionStack], list[Layer]]:
+        """Stacked (and, with `bf16`, cast) weights, each network group cached until its
+        parameters change: the value network changes at every env step, the (s, a) networks
+        only every `model_train_every` steps, so the two groups are prepared apart."""
         names = ["transition", "reward"] + (["termination"] if gated else [])
-        sa = self._cached("sa", [getattr(self.nets, n) for n in names], (dtype, gated),
-                          lambda: self._prepare_sa(names, dtype))
-        value = self._cached("value", [self.nets.value], (dtype,), lambda: self._prepare_value(dtype))
-        return {**sa, **value}
+        sa = self._cached(("sa", bf16, gated), [getattr(self.nets, n) for n in names],
+                          lambda: _state_action_stacks(self.nets, names, bf16))
+        value = self._cached(("value", bf16), [self.nets.value],
+                             lambda: _stack([self.nets.value], bf16))
+        return sa, value
 
-    def _cached(self, group: str, modules: list[nn.Module], extra: tuple, build: Callable) -> dict:
+    def _cached(self, group: tuple, modules: list[nn.Module], build: Callable):
         params = [p for m in modules for p in m.parameters()]
-        key = (*extra, *(p._version for p in params), *(id(p) for p in params))
+        key = (*(p._version for p in params), *(id(p) for p in params))
         if self._keys.get(group) != key:
             self._caches[group], self._keys[group] = build(), key
         return self._caches[group]
 
-    def _prepare_sa(self, names: list[str], dtype: torch.dtype) -> dict:
-        split = [_split(getattr(self.nets, name).net, self.nets.obs_dim) for name in names]
-        rest = [_fp32_and_low(s.rest, dtype) for s in split]
-        w_action = torch.cat([s.w_action for s in split])
-        return {
-            "sizes": [s.b_first.shape[0] for s in split],
-            "w_state": torch.cat([s.w_state for s in split]),
-            "b_first": torch.cat([s.b_first for s in split]),
-            "w_action": w_action,
-            "w_action_t": w_action.t().contiguous(),
-            "rest32": [fp32 for fp32, _ in rest],
-            "rest": [low for _, low in rest],
-        }
-
-    def _prepare_value(self, dtype: torch.dtype) -> dict:
-        value = [(m.weight.detach(), m.bias.detach()) for m in linear_layers(self.nets.value)]
-        value32, value_low = _fp32_and_low(value, dtype)
-        return {"value32": value32, "value": value_low}
-
     @staticmethod
     def _evaluate(
-        w: dict, first: torch.Tensor, obs: torch.Tensor, action: torch.Tensor, gamma: float,
-        gate: Gate | None, low: bool, need_grad: bool,
+        stacks: list[_StateActionStack], value_layers: list[Layer], firsts: list[torch.Tensor],
+        obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None, need_grad: bool,
     ) -> tuple[torch.Tensor, torch.Tensor | None]:
-        """Objective (n, S) and, if asked, its gradient w.r.t. the actions (n, S, act_dim)."""
-        rest = w["rest"] if low else w["rest32"]
-        value_layers = w["value"] if low else w["value32"]
-        w_action = w["w_action"]
-        if action.dim() == 2:
-            pre = torch.addmm(first, action, w["w_action_t"])
-        else:
-            pre = first + action @ w["w_action_t"]
-        chunks = pre.split(w["sizes"], dim=-1)
-        outs, hiddens = [], []
-        for chunk, layers in zip(chunks, rest, strict=True):
-            # Cast once to the next layer's dtype, then ReLU in place: the backward pass masks
-            # with this tensor, and ReLU has the same zeros in either dtype.
-            h = chunk.to(layers[0][0].dtype).relu_()
-            out, hidden = _mlp_forward(layers, h)
-            outs.append(out)
-            hiddens.append([h, *hidden])
-        delta, reward = outs[0], outs[1][..., 0]
-        value, value_hidden = _mlp_forward(value_layers, obs + delta.float())
-        value = value[..., 0]
+        """Objective (rows,) and, if asked, its gradient w.r.t. the actions (rows, act_dim).
+
+        `obs` (rows or 1, obs_dim) and each stack's `first` (G, rows or 1, hidden) belong to
+        `action` (rows, act_dim) row by row, or are shared by all rows.
+        """
+        outs, hiddens = {}, []
+        for stack, first in zip(stacks, firsts, strict=True):
+            w_action, _, w_action_t = stack.layers[0]
+            out, hidden = _forward([(w_action, first, w_action_t), *stack.layers[1:]], action)
+            hiddens.append(hidden)
+            for g, (name, dim) in enumerate(zip(stack.names, stack.out_dims, strict=True)):
+                outs[name] = out[g, :, :dim]
+        reward = outs["reward"][:, 0]
+        value, value_hidden = _forward(value_layers, obs + outs["transition"])
+        value = value[0, :, 0]
         if gate is None:
             g = None
             total = reward + gamma * value
         else:
-            done = torch.sigmoid(outs[2][..., 0])
+            done = torch.sigmoid(outs["termination"][:, 0])
             g = torch.sigmoid((gate.threshold - done) / gate.temperature)
             total = reward + g * gamma * value
         if not need_grad:
-            return total.float(), None
-        grad_next = _mlp_backward(value_layers, value_hidden, torch.ones_like(value)[..., None])
-        scale = gamma if g is None else gamma * g[..., None]
-        upstream = [grad_next * scale, torch.ones_like(reward)[..., None]]
+            return total, None
+        grad_next = _backward(value_layers, value_hidden, torch.ones_like(value)[None, :, None])[0]
+        upstream = {
+            "transition": grad_next * (gamma if g is None else gamma * g[:, None]),
+            "reward": torch.ones_like(reward)[:, None],
+        }
         if g is not None:
             dg = -g * (1 - g) / gate.temperature * done * (1 - done)
-            upstream.append((gamma * value * dg)[..., None])
-        grads = [
-            _mlp_backward(layers, hidden, up, to_input=False)
-            for up, layers, hidden in zip(upstream, rest, hiddens, strict=True)
-        ]
-        grad_action = torch.cat(grads, dim=-1).float() @ w_action
-        return total.float(), grad_action
+            upstream["termination"] = (gamma * value * dg)[:, None]
+        grad_action = 0.0
+        for stack, hidden in zip(stacks, hiddens, strict=True):
+            up = action.new_zeros(len(stack.names), action.shape[0], stack.layers[-1][0].shape[1])
+            for i, name in enumerate(stack.names):
+                up[i, :, : stack.out_dims[i]] = upstream[name]
+            grad_action = grad_action + _backward(stack.layers, hidden, up).sum(0)
+        return total, grad_action
 
     @torch.no_grad()
     def plan(
@@ -305,22 +296,40 @@ class Planner:
         generator: torch.Generator | None = None,
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """Best normalised action (n, act_dim) and its fp32 objective (n,) for obs (n, obs_dim)."""
+        obs = obs.float()
+        n, starts = obs.shape[0], self.starts
         # With k = 0 there are no Adam steps, so no bf16 copies of the weights are needed.
         low = self.bf16 and k > 0
-        w = self._weights(torch.bfloat16 if low else torch.float32, gate is not None)
-        obs = obs.float()[:, None, :]
+        weights32 = self._weights(False, gate is not None)
         # The state's part of the first layers does not change across Adam steps.
-        first = obs @ w["w_state"].t() + w["b_first"]
-        action = random_starts(obs.shape[0], self.starts, self.nets.act_dim, generator)
-        action = action.to(obs.device)
-        if obs.shape[0] == 1:
-            # 2-D operands take the fastest GEMM path; the batch of one state is restored below.
-            obs, first, action = obs[0], first[0], action[0]
-        def value_and_grad(a: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-            return self._evaluate(w, first, obs, a, gamma, gate, low, need_grad=True)
+        firsts = [stack.first(obs) for stack in weights32[0]]
 
-        action = adam_ascent(value_and_grad, action, k, self.lr, self.betas, self.eps)
-        total, _ = self._evaluate(w, first, obs, action, gamma, gate, False, need_grad=False)
-        if action.dim() == 2:
-            action, total = action[None], total[None]
-        return _best(action, total)
+        def rows(per: int, stacks: list[_StateActionStack]) -> tuple:
+            """`obs` and `firsts` for `per` actions of each state, flattened state-major, with
+            the firsts in the dtype of `stacks`; shared by all rows for a single state."""
+            per = 1 if n == 1 else per
+            return obs.repeat_interleave(per, 0), [
+                f.to(stack.layers[0][0].dtype).repeat_interleave(per, 1)
+                for f, stack in zip(firsts, stacks, strict=True)]
+
+        action = random_starts(n, starts, self.nets.act_dim, generator).to(obs.device)
+        action = action.reshape(n * starts, -1)
+        weights = self._weights(True, gate is not None) if low else weights32
+
+        if k > 0:
+            obs_rows, first_rows = rows(starts, weights[0])
+
+            def value_and_grad(a: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+                return self._evaluate(*weights, first_rows, obs_rows, a, gamma, gate, True)
+
+            action = adam_ascent(value_and_grad, action, k, self.lr, self.betas, self.eps)
+            if low and starts > RESCORE:
+                ranked, _ = self._evaluate(*weights, first_rows, obs_rows, action, gamma, gate,
+                                           need_grad=False)
+                best = ranked.reshape(n, starts).topk(RESCORE, dim=1).indices
+                action = action.reshape(n, starts, -1).gather(
+                    1, best[..., None].expand(-1, -1, action.shape[-1])).reshape(n * RESCORE, -1)
+                starts = RESCORE
+        obs_rows, first_rows = rows(starts, weights32[0])
+        total, _ = self._evaluate(*weights32, first_rows, obs_rows, action, gamma, gate, False)
+        return _best(action.reshape(n, starts, -1), total.reshape(n, starts))

@@ -106,24 +106,26 @@ def _autograd_grad(nets, obs, a):
     return a.grad
 
 
-def random_networks(seed=0) -> MVCNetworks:
+def random_networks(seed=0, width=32, reward_hidden=None) -> MVCNetworks:
     torch.manual_seed(seed)
-    config = MVCConfig(transition_hidden=[32, 32], reward_hidden=[32, 32],
-                       termination_hidden=[32, 32], value_hidden=[32, 16])
+    config = MVCConfig(transition_hidden=[width, width], reward_hidden=reward_hidden or [width, width],
+                       termination_hidden=[width, width], value_hidden=[width, width // 2])
     return MVCNetworks(5, 3, config)
 
 
+@pytest.mark.parametrize("reward_hidden", [None, [16]], ids=["one stack", "two stacks"])
 @pytest.mark.parametrize("gate", [None, Gate(0.5, 0.2)])
-def test_hand_written_gradient_equals_autograd(gate):
-    nets = random_networks()
+def test_hand_written_gradient_equals_autograd(gate, reward_hidden):
+    """The (s, a) networks are stacked by layer sizes: all in one, or the reward net apart."""
+    nets = random_networks(reward_hidden=reward_hidden)
     obs = torch.randn(1, 5)
-    a = torch.rand(1, 40, 3) * 2 - 1
+    a = torch.rand(40, 3) * 2 - 1
     planner = Planner(nets, bf16=False)
-    w = planner._weights(torch.float32, gate is not None)
-    first = obs[:, None, :] @ w["w_state"].t() + w["b_first"]
-    value, grad = planner._evaluate(w, first, obs[:, None, :], a, 0.9, gate, False, True)
+    stacks, value_layers = planner._weights(False, gate is not None)
+    firsts = [stack.first(obs) for stack in stacks]
+    value, grad = planner._evaluate(stacks, value_layers, firsts, obs, a, 0.9, gate, True)
     a_ref = a.clone().requires_grad_(True)
-    j = objective(nets, obs[:, None, :], a_ref, 0.9, gate)
+    j = objective(nets, obs, a_ref, 0.9, gate)
     j.sum().backward()
     assert torch.allclose(value, j.detach(), atol=1e-5)
     assert torch.allclose(grad, a_ref.grad, atol=1e-5)
@@ -142,14 +144,42 @@ def test_fast_planner_chooses_the_reference_planners_actions_for_a_batch(gate):
     assert torch.allclose(fast_j, ref_j, atol=1e-5)
 
 
-def test_bf16_planner_objective_within_one_percent_of_fp32():
+def test_bf16_gradient_on_wide_networks_is_close_to_fp32():
+    nets = random_networks(3, width=128)
+    obs = torch.randn(1, 5)
+    a = torch.rand(200, 3) * 2 - 1
+    planner = Planner(nets, bf16=True)
+    results = []
+    for bf16 in (False, True):
+        stacks, value_layers = planner._weights(bf16, False)
+        assert {w.dtype for stack in stacks for w, _, _ in stack.layers} == {
+            torch.bfloat16 if bf16 else torch.float32}
+        firsts = [stack.first(obs).to(stack.layers[0][0].dtype) for stack in stacks]
+        results.append(planner._evaluate(stacks, value_layers, firsts, obs, a, 0.99, None, True))
+    (j32, g32), (j16, g16) = results
+    assert j16.dtype == g16.dtype == torch.float32
+    assert (j16 - j32).abs().max() <= 0.02 * j32.abs().max()
+    assert torch.nn.functional.cosine_similarity(g16, g32, dim=1).min() > 0.99
+
+
+def test_bf16_planner_returns_the_fp32_objective_of_each_chosen_action():
+    nets = random_networks(4, width=128)
+    obs = torch.randn(3, 5)
+    action, value = Planner(nets, starts=50, bf16=True).plan(
+        obs, 5, 0.99, Gate(), generator=torch.Generator().manual_seed(5))
+    assert action.shape == (3, 3) and value.shape == (3,)
+    expected = objective(nets, obs[:, None, :], action[:, None, :], 0.99, Gate())[:, 0]
+    assert torch.allclose(value, expected, atol=1e-5)
+
+
+def test_networks_narrower_than_the_bf16_width_plan_exactly_in_fp32_with_bf16_on():
     nets = random_networks(2)
     obs = torch.randn(4, 5)
-    _, j32 = Planner(nets, starts=200, bf16=False).plan(
+    a32, j32 = Planner(nets, starts=200, bf16=False).plan(
         obs, 10, 0.99, generator=torch.Generator().manual_seed(4))
-    _, j16 = Planner(nets, starts=200, bf16=True).plan(
+    a16, j16 = Planner(nets, starts=200, bf16=True).plan(
         obs, 10, 0.99, generator=torch.Generator().manual_seed(4))
-    assert torch.all((j16 - j32).abs() <= 0.01 * j32.abs() + 1e-4)
+    assert torch.equal(a16, a32) and torch.equal(j16, j32)
 
 
 def test_reference_planner_runs_each_network_once_per_adam_step_for_all_starts():
