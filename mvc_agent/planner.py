@@ -142,6 +142,24 @@ def _stack(nets: list[nn.Sequential], bf16: bool) -> list[Layer]:
     return out
 
 
+def _relu_(h: torch.Tensor) -> torch.Tensor:
+    """ReLU in place. A bf16 tensor goes through its int16 view: the sign bit decides in both, so
+    the bits are the same, and the integer kernel is vectorised where the bf16 one is not (4x)."""
+    if h.dtype == torch.bfloat16:
+        h.view(torch.int16).clamp_min_(0)
+        return h
+    return h.relu_()
+
+
+def _relu_backward(grad: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
+    """`grad` where the ReLU output `h` > 0, else 0: ReLU's own backward kernel, on int16 views
+    for bf16 (as in `_relu_`; `h` >= 0, so its int16 order is its bf16 order)."""
+    if h.dtype == grad.dtype == torch.bfloat16:
+        as_int = torch.ops.aten.threshold_backward(grad.view(torch.int16), h.view(torch.int16), 0)
+        return as_int.view(torch.bfloat16)
+    return torch.ops.aten.threshold_backward(grad, h, 0)
+
+
 def _forward(layers: list[Layer], h: torch.Tensor) -> tuple[torch.Tensor, list[torch.Tensor]]:
     """A stack's ReLU layers then its linear output, one `baddbmm` per layer for all networks.
 
@@ -153,15 +171,15 @@ def _forward(layers: list[Layer], h: torch.Tensor) -> tuple[torch.Tensor, list[t
         h = h.to(w_t.dtype)
         h = torch.baddbmm(b, h.expand(w_t.shape[0], *h.shape[-2:]) if h.dim() == 2 else h, w_t)
         if i < len(layers) - 1:
-            hidden.append(h.relu_())
+            hidden.append(_relu_(h))
     return h.float(), hidden
 
 
 def _backward(layers: list[Layer], hidden: list[torch.Tensor], grad: torch.Tensor) -> torch.Tensor:
     """Gradient w.r.t. a stack's input (G, rows, in) from its output's (G, rows, out); weights get
-    none. ReLU's own backward kernel masks, vectorised for bf16 unlike a compare-and-multiply."""
+    none."""
     for (w, _, _), h in zip(reversed(layers[1:]), reversed(hidden), strict=True):
-        grad = torch.ops.aten.threshold_backward(torch.bmm(grad.to(w.dtype), w), h, 0)
+        grad = _relu_backward(torch.bmm(grad.to(w.dtype), w), h)
     return torch.bmm(grad.to(layers[0][0].dtype), layers[0][0]).float()
 
 
