@@ -113,6 +113,9 @@ def planners(nets: MVCNetworks, compile_too: bool) -> dict:
     if compile_too:
         for bf16, label in ((False, "fp32"), (True, "bf16")):
             planner = Planner(nets, STARTS, bf16=bf16)
+            # One graph per input shape and flag: 200 starts, the 8 rescored, with and without
+            # the gradient, fp32 and bf16 weights.
+            torch._dynamo.config.recompile_limit = 64
             planner._evaluate = torch.compile(Planner._evaluate, dynamic=False)
             variants[f"fast {label} + torch.compile"] = seeded(planner.plan)
     return variants
@@ -150,7 +153,10 @@ def main() -> None:
           f"paper sizes (f_T, f_R 2x512; f_V 256-256-128-128); torch {torch.__version__}, "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}")
     # Interleaved rounds (each variant once per round), so a change of load hits all alike.
-    times = {(name, threads): [] for name in variants for threads in (1, 2)}
+    # Wall time, and on 1 thread also the thread's CPU time, which leaves out what a hypervisor
+    # takes (where the kernel accounts steal time, as Linux guests do).
+    wall = {(name, threads): [] for name in variants for threads in (1, 2)}
+    cpu = {name: [] for name in variants}
     steal = {}
     for threads in (1, 2):
         torch.set_num_threads(threads)
@@ -159,18 +165,22 @@ def main() -> None:
         ticks, start_all = steal_ticks(), time.perf_counter()
         for _ in range(args.repeats):
             for name, fn in variants.items():
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.thread_time()
                 fn(obs, 0)
-                times[name, threads].append((time.perf_counter() - start) * 1e3)
+                wall[name, threads].append((time.perf_counter() - start) * 1e3)
+                if threads == 1:
+                    cpu[name].append((time.thread_time() - start_cpu) * 1e3)
         ticks_per_s = os.sysconf("SC_CLK_TCK") * (os.cpu_count() or 1)
         steal[threads] = (steal_ticks() - ticks) / ticks_per_s / (time.perf_counter() - start_all)
     print(f"medians of {args.repeats} interleaved rounds; CPU time stolen by the hypervisor "
           f"meanwhile: {steal[1] * 100:.0f} % (1 thread), {steal[2] * 100:.0f} % (2 threads)")
-    print(f"  {'variant':28s} {'1 thread ms':>12s} {'2 threads ms':>13s} {'x eager (1 thread)':>19s}")
-    eager = statistics.median(times["eager autograd (fp32)", 1])
+    print(f"  {'variant':28s} {'1 thread ms':>12s} {'(CPU ms)':>9s} {'2 threads ms':>13s} "
+          f"{'x eager (1 thread CPU)':>23s}")
+    eager = statistics.median(cpu["eager autograd (fp32)"])
     for name in variants:
-        ms = [statistics.median(times[name, threads]) for threads in (1, 2)]
-        print(f"  {name:28s} {ms[0]:12.1f} {ms[1]:13.1f} {eager / ms[0]:18.2f}x")
+        ms = [statistics.median(wall[name, threads]) for threads in (1, 2)]
+        cpu_ms = statistics.median(cpu[name])
+        print(f"  {name:28s} {ms[0]:12.1f} {cpu_ms:9.1f} {ms[1]:13.1f} {eager / cpu_ms:22.2f}x")
 
     torch.set_num_threads(1)
     print_quality("untrained networks (objectives near 0)", nets,

@@ -58,7 +58,8 @@ class MVCConfig:
     planner_lr: float = 0.1
     """Adam learning rate of the planner, in normalised action units ([-1, 1])."""
     planner_bf16: bool = True
-    """Run the planner's Adam steps in bfloat16 (the final scoring of the starts stays fp32)."""
+    """Run the planner's Adam steps in bfloat16 for networks at least 128 wide (AMX on recent
+    Xeons); Adam's state stays fp32 and the best starts are rescored in fp32. False: exact fp32."""
     k_initial: int = 0
     """Planner Adam steps at the start of training from scratch."""
     k_increase_every: int = 150_000

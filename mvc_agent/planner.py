@@ -144,7 +144,8 @@ def _stack(nets: list[nn.Sequential], bf16: bool) -> list[Layer]:
 
 def _relu_(h: torch.Tensor) -> torch.Tensor:
     """ReLU in place. A bf16 tensor goes through its int16 view: the sign bit decides in both, so
-    the bits are the same, and the integer kernel is vectorised where the bf16 one is not (4x)."""
+    the bits are the same, and the integer kernel is vectorised where the bf16 one is not (about
+    4x faster on AVX-512)."""
     if h.dtype == torch.bfloat16:
         h.view(torch.int16).clamp_min_(0)
         return h
@@ -186,7 +187,8 @@ def _backward(layers: list[Layer], hidden: list[torch.Tensor], grad: torch.Tenso
 @dataclass
 class _StateActionStack:
     """(s, a) networks of equal layer sizes, stacked, with their first layer split in two: the
-    state's part, evaluated once per decision, and the action's part, the stack's first layer."""
+    state's part, in fp32, evaluated once per decision by `first`, and the action's part,
+    `layers[0]`, whose bias is that result."""
 
     names: list[str]
     out_dims: list[int]
@@ -200,6 +202,7 @@ class _StateActionStack:
 
 
 def _state_action_stacks(nets: MVCNetworks, names: list[str], bf16: bool) -> list:
+    """The (s, a) networks `names`, grouped by layer sizes (one group by default), stacked."""
     groups: dict[tuple, list[str]] = {}
     for name in names:
         sizes = tuple(m.weight.shape[0] for m in linear_layers(getattr(nets, name).net)[:-1])
@@ -210,9 +213,8 @@ def _state_action_stacks(nets: MVCNetworks, names: list[str], bf16: bool) -> lis
         layers = _stack(seqs, bf16)
         w_first = torch.stack([linear_layers(seq)[0].weight.detach() for seq in seqs])
         b_first = torch.stack([linear_layers(seq)[0].bias.detach() for seq in seqs])
-        w_action = w_first[:, :, nets.obs_dim :]
-        layers[0] = (w_action.to(layers[1][0].dtype), None, w_action.transpose(1, 2)
-                     .to(layers[1][0].dtype).contiguous())
+        w_action = w_first[:, :, nets.obs_dim :].to(layers[0][0].dtype)
+        layers[0] = (w_action, None, w_action.transpose(1, 2).contiguous())
         stacks.append(_StateActionStack(
             group, [linear_layers(seq)[-1].weight.shape[0] for seq in seqs],
             w_first[:, :, : nets.obs_dim].transpose(1, 2).contiguous(), b_first[:, None, :], layers,
