@@ -72,19 +72,19 @@ def visited_states(path: str, n: int) -> tuple[MVCNetworks, torch.Tensor, str]:
     return agent.nets, torch.stack(states), f"trained networks of {manifest['env_id']} ({path})"
 
 
-def quality(nets: MVCNetworks, states: torch.Tensor, variants: dict, k: int) -> dict:
+def quality(nets: MVCNetworks, states: torch.Tensor, variants: dict, reference: str) -> dict:
     """Per variant: mean objective of its choices (rescored in fp32) over the states, relative to
-    the eager planner's from the same starts, and on how many states it is within 1 % of it."""
-    def score(action, obs):
+    the `reference` variant's from the same starts, and on how many states it is within 1 %."""
+    def choices(fn):
+        actions = [fn(s, i)[0] for i, s in enumerate(states)]
         with torch.no_grad():
-            return objective(nets, obs, action, GAMMA, None).item()
+            return [objective(nets, s, a, GAMMA, None).item()
+                    for s, a in zip(states, actions, strict=True)]
 
-    ref = [score(plan_reference(nets, s, k, GAMMA, starts=STARTS,
-                                generator=torch.Generator().manual_seed(i))[0], s)
-           for i, s in enumerate(states)]
+    ref = choices(variants[reference])
     out = {}
     for name, fn in variants.items():
-        got = [score(fn(s, i)[0], s) for i, s in enumerate(states)]
+        got = ref if name == reference else choices(fn)
         within = sum(abs(g - r) <= 0.01 * abs(r) for g, r in zip(got, ref, strict=True))
         out[name] = (sum(got) / sum(ref) - 1.0, within)
     return out
@@ -129,7 +129,7 @@ def print_quality(title: str, nets: MVCNetworks, states: torch.Tensor, compile_t
     print(f"choice quality on {title}, {len(states)} states, against the eager planner "
           f"from the same starts:")
     print(f"  {'variant':28s} {'mean objective':>15s} {'within 1 %':>11s}")
-    for name, (mean_gap, within) in quality(nets, states, variants, K).items():
+    for name, (mean_gap, within) in quality(nets, states, variants, "eager autograd (fp32)").items():
         print(f"  {name:28s} {mean_gap * 100:+14.2f}% {within:>6d}/{len(states)}")
 
 
