@@ -97,6 +97,10 @@ class MVCAgent:
         """Env steps observed in the current phase (drives k, model training and the noise)."""
         self.total_steps = 0
         """Env steps observed over the agent's whole life, source and transfers."""
+        self.terminations_seen = 0
+        """True terminations observed over the agent's whole life. Eq. 10's gate under
+        `termination: auto` depends on it, not on the replay buffer, so a transferred agent keeps
+        planning with the gate its source policy was trained with."""
         self._low = torch.as_tensor(action_space.low, dtype=torch.float32)
         self._high = torch.as_tensor(action_space.high, dtype=torch.float32)
 
@@ -114,7 +118,7 @@ class MVCAgent:
     def gate(self) -> Gate | None:
         """Eq. 10's termination gate, or None where the env does not (or is not known to) end."""
         c = self.config
-        on = c.termination == "on" or (c.termination == "auto" and self.replay.terminations_seen > 0)
+        on = c.termination == "on" or (c.termination == "auto" and self.terminations_seen > 0)
         return Gate(c.termination_threshold, c.termination_temperature) if on else None
 
     def to_env_action(self, action: torch.Tensor) -> np.ndarray:
@@ -162,6 +166,7 @@ class MVCAgent:
         self.replay.add(obs_t, self.to_normalised(env_action), reward, next_t, terminated)
         self.steps += 1
         self.total_steps += 1
+        self.terminations_seen += int(terminated)
         losses = {}
         c = self.config
         if c.value_td == "online":
@@ -251,7 +256,7 @@ class MVCAgent:
             "noise": self.noise.state_dict(),
             "generator": self.generator.get_state(),
             "counters": {"phase": self.phase, "steps": self.steps, "total_steps": self.total_steps,
-                         "terminations_seen": self.replay.terminations_seen},
+                         "terminations_seen": self.terminations_seen},
         }
         if include_replay:
             state["replay"] = self.replay.state_dict()
@@ -269,9 +274,8 @@ class MVCAgent:
             raise ValueError(f"unknown phase {counters['phase']!r} in the saved state")
         self.phase = counters["phase"]
         self.steps, self.total_steps = int(counters["steps"]), int(counters["total_steps"])
+        self.terminations_seen = int(counters["terminations_seen"])
         if "replay" in state:
             self.replay.load_state_dict(state["replay"])
         else:
             self.replay.clear()
-            # The gate depends on whether terminations were seen, not on the buffer's contents.
-            self.replay.terminations_seen = int(counters["terminations_seen"])

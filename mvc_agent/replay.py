@@ -21,7 +21,6 @@ class ReplayBuffer:
         self.terminated = torch.zeros(capacity)
         self.size = 0
         self.position = 0
-        self.terminations_seen = 0
 
     def __len__(self) -> int:
         return self.size
@@ -36,7 +35,6 @@ class ReplayBuffer:
         self.reward[i], self.terminated[i] = float(reward), float(terminated)
         self.position = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
-        self.terminations_seen += int(terminated)
 
     def sample(self, batch_size: int, generator: torch.Generator | None = None) -> dict:
         """A uniform minibatch (with replacement) as a dict of tensors."""
@@ -48,14 +46,13 @@ class ReplayBuffer:
 
     def clear(self) -> None:
         """Empty the buffer (transfer starts with an empty B, Algorithm 1 line 2)."""
-        self.size = self.position = self.terminations_seen = 0
+        self.size = self.position = 0
 
     def state_dict(self) -> dict:
         """The stored transitions only (not the unused capacity), as tensors and ints."""
         n = self.size
         return {
             "capacity": self.capacity, "size": n, "position": self.position,
-            "terminations_seen": self.terminations_seen,
             "obs": self.obs[:n].clone(), "action": self.action[:n].clone(),
             "reward": self.reward[:n].clone(), "next_obs": self.next_obs[:n].clone(),
             "terminated": self.terminated[:n].clone(),
@@ -71,4 +68,3 @@ class ReplayBuffer:
         for name in ("obs", "action", "reward", "next_obs", "terminated"):
             getattr(self, name)[:n] = state[name]
         self.size, self.position = n, int(state["position"])
-        self.terminations_seen = int(state["terminations_seen"])

@@ -54,10 +54,41 @@ def test_termination_gate_turns_on_once_a_termination_is_seen():
     model = MVC(env, seed=0, config=MVCConfig(**TINY, random_steps=50))
     assert model.agent.gate is None
     model.learn(50)  # random actions topple the pole within a few dozen steps
-    assert model.agent.replay.terminations_seen > 0
+    assert model.agent.terminations_seen > 0
     assert model.agent.gate is not None
     episodes = [r for r in model.metrics if r["kind"] == "episode"]
     assert episodes and all(r["length"] < 50 for r in episodes)
+
+
+def _gates_while_learning(model, env, steps):
+    """The gate of every planner call (evaluations included) during `model.learn(steps)`."""
+    gates, plan = [], model.agent.planner.plan
+
+    def spy(obs, k, gamma, gate=None, generator=None):
+        gates.append(gate)
+        return plan(obs, k, gamma, gate, generator)
+
+    model.agent.planner.plan = spy
+    model.learn(steps, eval_env=env, eval_every=steps, eval_episodes=1)
+    return gates
+
+
+@pytest.mark.parametrize("env_id, terminates", [("InvertedPendulumXi-v0", True),
+                                                ("PendulumXi-v0", False)])
+def test_a_transferred_agent_keeps_the_gate_its_source_was_trained_with(tmp_path, env_id, terminates):
+    model = MVC(short_env(env_id, steps=30), seed=0, config=MVCConfig(**TINY, random_steps=60))
+    model.learn(60)
+    assert (model.agent.terminations_seen > 0) is terminates
+    model.save(tmp_path / "source")
+    target = short_env(env_id, steps=30, gravity=-15.0)
+    model = MVC.load(tmp_path / "source", env=target)
+    model.prepare_transfer()
+    assert len(model.agent.replay) == 0
+    gates = _gates_while_learning(model, short_env(env_id, steps=30, gravity=-15.0), 10)
+    # From the zero-shot evaluation on: every call gated after a terminating source, none after
+    # one that only truncated.
+    assert len(gates) >= 10 + 2
+    assert all((g is not None) is terminates for g in gates)
 
 
 def test_ou_noise_decays_linearly_and_resets():
@@ -79,7 +110,6 @@ def test_replay_buffer_is_a_ring():
     for i in range(5):
         buffer.add(torch.tensor([float(i)]), torch.zeros(1), float(i), torch.zeros(1), i == 4)
     assert len(buffer) == 3 and sorted(buffer.obs[:, 0].tolist()) == [2.0, 3.0, 4.0]
-    assert buffer.terminations_seen == 1
     state = buffer.state_dict()
     other = ReplayBuffer(1, 1, capacity=3)
     other.load_state_dict(state)
