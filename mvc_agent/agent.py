@@ -23,6 +23,7 @@ from gymnasium import spaces
 from mvc_agent.config import MVCConfig
 from mvc_agent.networks import MVCNetworks, soft_update
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
+from mvc_agent.normalisation import RunningMoments
 from mvc_agent.planner import Gate, Planner
 from mvc_agent.replay import ReplayBuffer
 
@@ -85,6 +86,8 @@ class MVCAgent:
             "value": adam(self.nets.value.parameters(), lr=config.value_lr),
         }
         self.replay = ReplayBuffer(self.obs_dim, self.act_dim, config.buffer_size)
+        self.moments = ({"obs": RunningMoments(self.obs_dim), "delta": RunningMoments(self.obs_dim),
+                         "reward": RunningMoments(1)} if config.normalise else {})
         self.noise = OrnsteinUhlenbeckNoise(
             self.act_dim, config.noise_sigma, config.noise_theta, config.noise_dt,
             config.noise_decay_steps, config.noise_final_scale,
@@ -167,6 +170,10 @@ class MVCAgent:
         self.steps += 1
         self.total_steps += 1
         self.terminations_seen += int(terminated)
+        if self.moments:
+            self.moments["obs"].update(obs_t)
+            self.moments["delta"].update(next_t - obs_t)
+            self.moments["reward"].update(torch.tensor([float(reward)]))
         losses = {}
         c = self.config
         if c.value_td == "online":
@@ -180,6 +187,8 @@ class MVCAgent:
                      else self.replay.sample(c.value_batch_size, self.generator))
             losses["value"] = self.update_value(batch)
         if self.steps % c.model_train_every == 0:
+            if self.moments:
+                self.nets.set_normalisation(*(m.moments() for m in self.moments.values()))
             for _ in range(c.model_updates):
                 losses.update(self.update_model(self.replay.sample(c.model_batch_size, self.generator)))
         return losses
@@ -203,8 +212,8 @@ class MVCAgent:
         b = self._to_device(batch)
         obs, action = b["obs"], b["action"]
         losses = {
-            "transition": F.mse_loss(self.nets.transition(obs, action), b["next_obs"] - obs),
-            "reward": F.mse_loss(self.nets.reward(obs, action)[:, 0], b["reward"]),
+            "transition": self.nets.transition.regression_loss(obs, action, b["next_obs"] - obs),
+            "reward": self.nets.reward.regression_loss(obs, action, b["reward"][:, None]),
             "termination": F.binary_cross_entropy_with_logits(
                 self.nets.termination(obs, action)[:, 0], b["terminated"]
             ),
@@ -254,6 +263,7 @@ class MVCAgent:
             "networks": self.nets.state_dict(),
             "optimizers": {name: opt.state_dict() for name, opt in self.optimizers.items()},
             "noise": self.noise.state_dict(),
+            "moments": {name: m.state_dict() for name, m in self.moments.items()},
             "generator": self.generator.get_state(),
             "counters": {"phase": self.phase, "steps": self.steps, "total_steps": self.total_steps,
                          "terminations_seen": self.terminations_seen},
@@ -268,6 +278,8 @@ class MVCAgent:
         for name, opt in self.optimizers.items():
             opt.load_state_dict(state["optimizers"][name])
         self.noise.load_state_dict(state["noise"])
+        for name, m in self.moments.items():
+            m.load_state_dict(state["moments"][name])
         self.generator.set_state(state["generator"])
         counters = state["counters"]
         if counters["phase"] not in PHASES:

@@ -52,6 +52,10 @@ class MVCConfig:
     """Minibatch size of model training, drawn uniformly from the replay buffer."""
     buffer_size: int = 1_000_000
     """Capacity of the replay buffer (transitions)."""
+    normalise: bool = False
+    """Standardise the networks' state inputs, and the transition's and reward's targets, by the
+    running mean and std of all data seen, refreshed before each round of model training (not in
+    the paper, whose networks read raw states)."""
 
     planner_starts: int = 200
     """Random initial actions of the multi-start Adam planner."""

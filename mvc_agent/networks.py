@@ -3,6 +3,12 @@
 All are ReLU MLPs with Xavier-uniform weights and zero biases. The (s, a) networks read the
 concatenation [s, a] with the action normalised to [-1, 1]; the planner relies on that column
 order to split their first layer into a state part and an action part.
+
+With `normalise` on, each MLP also holds fixed `Affine` maps (buffers, not parameters): its
+input is standardised by the running mean and std of the states seen, and the transition's and
+reward's outputs are de-standardised by those of their targets, so every state dimension and
+every predicted change weighs alike whatever its units. `folded_layers` folds these maps into the
+first and last linear layers, which is how the planner reads every network.
 """
 
 from __future__ import annotations
@@ -10,13 +16,41 @@ from __future__ import annotations
 import copy
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from mvc_agent.config import MVCConfig
 
 
-def mlp(in_dim: int, hidden: list[int], out_dim: int) -> nn.Sequential:
-    """A ReLU MLP `in_dim -> hidden... -> out_dim` with Xavier-uniform weights, zero biases."""
+class Affine(nn.Module):
+    """y = x * scale + shift per element, with fixed buffers: a normalisation, not a layer."""
+
+    def __init__(self, dim: int):
+        super().__init__()
+        self.register_buffer("scale", torch.ones(dim))
+        self.register_buffer("shift", torch.zeros(dim))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """The affine map of `x` (broadcast over leading dims)."""
+        return torch.addcmul(self.shift, x, self.scale)
+
+    @torch.no_grad()
+    def standardise(self, mean: torch.Tensor, std: torch.Tensor, start: int = 0) -> None:
+        """Map elements `start:` to (x - mean) / std; the others stay as they are."""
+        end = start + len(mean)
+        self.scale[start:end], self.shift[start:end] = 1.0 / std, -mean / std
+
+    @torch.no_grad()
+    def destandardise(self, mean: torch.Tensor, std: torch.Tensor) -> None:
+        """Map x to x * std + mean (a standardised prediction back to its units)."""
+        self.scale.copy_(std)
+        self.shift.copy_(mean)
+
+
+def mlp(in_dim: int, hidden: list[int], out_dim: int, normalise_in: bool = False,
+        normalise_out: bool = False) -> nn.Sequential:
+    """A ReLU MLP `in_dim -> hidden... -> out_dim` with Xavier-uniform weights, zero biases,
+    and an `Affine` on its input and/or output if asked (identity until set)."""
     layers: list[nn.Module] = []
     sizes = [in_dim, *hidden]
     for fan_in, fan_out in zip(sizes[:-1], sizes[1:], strict=True):
@@ -26,6 +60,10 @@ def mlp(in_dim: int, hidden: list[int], out_dim: int) -> nn.Sequential:
         if isinstance(layer, nn.Linear):
             nn.init.xavier_uniform_(layer.weight)
             nn.init.zeros_(layer.bias)
+    if normalise_in:
+        layers.insert(0, Affine(in_dim))
+    if normalise_out:
+        layers.append(Affine(out_dim))
     return nn.Sequential(*layers)
 
 
@@ -34,18 +72,49 @@ def linear_layers(net: nn.Sequential) -> list[nn.Linear]:
     return [m for m in net if isinstance(m, nn.Linear)]
 
 
+def affine_ends(net: nn.Sequential) -> tuple[Affine | None, Affine | None]:
+    """The input and output `Affine` of an `mlp` (None where it has none)."""
+    first, last = net[0], net[-1]
+    return (first if isinstance(first, Affine) else None,
+            last if isinstance(last, Affine) else None)
+
+
+@torch.no_grad()
+def folded_layers(net: nn.Sequential) -> list[tuple[torch.Tensor, torch.Tensor]]:
+    """(weight, bias) of each linear layer of an `mlp`, input first, with its `Affine` ends
+    folded into the first and last layers: the same function as `net`, in linear layers only."""
+    pairs = [(m.weight.detach(), m.bias.detach()) for m in linear_layers(net)]
+    into, out = affine_ends(net)
+    if into is not None:
+        w, b = pairs[0]
+        pairs[0] = (w * into.scale, b + w @ into.shift)
+    if out is not None:
+        w, b = pairs[-1]
+        pairs[-1] = (out.scale[:, None] * w, out.scale * b + out.shift)
+    return pairs
+
+
 class StateActionNet(nn.Module):
     """An MLP of (s, a): the transition, reward and termination networks share this form."""
 
-    def __init__(self, obs_dim: int, act_dim: int, hidden: list[int], out_dim: int):
+    def __init__(self, obs_dim: int, act_dim: int, hidden: list[int], out_dim: int,
+                 normalise_in: bool = False, normalise_out: bool = False):
         super().__init__()
         self.obs_dim, self.act_dim = obs_dim, act_dim
-        self.net = mlp(obs_dim + act_dim, list(hidden), out_dim)
+        self.net = mlp(obs_dim + act_dim, list(hidden), out_dim, normalise_in, normalise_out)
 
     def forward(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """Output for a batch of states and normalised actions (broadcast over leading dims)."""
         obs = obs.expand(*action.shape[:-1], obs.shape[-1])
         return self.net(torch.cat([obs, action], dim=-1))
+
+    def regression_loss(self, obs: torch.Tensor, action: torch.Tensor, target: torch.Tensor):
+        """Mean squared error against `target`, in standardised units where the output is
+        de-standardised (each output dimension then weighs alike)."""
+        _, out = affine_ends(self.net)
+        if out is None:
+            return F.mse_loss(self(obs, action), target)
+        return ((self(obs, action) - target) / out.scale).square().mean()
 
 
 class MVCNetworks(nn.Module):
@@ -60,12 +129,24 @@ class MVCNetworks(nn.Module):
     def __init__(self, obs_dim: int, act_dim: int, config: MVCConfig):
         super().__init__()
         self.obs_dim, self.act_dim = obs_dim, act_dim
-        self.transition = StateActionNet(obs_dim, act_dim, config.transition_hidden, obs_dim)
-        self.reward = StateActionNet(obs_dim, act_dim, config.reward_hidden, 1)
-        self.termination = StateActionNet(obs_dim, act_dim, config.termination_hidden, 1)
-        self.value = mlp(obs_dim, list(config.value_hidden), 1)
+        norm = config.normalise
+        self.transition = StateActionNet(obs_dim, act_dim, config.transition_hidden, obs_dim, norm, norm)
+        self.reward = StateActionNet(obs_dim, act_dim, config.reward_hidden, 1, norm, norm)
+        self.termination = StateActionNet(obs_dim, act_dim, config.termination_hidden, 1, norm)
+        self.value = mlp(obs_dim, list(config.value_hidden), 1, norm)
         self.value_target = copy.deepcopy(self.value)
         self.value_target.requires_grad_(False)
+
+    @torch.no_grad()
+    def set_normalisation(self, obs: tuple, delta: tuple, reward: tuple) -> None:
+        """Standardise inputs by the (mean, std) of states `obs`; de-standardise the transition's
+        and reward's outputs by those of `delta` (s' - s) and `reward`. Needs `normalise`."""
+        for sa in (self.transition, self.reward, self.termination):
+            affine_ends(sa.net)[0].standardise(*obs)
+        for net in (self.value, self.value_target):
+            affine_ends(net)[0].standardise(*obs)
+        affine_ends(self.transition.net)[1].destandardise(*delta)
+        affine_ends(self.reward.net)[1].destandardise(*reward)
 
 
 @torch.no_grad()

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
-from mvc_agent.networks import MVCNetworks, linear_layers
+from mvc_agent.networks import MVCNetworks, folded_layers
 
 
 @dataclass
@@ -127,17 +127,17 @@ RESCORE = 8
 
 def _stack(nets: list[nn.Sequential], bf16: bool) -> list[Layer]:
     """The layers of MLPs of equal sizes, stacked; outputs zero-padded to the widest one."""
-    per_net = [linear_layers(net) for net in nets]
-    wide = max(m.weight.shape[0] for m in per_net[0][:-1]) >= LOW_PRECISION_MIN_WIDTH
+    per_net = [folded_layers(net) for net in nets]
+    wide = max(w.shape[0] for w, _ in per_net[0][:-1]) >= LOW_PRECISION_MIN_WIDTH
     dtype = torch.bfloat16 if bf16 and wide else torch.float32
     out = []
     for layers in zip(*per_net, strict=True):
-        rows = max(m.weight.shape[0] for m in layers)
-        w = layers[0].weight.new_zeros(len(layers), rows, layers[0].weight.shape[1])
-        b = layers[0].bias.new_zeros(len(layers), 1, rows)
-        for g, m in enumerate(layers):
-            w[g, : m.weight.shape[0]] = m.weight.detach()
-            b[g, 0, : m.weight.shape[0]] = m.bias.detach()
+        rows = max(w.shape[0] for w, _ in layers)
+        w = layers[0][0].new_zeros(len(layers), rows, layers[0][0].shape[1])
+        b = layers[0][1].new_zeros(len(layers), 1, rows)
+        for g, (weight, bias) in enumerate(layers):
+            w[g, : weight.shape[0]] = weight
+            b[g, 0, : weight.shape[0]] = bias
         out.append((w.to(dtype), b.to(dtype), w.transpose(1, 2).to(dtype).contiguous()))
     return out
 
@@ -205,18 +205,19 @@ def _state_action_stacks(nets: MVCNetworks, names: list[str], bf16: bool) -> lis
     """The (s, a) networks `names`, grouped by layer sizes (one group by default), stacked."""
     groups: dict[tuple, list[str]] = {}
     for name in names:
-        sizes = tuple(m.weight.shape[0] for m in linear_layers(getattr(nets, name).net)[:-1])
+        sizes = tuple(w.shape[0] for w, _ in folded_layers(getattr(nets, name).net)[:-1])
         groups.setdefault(sizes, []).append(name)
     stacks = []
     for group in groups.values():
         seqs = [getattr(nets, name).net for name in group]
         layers = _stack(seqs, bf16)
-        w_first = torch.stack([linear_layers(seq)[0].weight.detach() for seq in seqs])
-        b_first = torch.stack([linear_layers(seq)[0].bias.detach() for seq in seqs])
+        folded = [folded_layers(seq) for seq in seqs]
+        w_first = torch.stack([f[0][0] for f in folded])
+        b_first = torch.stack([f[0][1] for f in folded])
         w_action = w_first[:, :, nets.obs_dim :].to(layers[0][0].dtype)
         layers[0] = (w_action, None, w_action.transpose(1, 2).contiguous())
         stacks.append(_StateActionStack(
-            group, [linear_layers(seq)[-1].weight.shape[0] for seq in seqs],
+            group, [f[-1][0].shape[0] for f in folded],
             w_first[:, :, : nets.obs_dim].transpose(1, 2).contiguous(), b_first[:, None, :], layers,
         ))
     return stacks
@@ -255,7 +256,8 @@ class Planner:
         return sa, value
 
     def _cached(self, group: tuple, modules: list[nn.Module], build: Callable):
-        params = [p for m in modules for p in m.parameters()]
+        # Buffers too: the normalisation's `Affine` maps are part of each network's function.
+        params = [p for m in modules for p in (*m.parameters(), *m.buffers())]
         key = (*(p._version for p in params), *(id(p) for p in params))
         if self._keys.get(group) != key:
             self._caches[group], self._keys[group] = build(), key

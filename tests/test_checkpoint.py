@@ -55,10 +55,12 @@ def test_save_then_load_gives_identical_parameters_and_actions(tmp_path):
     assert rows[0].startswith("kind,phase,step") and rows[1].startswith("episode,train,20,")
 
 
-def test_resumed_run_continues_counters_and_replay_exactly(tmp_path):
-    straight = MVC(env(), seed=5, config=TINY)
+@pytest.mark.parametrize("normalise", [False, True], ids=["raw", "normalised"])
+def test_resumed_run_continues_counters_and_replay_exactly(tmp_path, normalise):
+    config = MVCConfig.from_dict({"normalise": normalise}, TINY)
+    straight = MVC(env(), seed=5, config=config)
     straight.learn(60)
-    first = MVC(env(), seed=5, config=TINY, save_replay=True)
+    first = MVC(env(), seed=5, config=config, save_replay=True)
     first.learn(40)  # stops at an episode boundary (episodes of 20 steps)
     path = first.save(tmp_path / "half")
     resumed = MVC.load(path, env=env())

@@ -1,12 +1,15 @@
 """Networks: Appendix C's shapes and init, model nets fit a linear system, TD finds V* of a chain."""
 
+import gymnasium as gym
 import numpy as np
 import torch
 from gymnasium import spaces
 
+import mvc_envs  # noqa: F401 - registers the Xi ids
+from mvc_agent import MVC
 from mvc_agent.agent import MVCAgent
 from mvc_agent.config import MVCConfig
-from mvc_agent.networks import MVCNetworks, linear_layers, mlp, soft_update
+from mvc_agent.networks import MVCNetworks, affine_ends, folded_layers, linear_layers, mlp, soft_update
 
 torch.set_num_threads(1)
 
@@ -103,3 +106,41 @@ def test_time_limit_truncation_bootstraps_and_termination_does_not():
         linear_layers(agent.nets.value)[-1].bias.fill_(4.0)
     agent.nets.value_target.load_state_dict(agent.nets.value.state_dict())
     assert agent.update_value(terminated) == 9.0
+
+
+def test_folded_layers_compute_the_network_with_its_normalisation():
+    torch.manual_seed(0)
+    net = mlp(4, [8, 8], 3, normalise_in=True, normalise_out=True)
+    into, out = affine_ends(net)
+    into.standardise(torch.tensor([1.0, -2.0, 0.5, 3.0]), torch.tensor([0.5, 2.0, 1.0, 4.0]))
+    out.destandardise(torch.tensor([10.0, 0.0, -1.0]), torch.tensor([3.0, 0.1, 1.0]))
+    x = torch.randn(6, 4)
+    h = x
+    layers = folded_layers(net)
+    for i, (w, b) in enumerate(layers):
+        h = h @ w.T + b
+        h = h.relu() if i < len(layers) - 1 else h
+    assert torch.allclose(h, net(x), atol=1e-5)
+    assert torch.allclose(net[0](x), (x - torch.tensor([1.0, -2.0, 0.5, 3.0]))
+                          / torch.tensor([0.5, 2.0, 1.0, 4.0]))
+
+
+def test_normalisation_holds_the_moments_of_the_data_and_leaves_actions_alone():
+    config = MVCConfig(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
+                       value_hidden=[16], planner_starts=8, model_batch_size=16,
+                       value_batch_size=16, buffer_size=500, value_td="replay", normalise=True,
+                       model_train_every=25)
+    model = MVC(gym.make("PendulumXi-v0", max_episode_steps=20), seed=0, config=config)
+    model.learn(50)
+    replay, nets = model.agent.replay, model.agent.nets
+    obs, delta = replay.obs[:50], replay.next_obs[:50] - replay.obs[:50]
+    std = obs.std(0, unbiased=False)
+    into, out = affine_ends(nets.transition.net)
+    assert torch.allclose(into.scale[:3], 1 / std, rtol=1e-5)
+    assert torch.allclose(into.shift[:3], -obs.mean(0) / std, rtol=1e-4, atol=1e-6)
+    assert torch.equal(into.scale[3:], torch.ones(1)) and torch.equal(into.shift[3:], torch.zeros(1))
+    assert torch.allclose(out.scale, delta.std(0, unbiased=False), rtol=1e-5)
+    assert torch.allclose(affine_ends(nets.reward.net)[1].shift, replay.reward[:50].mean(), rtol=1e-5)
+    for net in (nets.value, nets.value_target, nets.termination.net):
+        assert torch.equal(affine_ends(net)[0].scale[:3], into.scale[:3])
+    assert affine_ends(nets.termination.net)[1] is None and affine_ends(nets.value)[1] is None

@@ -106,18 +106,33 @@ def _autograd_grad(nets, obs, a):
     return a.grad
 
 
-def random_networks(seed=0, width=32, reward_hidden=None) -> MVCNetworks:
+def normalised(nets: MVCNetworks, seed: int = 0) -> MVCNetworks:
+    """`nets` (built with normalise on) with non-trivial standardisation of inputs and outputs."""
+    g = torch.Generator().manual_seed(seed)
+    d = nets.obs_dim
+
+    def moments(n):
+        return torch.randn(n, generator=g), torch.rand(n, generator=g) * 2 + 0.1
+
+    nets.set_normalisation(moments(d), moments(d), moments(1))
+    return nets
+
+
+def random_networks(seed=0, width=32, reward_hidden=None, normalise=False) -> MVCNetworks:
     torch.manual_seed(seed)
     config = MVCConfig(transition_hidden=[width, width], reward_hidden=reward_hidden or [width, width],
-                       termination_hidden=[width, width], value_hidden=[width, width // 2])
-    return MVCNetworks(5, 3, config)
+                       termination_hidden=[width, width], value_hidden=[width, width // 2],
+                       normalise=normalise)
+    nets = MVCNetworks(5, 3, config)
+    return normalised(nets, seed) if normalise else nets
 
 
+@pytest.mark.parametrize("normalise", [False, True], ids=["raw", "normalised"])
 @pytest.mark.parametrize("reward_hidden", [None, [16]], ids=["one stack", "two stacks"])
 @pytest.mark.parametrize("gate", [None, Gate(0.5, 0.2)])
-def test_hand_written_gradient_equals_autograd(gate, reward_hidden):
+def test_hand_written_gradient_equals_autograd(gate, reward_hidden, normalise):
     """The (s, a) networks are stacked by layer sizes: all in one, or the reward net apart."""
-    nets = random_networks(reward_hidden=reward_hidden)
+    nets = random_networks(reward_hidden=reward_hidden, normalise=normalise)
     obs = torch.randn(1, 5)
     a = torch.rand(40, 3) * 2 - 1
     planner = Planner(nets, bf16=False)
@@ -131,9 +146,11 @@ def test_hand_written_gradient_equals_autograd(gate, reward_hidden):
     assert torch.allclose(grad, a_ref.grad, atol=1e-5)
 
 
+@pytest.mark.parametrize("normalise", [False, True], ids=["raw", "normalised"])
 @pytest.mark.parametrize("gate", [None, Gate()])
-def test_fast_planner_chooses_the_reference_planners_actions_for_a_batch(gate):
-    nets = random_networks(1)
+def test_fast_planner_chooses_the_reference_planners_actions_for_a_batch(gate, normalise):
+    """With normalisation the planner reads the networks with their `Affine` maps folded in."""
+    nets = random_networks(1, normalise=normalise)
     obs = torch.randn(3, 5)
     ref_a, ref_j = plan_reference(nets, obs, 10, 0.99, gate, starts=64,
                                   generator=torch.Generator().manual_seed(3))
