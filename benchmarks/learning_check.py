@@ -1,56 +1,101 @@
-"""MVC from scratch on PendulumXi-v0: mean evaluation return against env steps, per seed.
+"""MVC from scratch on one env: mean evaluation return against env steps, per seed.
 
-    python benchmarks/learning_check.py [--steps 16000] [--seeds 3] [--every 2000] [--config pendulum-short]
+    python benchmarks/learning_check.py [--env PendulumXi-v0] [--steps 10000] [--seeds 10]
+        [--every 2000] [--episodes 10] [--config pendulum-short] [--set field=value ...]
+        [--target -200] [--json out.json]
 
-Every ``--every`` steps the greedy policy (no noise) is evaluated on 10 episodes of a separate env
-(the loop's own evaluation seeds); the table prints each seed's mean and the mean over seeds.
-The paper's Table 3 score for MVC on Pendulum is -163.1; the target here is >= -200.
+Every ``--every`` steps the greedy policy (no noise) is evaluated on ``--episodes`` episodes of a
+separate env (the loop's own evaluation seeds: fresh starts, the same at every point). The table
+prints each seed's curve, the mean over seeds, the wall time per seed, and how many seeds end at
+or above ``--target``. ``--set`` overrides config fields (YAML values: ``--set k_initial=3``), so
+one lever can be measured against the preset it changes. Threads: 1 per process.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import time
 
 import gymnasium as gym
 import torch
+import yaml
 
 import mvc_envs  # noqa: F401  (registers the ids)
-from mvc_agent import MVC, load_config
+from mvc_agent import MVC, MVCConfig, load_config
 from mvc_agent.loop import evaluate
 
 
-def run(seed: int, steps: int, every: int, config: str) -> list[float]:
-    model = MVC(gym.make("PendulumXi-v0"), seed=seed, config=load_config(config))
-    eval_env = gym.make("PendulumXi-v0")
+def config_with(name: str, overrides: list[str]) -> MVCConfig:
+    """The preset or file `name` with `field=value` overrides (values read as YAML)."""
+    values = {}
+    for item in overrides:
+        field, _, value = item.partition("=")
+        values[field] = yaml.safe_load(value)
+    return MVCConfig.from_dict(values, load_config(name))
+
+
+def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
+        config: MVCConfig) -> tuple[list[float], float]:
+    """The evaluation curve of one seed and its wall time."""
+    start = time.perf_counter()
+    model = MVC(gym.make(env_id), seed=seed, config=config)
+    eval_env = gym.make(env_id)
     curve = []
     while model.agent.steps < steps:
         model.learn(every, reset_num_timesteps=False)
-        curve.append(statistics.mean(evaluate(model.agent, eval_env, 10, 0)))
-    return curve
+        curve.append(statistics.mean(evaluate(model.agent, eval_env, episodes, 0)))
+        print(f"  seed {seed} step {model.agent.steps}: {curve[-1]:.1f} "
+              f"({time.perf_counter() - start:.0f} s)", flush=True)
+    return curve, time.perf_counter() - start
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=16000)
-    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--env", default="PendulumXi-v0")
+    parser.add_argument("--steps", type=int, default=10000)
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--every", type=int, default=2000)
+    parser.add_argument("--episodes", type=int, default=10)
     parser.add_argument("--config", default="pendulum-short")
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
+    parser.add_argument("--target", type=float, default=-200.0)
+    parser.add_argument("--json", default=None, help="also write the curves to this file")
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)
-    start = time.perf_counter()
-    curves = [run(seed, args.steps, args.every, args.config) for seed in range(args.seeds)]
-    points = range(args.every, args.steps + 1, args.every)
-    print(f"MVC ({args.config}) from scratch on PendulumXi-v0, 10 evaluation episodes per point, "
-          f"{time.perf_counter() - start:.0f} s")
-    print(f"{'steps':>6}" + "".join(f"{f'seed {s}':>10}" for s in range(args.seeds)) + f"{'mean':>10}")
+    config = config_with(args.config, args.set)
+    seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    results = [run(args.env, s, args.steps, args.every, args.episodes, config) for s in seeds]
+    curves = [c for c, _ in results]
+    points = list(range(args.every, args.every * len(curves[0]) + 1, args.every))
+    print(f"MVC ({args.config}{' ' + ' '.join(args.set) if args.set else ''}) from scratch on "
+          f"{args.env}, {args.episodes} evaluation episodes per point")
+    print(f"{'steps':>6}" + "".join(f"{f'seed {s}':>9}" for s in seeds) + f"{'mean':>9}")
     for i, step in enumerate(points):
         values = [c[i] for c in curves]
-        print(f"{step:>6}" + "".join(f"{v:>10.1f}" for v in values) + f"{statistics.mean(values):>10.1f}")
+        print(f"{step:>6}" + "".join(f"{v:>9.1f}" for v in values) + f"{statistics.mean(values):>9.1f}")
+    walls = [w for _, w in results]
+    print(f"wall time per seed: median {statistics.median(walls):.0f} s")
     final = [c[-1] for c in curves]
-    print(f"final >= -200: {sum(v >= -200 for v in final)}/{args.seeds} seeds")
+    print(f"final >= {args.target:g}: {sum(v >= args.target for v in final)}/{len(seeds)} seeds")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"env": args.env, "config": args.config, "set": args.set, "seeds": seeds,
+                       "steps": points, "curves": curves, "wall_s": walls,
+                       "episodes": args.episodes, "cpu": _cpu()}, f, indent=1)
+
+
+def _cpu() -> str:
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown"
 
 
 if __name__ == "__main__":

@@ -1,0 +1,95 @@
+"""The diagnosis: exact simulator restore, Monte Carlo value targets, and regret on the true
+simulator, each against a hand computation."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+import mvc_envs  # noqa: F401 - registers the Xi ids
+from mvc_agent import MVCConfig
+from mvc_agent.agent import MVCAgent
+from mvc_agent.diagnosis import (
+    Episode,
+    diagnose,
+    greedy_episodes,
+    planner_regret,
+    restore,
+    value_errors,
+)
+from mvc_agent.networks import linear_layers
+
+torch.set_num_threads(1)
+
+TINY = MVCConfig(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
+                 value_hidden=[16], planner_starts=8)
+
+
+def agent_for(env: gym.Env) -> MVCAgent:
+    return MVCAgent(env.observation_space, env.action_space, TINY, seed=0)
+
+
+def constant_value(agent: MVCAgent, c: float) -> None:
+    with torch.no_grad():
+        for p in agent.nets.value.parameters():
+            p.zero_()
+        linear_layers(agent.nets.value)[-1].bias.fill_(c)
+
+
+def test_a_restored_state_steps_to_the_recorded_transition_exactly():
+    env = gym.make("HalfCheetahXi-v0", max_episode_steps=40)
+    agent = agent_for(env)
+    (episode,) = greedy_episodes(agent, env, 1, seed=3)
+    assert len(episode.obs) == 40 and not episode.terminated
+    for t in (0, 17, 39):  # the cheetah is in contact with the floor by then
+        restore(env, episode.sim_states[t])
+        obs, reward, *_ = env.unwrapped.step(agent.to_env_action(torch.tensor(episode.action[t])))
+        assert np.array_equal(obs, episode.next_obs[t]) and reward == episode.reward[t]
+
+
+@pytest.mark.parametrize("terminated", [False, True])
+def test_value_error_is_measured_against_discounted_returns(terminated):
+    env = gym.make("PendulumXi-v0")
+    agent = agent_for(env)
+    constant_value(agent, 4.0)
+    zeros = [np.zeros(3, dtype=np.float32)] * 3
+    episode = Episode(obs=zeros, action=[np.zeros(1)] * 3, reward=[1.0, 2.0, 3.0], next_obs=zeros,
+                      terminated=terminated)
+    gamma = 0.5
+    tail = 0.0 if terminated else 4.0
+    g2 = 3 + gamma * tail
+    g1 = 2 + gamma * g2
+    g0 = 1 + gamma * g1
+    out = value_errors(agent, [episode], gamma)
+    assert out["mean_return"] == pytest.approx((g0 + g1 + g2) / 3)
+    assert out["bias"] == pytest.approx(4.0 - (g0 + g1 + g2) / 3)
+    assert out["tail"] == pytest.approx(0.0 if terminated else (gamma**3 + gamma**2 + gamma) / 3)
+
+
+def test_regret_on_the_true_simulator_is_the_best_candidates_margin():
+    """With f_V = 0, Q(s, a) is Pendulum's reward, in which the torque u costs 0.001 u^2 and
+    nothing else depends on a: regret is 0.001 (u_chosen^2 - min over candidates u^2)."""
+    env = gym.make("PendulumXi-v0", max_episode_steps=10)
+    agent = agent_for(env)
+    constant_value(agent, 0.0)
+    episodes = greedy_episodes(agent, env, 1, seed=0)
+    out = planner_regret(agent, env, episodes, states=4, candidates=16, seed=7)
+    rng = np.random.default_rng(7)
+    expected = []
+    for t in np.linspace(0, 9, 4).astype(int):
+        u = 2.0 * np.concatenate([[episodes[0].action[t][0]], rng.uniform(-1, 1, 16)])
+        expected.append(0.001 * (u[0] ** 2 - np.min(u**2)))
+    assert out["states"] == 4
+    assert out["regret"] == pytest.approx(np.mean(expected), rel=1e-3, abs=1e-7)
+
+
+def test_diagnose_reports_every_measurement_on_held_out_episodes():
+    env = gym.make("InvertedPendulumXi-v0")
+    agent = agent_for(env)
+    out = diagnose(agent, env, episodes=2, states=5, candidates=4)
+    assert len(out["returns"]) == 2
+    # InvertedPendulum-v5 pays 1 per step but 0 on the step that ends it.
+    assert out["model"]["transitions"] == sum(out["returns"]) + 2
+    assert len(out["model"]["transition_nrmse"]) == 4
+    assert out["model"]["terminations"] == 2  # an untrained agent drops the pole both times
+    assert out["planner"]["states"] == 5 and out["planner"]["regret"] >= 0.0
