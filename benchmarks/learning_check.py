@@ -2,13 +2,14 @@
 
     python benchmarks/learning_check.py [--env PendulumXi-v0] [--steps 10000] [--seeds 10]
         [--every 2000] [--episodes 10] [--config pendulum-short] [--set field=value ...]
-        [--target -200] [--json out.json]
+        [--target -200] [--json out.json] [--save DIR]
 
 Every ``--every`` steps the greedy policy (no noise) is evaluated on ``--episodes`` episodes of a
 separate env (the loop's own evaluation seeds: fresh starts, the same at every point). The table
 prints each seed's curve, the mean over seeds, the wall time per seed, and how many seeds end at
 or above ``--target``. ``--set`` overrides config fields (YAML values: ``--set k_initial=3``), so
-one lever can be measured against the preset it changes. Threads: 1 per process.
+one lever can be measured against the preset it changes. ``--save DIR`` keeps each seed's final
+checkpoint as DIR/seed_N (for `benchmarks/diagnose.py`). Threads: 1 per process.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ def config_with(name: str, overrides: list[str]) -> MVCConfig:
 
 
 def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
-        config: MVCConfig) -> tuple[list[float], float]:
+        config: MVCConfig, save: str | None = None) -> tuple[list[float], float]:
     """The evaluation curve of one seed and its wall time."""
     start = time.perf_counter()
     model = MVC(gym.make(env_id), seed=seed, config=config)
@@ -48,6 +49,8 @@ def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
         curve.append(statistics.mean(evaluate(model.agent, eval_env, episodes, 0)))
         print(f"  seed {seed} step {model.agent.steps}: {curve[-1]:.1f} "
               f"({time.perf_counter() - start:.0f} s)", flush=True)
+    if save:
+        model.save(f"{save}/seed_{seed}")
     return curve, time.perf_counter() - start
 
 
@@ -63,12 +66,13 @@ def main() -> None:
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
     parser.add_argument("--target", type=float, default=-200.0)
     parser.add_argument("--json", default=None, help="also write the curves to this file")
+    parser.add_argument("--save", default=None, help="keep each seed's checkpoint in DIR/seed_N")
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)
     config = config_with(args.config, args.set)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
-    results = [run(args.env, s, args.steps, args.every, args.episodes, config) for s in seeds]
+    results = [run(args.env, s, args.steps, args.every, args.episodes, config, args.save) for s in seeds]
     curves = [c for c, _ in results]
     points = list(range(args.every, args.every * len(curves[0]) + 1, args.every))
     print(f"MVC ({args.config}{' ' + ' '.join(args.set) if args.set else ''}) from scratch on "
