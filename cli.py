@@ -147,14 +147,12 @@ _THREADS_HELP = "CPU threads for torch (1 is fastest for these network sizes on 
 
 
 def _torch_setup(threads: int) -> None:
-    """Thread count and denormal flushing, set once per command before any network runs."""
-    import torch
+    """The run settings (threads, denormal flushing) every command applies before a network runs."""
+    from mvc_bench.runtime import apply_run_settings
 
     if threads <= 0:
         fail(f"--threads must be a positive number, got {threads}")
-    torch.set_num_threads(threads)
-    # Tiny Adam moments and TD errors go denormal; flushing them avoids a 10x slow path on CPU.
-    torch.set_flush_denormal(True)
+    apply_run_settings(threads)
 
 
 def _agent_env(env_id: str, variant: str | None, xi: list[str] | None) -> Any:
@@ -498,10 +496,11 @@ def bench(
     backend: Annotated[str, typer.Option(help="local or ray.")] = "local",
     ray_address: Annotated[str | None, typer.Option(
         help="Join a Ray cluster: auto or HOST:PORT (implies --backend ray).")] = None,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP + " Per run, on every worker.")] = 1,
 ) -> None:
     """Run the transfer benchmark: train on the source, fine-tune on each target, evaluate."""
-    from mvc_agent.bench.agents import load_agent_config
-    from mvc_agent.bench.protocol import ProtocolConfig, plan_suite_bench, run_bench
+    from mvc_bench.agents import load_agent_config
+    from mvc_bench.protocol import ProtocolConfig, plan_suite_bench, run_bench
 
     if ray_address is not None:
         backend = "ray"
@@ -509,6 +508,7 @@ def bench(
         fail(f"--backend must be local or ray, not {backend!r}")
     if seeds < 1:
         fail(f"--seeds must be at least 1, got {seeds}")
+    _torch_setup(threads)
     if source_from is None and source_steps < 1:
         fail(f"--source-steps must be positive, got {source_steps}")
     try:
@@ -518,6 +518,7 @@ def bench(
             eval_every=eval_every if eval_every is not None else max(1, target_steps // 10),
             eval_episodes=eval_episodes,
             keep_replay_buffer=keep_replay_buffer,
+            torch_threads=threads,
         )
         runs = plan_suite_bench(
             suite, env or [], agent, list(range(seeds)), config, variants=variant,
@@ -557,8 +558,8 @@ def plot(
         help="Directory for the PNGs (default: the results directory).")] = None,
 ) -> None:
     """Draw the curves of a results directory: one PNG per env, one panel per phase."""
-    from mvc_agent.bench.plot import plot_results
-    from mvc_agent.bench.store import load_records
+    from mvc_bench.plot import plot_results
+    from mvc_bench.store import load_records
 
     try:
         records = load_records(results)
@@ -580,8 +581,8 @@ def report(
 ) -> None:
     """Print and write the tables: from scratch (final, AUC) and transfer (zero-shot, final, AUC,
     steps to threshold)."""
-    from mvc_agent.bench.report import markdown, rich_tables, summarize, summarize_source
-    from mvc_agent.bench.store import load_records
+    from mvc_bench.report import markdown, rich_tables, summarize, summarize_source
+    from mvc_bench.store import load_records
 
     if not 0.0 < threshold <= 1.0:
         fail(f"--threshold must be in (0, 1], got {threshold}")
@@ -630,7 +631,7 @@ def toy(
 
     from rich.table import Table
 
-    from mvc_agent import toy as toy_mdp
+    from mvc_bench import toy as toy_mdp
 
     traces = toy_mdp.transfer_traces(
         seeds=seeds, pg_iterations=pg_iterations, vi_iterations=vi_iterations, episodes=episodes,

@@ -17,9 +17,9 @@ import gymnasium as gym
 import torch
 
 import mvc_envs
-from mvc_agent.bench import store
-from mvc_agent.bench.agents import make_agent, parse_agent_spec
-from mvc_agent.bench.protocol import ProtocolConfig, execute_run, plan_runs
+from mvc_bench import store
+from mvc_bench.agents import make_agent, parse_agent_spec
+from mvc_bench.protocol import ProtocolConfig, execute_run, plan_runs
 
 AGENTS = {
     "sb3:TD3": {"policy_kwargs": {"net_arch": [64, 64]}},

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from mvc_agent.bench.report import summarize, summarize_source
-from mvc_agent.bench.store import load_records
+from mvc_bench.report import summarize, summarize_source
+from mvc_bench.store import load_records
 
 ENV, TARGET = "PendulumXi-v0", "harder"
 BENCHES = {"table3_pendulum": "", "pendulum_onpolicy": " (100k source steps)",

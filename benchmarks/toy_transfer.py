@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mvc_agent import toy
+from mvc_bench import toy
 
 
 def summarise(traces: toy.TransferTraces) -> dict:

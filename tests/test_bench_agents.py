@@ -17,7 +17,7 @@ import torch
 from stable_baselines3.common.evaluation import evaluate_policy
 
 import mvc_envs  # noqa: F401  (registers the Xi ids)
-from mvc_agent.bench.agents import (
+from mvc_bench.agents import (
     Agent,
     check_agent_fits,
     load_agent,

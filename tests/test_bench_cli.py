@@ -11,8 +11,8 @@ import torch
 from typer.testing import CliRunner
 
 from cli import app
-from mvc_agent.bench import store
-from mvc_agent.bench.report import summarize, summarize_source
+from mvc_bench import store
+from mvc_bench.report import summarize, summarize_source
 
 runner = CliRunner()
 TINY = "test_bench_agents:make_tiny_agent"

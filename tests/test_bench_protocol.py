@@ -9,8 +9,8 @@ import pytest
 import torch
 
 import mvc_envs
-from mvc_agent.bench import run_transfer, store
-from mvc_agent.bench.agents import load_agent, parse_agent_spec, prepare_transfer
+from mvc_bench import run_transfer, store
+from mvc_bench.agents import load_agent, parse_agent_spec, prepare_transfer
 
 torch.set_num_threads(1)
 TASK = mvc_envs.suites.load("table2").task("PendulumXi-v0")

@@ -7,9 +7,9 @@ from pathlib import Path
 import pytest
 
 import mvc_envs
-from mvc_agent.bench import store
-from mvc_agent.bench.agents import parse_agent_spec
-from mvc_agent.bench.protocol import ProtocolConfig, plan_runs, run_bench
+from mvc_bench import store
+from mvc_bench.agents import parse_agent_spec
+from mvc_bench.protocol import ProtocolConfig, plan_runs, run_bench
 
 ray = pytest.importorskip("ray")
 

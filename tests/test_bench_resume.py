@@ -8,7 +8,7 @@ import pytest
 import test_bench_agents
 
 import mvc_envs
-from mvc_agent.bench import run_transfer, store
+from mvc_bench import run_transfer, store
 
 TASK = mvc_envs.suites.load("table2").task("PendulumXi-v0")
 SPEC = "test_bench_agents:make_tiny_agent"

@@ -175,3 +175,56 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
                  "--resume", "--eval-every", "0", "--eval-episodes", "1")
     assert result.exit_code == 0, result.output
     assert read_manifest(out)["counters"]["steps"] == steps + 30
+
+
+class _SettingsApplied(Exception):
+    pass
+
+
+def test_every_command_applies_the_run_settings_before_a_network_runs(source, tiny, tmp_path,
+                                                                       monkeypatch):
+    import mvc_bench.runtime
+
+    seen = []
+
+    def record(threads=1):
+        seen.append(threads)
+        raise _SettingsApplied
+
+    monkeypatch.setattr(mvc_bench.runtime, "apply_run_settings", record)
+    commands = [
+        ["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "a", "--threads", 2],
+        ["transfer", source, "--variant", "hard", "--steps", 5, "--out", tmp_path / "b",
+         "--threads", 2],
+        ["eval", source, "--threads", 2],
+        ["demo", "--steps", 5, "--config", tiny, "--out", tmp_path / "c", "--threads", 2],
+        ["bench", "--agent", "sb3:TD3", "--env", "PendulumXi-v0", "--out", tmp_path / "d",
+         "--threads", 2],
+    ]
+    for args in commands:
+        result = mvc(*args)
+        assert isinstance(result.exception, _SettingsApplied), (args, result.output)
+    assert seen == [2] * len(commands)
+
+
+def test_each_bench_phase_applies_the_run_settings_itself(monkeypatch, tmp_path):
+    """The Ray backend runs `execute_run` on its workers: the settings travel with the run."""
+    import mvc_bench.runtime
+    import mvc_envs
+    from mvc_bench import parse_agent_spec
+    from mvc_bench.protocol import ProtocolConfig, execute_run, plan_runs
+
+    seen = []
+
+    def record(threads=1):
+        seen.append(threads)
+        raise _SettingsApplied
+
+    monkeypatch.setattr(mvc_bench.runtime, "apply_run_settings", record)
+    task = mvc_envs.suites.load("table2").task("PendulumXi-v0")
+    config = ProtocolConfig(source_steps=10, target_steps=10, eval_every=10, eval_episodes=1,
+                            torch_threads=3)
+    run = plan_runs([task], [parse_agent_spec("sb3:TD3")], [0], config)[0]
+    with pytest.raises(_SettingsApplied):
+        execute_run(run, tmp_path / "run")
+    assert seen == [3]

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from mvc_agent import toy
+from mvc_bench import toy
 
 # Table 1 of the paper: (V*(s0), V*(s1), V*(s2)), (a*(s0), a*(s1), a*(s2)).
 TABLE_1 = {

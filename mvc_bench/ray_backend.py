@@ -14,8 +14,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from mvc_agent.bench import store
-from mvc_agent.bench.protocol import RunOutcome, RunSpec, execute_run
+from mvc_bench import store
+from mvc_bench.protocol import RunOutcome, RunSpec, execute_run
 
 
 def _import_ray() -> Any:

@@ -21,8 +21,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from mvc_agent.bench import store
-from mvc_agent.bench.agents import (
+from mvc_bench import runtime, store
+from mvc_bench.agents import (
     Agent,
     AgentSpec,
     check_agent_fits,
@@ -119,12 +119,15 @@ def versions() -> dict[str, str]:
 
 
 def _seed_everything(seed: int, threads: int) -> None:
-    import torch
-
+    # Every phase, on the local backend and on a Ray worker alike, computes with the CLI's numerics.
+    runtime.apply_run_settings(threads)
     random.seed(seed)
     np.random.seed(seed)
+    try:
+        import torch
+    except ImportError:  # an agent of another framework
+        return
     torch.manual_seed(seed)
-    torch.set_num_threads(threads)
 
 
 def _xi(env: gym.Env) -> dict[str, Any] | None:
@@ -403,7 +406,7 @@ def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
             if on_run_done is not None:
                 on_run_done(outcomes[-1])
     elif backend == "ray":
-        from mvc_agent.bench.ray_backend import run_with_ray
+        from mvc_bench.ray_backend import run_with_ray
 
         outcomes = run_with_ray(runs, out, address=ray_address, on_run_done=on_run_done)
     else:
