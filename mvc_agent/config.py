@@ -148,6 +148,19 @@ def preset_names() -> list[str]:
     return sorted(p.name[: -len(".yaml")] for p in folder.iterdir() if p.name.endswith(".yaml"))
 
 
+def task_of(env_id: str) -> str:
+    """The task an env id belongs to, as preset files name it: "PendulumXi-Harder-v0",
+    "mvc_envs:PendulumXi-v0" and "Pendulum-v1" all give "pendulum"."""
+    name = env_id.rsplit(":", 1)[-1].rsplit("/", 1)[-1].split("-", 1)[0]
+    return name.removesuffix("Xi").lower()
+
+
+def preset_for(env_id: str) -> str | None:
+    """The preset tuned for the task of `env_id` (`presets/<task>.yaml`), or None if none is."""
+    task = task_of(env_id)
+    return task if task in preset_names() else None
+
+
 def _read_yaml(text: str, origin: str) -> dict[str, Any]:
     try:
         values = yaml.safe_load(text) or {}

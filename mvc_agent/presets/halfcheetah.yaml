@@ -1,0 +1,22 @@
+# HalfCheetahXi-v0 and its variants, runs of 10^4 to 10^5 steps (`mvc train HalfCheetahXi-v0`
+# picks it). It starts from `pendulum-short` (replay TD, value lr 1e-3, tau 0.005) and changes:
+# - normalise: true. The 17 state dimensions span two orders of magnitude (joint angles ~0.1,
+#   velocities ~10); standardised inputs and targets let f_T learn every dimension's change.
+# - model_train_every: 1, model_updates: 1 (paper: 2 updates every 40 steps, a schedule for runs
+#   of millions of steps). 20x the model updates per env step; training runs ~3x slower.
+# - random_steps: 1000. The first 1000 actions are uniform, so the models first see the whole
+#   action box rather than an untrained planner's few corners.
+# - k_initial: 3 (paper: 0, +1 every 150k steps). With a 6-D action, 200 random starts cover the
+#   box sparsely; three Adam steps refine them. transfer_k: 3 keeps the planner as trained.
+# - noise_decay_steps: 20000.
+# Measured (benchmarks/learning_check.py --env HalfCheetahXi-v0, seed 0, 2 evaluation episodes,
+# docs/RESULTS.md "Making MVC learn"): pendulum-short -143 at 10k steps; + the model schedule and
+# random warm-up -45; + normalise 809; + k = 3 1406 at 7.5k steps.
+base: pendulum-short
+normalise: true
+model_train_every: 1
+model_updates: 1
+random_steps: 1000
+k_initial: 3
+transfer_k: 3
+noise_decay_steps: 20000
