@@ -178,6 +178,22 @@ def _agent_env(env_id: str, variant: str | None, xi: list[str] | None) -> Any:
     return env
 
 
+_TARGET_RULE = ("Which env: ENV_ID if given; otherwise --variant and --xi apply to the env the run "
+                "started from (a transfer checkpoint's source env); with neither, the checkpoint's "
+                "own env (eval only: transfer needs a target).")
+
+
+def target_env_id(manifest: dict, env_id: str | None, variant: str | None,
+                  xi: list[str] | None) -> str | None:
+    """The one rule `transfer` and `eval` pick their env by (`_TARGET_RULE`): ``None`` when
+    nothing names a target (the checkpoint's own env is then the answer for eval only)."""
+    if env_id is not None:
+        return env_id
+    if variant is not None or xi:
+        return manifest.get("source_env_id") or manifest["env_id"]
+    return None
+
+
 def _check_positive(name: str, value: int) -> None:
     if value <= 0:
         fail(f"{name} must be a positive number, got {value}")
@@ -317,7 +333,7 @@ def transfer(
     steps: Annotated[int, typer.Option(help="Fine-tuning env steps on the target.")],
     out: Annotated[Path, typer.Option(help="Run directory for the fine-tuned checkpoint.")],
     env_id: Annotated[str | None, typer.Argument(
-        help="Target env id; default: the checkpoint's env, with --variant / --xi.")] = None,
+        help="Target env id; default: the checkpoint's source env, with --variant / --xi.")] = None,
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
     seed: Annotated[int | None, typer.Option(help="Random seed; default: the checkpoint's.")] = None,
@@ -330,7 +346,11 @@ def transfer(
     overwrite: Annotated[bool, typer.Option(help="Replace a run already in --out.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
-    """Fine-tune a checkpoint on a target env: empty replay buffer, fresh noise, k = transfer_k."""
+    """Fine-tune a checkpoint on a target env: empty replay buffer, fresh noise, k = transfer_k.
+
+    The target: ENV_ID if given; otherwise --variant and --xi apply to the env the run started
+    from (for a checkpoint that is itself a transfer, its source env). One of them is needed.
+    """
     _check_schedule(steps, eval_every, eval_episodes)
     from mvc_agent.agent import resolve_device
     from mvc_agent.checkpoint import CheckpointError, read_manifest
@@ -340,13 +360,12 @@ def transfer(
         resolve_device(device)
     except (CheckpointError, ValueError) as exc:
         fail(str(exc))
-    if env_id is None and variant is None and not xi:
+    target_id = target_env_id(manifest, env_id, variant, xi)
+    if target_id is None:
         fail("give the target: an ENV_ID, or --variant hard|harder (and/or --xi) of the "
-             f"checkpoint's env {manifest['env_id']}")
+             f"checkpoint's env {manifest.get('source_env_id') or manifest['env_id']}")
     _check_out(out, resume, overwrite)
     _torch_setup(threads)
-    # Variants are named relative to the env a run started from, also for a transfer's checkpoint.
-    target_id = env_id or manifest.get("source_env_id") or manifest["env_id"]
     env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
     if resume:
         model = _load_model(out, env, device)
@@ -369,45 +388,83 @@ def transfer(
 
 @app.command("eval")
 def eval_(
-    checkpoint: Annotated[Path, typer.Argument(help="Checkpoint directory.")],
-    env: Annotated[str | None, typer.Option(help="Env id; default: the checkpoint's env.")] = None,
+    checkpoint: Annotated[Path, typer.Argument(
+        help="An MVC checkpoint directory, or a bench phase directory (or its model file).")],
+    env: Annotated[str | None, typer.Option(help="Env id. " + _TARGET_RULE)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
+    agent: Annotated[str | None, typer.Option(
+        help="Agent spec of the checkpoint (sb3:TD3, mypkg:make, ...); default: the one the "
+             "bench recorded beside it, else mvc.")] = None,
     episodes: Annotated[int, typer.Option(help="Evaluation episodes (deterministic).")] = 10,
     seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 0,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
-    """Evaluate a checkpoint: mean return of deterministic episodes (no exploration noise)."""
+    """Evaluate a checkpoint of any agent: returns of deterministic episodes (no exploration
+    noise), by the same protocol as training and the bench."""
     import json
 
     from rich.table import Table
 
-    from mvc_agent.checkpoint import CheckpointError, read_manifest
-    from mvc_agent.loop import env_xi, eval_summary, evaluate
+    from mvc_agent.loop import env_xi, eval_summary
+    from mvc_bench import store
+    from mvc_bench.agents import load_agent, parse_agent_spec
+    from mvc_bench.protocol import evaluate
 
     _check_positive("--episodes", episodes)
     _torch_setup(threads)
+    phase = store.find_phase(checkpoint)
     try:
-        manifest = read_manifest(checkpoint)
-    except CheckpointError as exc:
+        if phase is not None:  # a bench checkpoint: its spec and envs are recorded beside it
+            phase_dir, metrics, start = phase
+            manifest = {"env_id": metrics["env_id"], "source_env_id": start}
+            spec = parse_agent_spec(agent or metrics["agent"]["spec"], metrics["agent"]["kwargs"])
+        elif agent not in (None, "mvc"):
+            spec = parse_agent_spec(agent)
+            if env is None:
+                fail(f"{checkpoint} has no bench record beside it: give its env with --env")
+            manifest, phase_dir = {"env_id": env}, checkpoint.parent
+        else:
+            spec = None
+    except ValueError as exc:
         fail(str(exc))
-    default_id = manifest.get("source_env_id") or manifest["env_id"] if variant else manifest["env_id"]
-    target = _agent_env(env or default_id, variant, xi)
-    model = _load_model(checkpoint, target, device)
-    returns = evaluate(model.agent, target, episodes, seed)
+    if spec is None:  # an MVC checkpoint directory of train / transfer
+        from mvc_agent.checkpoint import CheckpointError, read_manifest
+
+        try:
+            manifest = read_manifest(checkpoint)
+        except CheckpointError as exc:
+            fail(str(exc))
+    target = _agent_env(target_env_id(manifest, env, variant, xi) or manifest["env_id"],
+                        variant, xi)
+    if spec is None:
+        model = _load_model(checkpoint, target, device)
+    else:
+        try:
+            model = load_agent(spec, str(phase_dir / store.CHECKPOINT), target, seed)
+        except Exception as exc:  # a third-party load can fail in any way; say which file
+            fail(f"cannot load {checkpoint} as {spec.text}: {' '.join(str(exc).split())}")
+    returns = evaluate(model, target, episodes, seed)
     summary = eval_summary(returns)
-    result = {"checkpoint": str(checkpoint), "env_id": target.spec.id, "xi": env_xi(target),
-              "returns": returns, **summary}
+    result = {"checkpoint": str(checkpoint), "agent": "mvc" if spec is None else spec.text,
+              "env_id": target.spec.id, "xi": env_xi(target), "returns": returns, **summary}
     if json_out:
         print(json.dumps(result))
         return
-    table = Table(title=f"{checkpoint} on {target.spec.id}")
+    physics = f" ({_kwargs(_parse_xi(xi))})" if xi else ""
+    table = Table(title=f"{checkpoint} on {target.spec.id}{physics}")
     for col in ("episodes", "mean", "std", "min", "max"):
         table.add_column(col, justify="right")
     table.add_row(str(episodes), *(f"{summary[c]:.1f}" for c in ("mean", "std", "min", "max")))
     console.print(table)
+
+
+def _parse_xi(xi: list[str]) -> dict:
+    import mvc_envs
+
+    return mvc_envs.parse_xi(xi)
 
 
 @app.command()
@@ -433,39 +490,25 @@ def demo(
     transfer_steps = steps // 3 if transfer_steps is None else transfer_steps
     _check_positive("--transfer-steps", transfer_steps)
     _torch_setup(threads)
-    from mvc_agent import MVC, load_config
+    from mvc_agent import load_config
+    from mvc_agent.demo import run_demo
+
     root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
-    source_dir, target_dir = root / "source", root / "transfer"
-    for d in (source_dir, target_dir):
+    for d in (root / "source", root / "transfer"):
         _check_out(d, False, overwrite)
-    source, source_eval = _agent_env("PendulumXi-v0", None, None), _agent_env("PendulumXi-v0", None, None)
-    target, target_eval = (_agent_env("PendulumXi-Harder-v0", None, None),
-                           _agent_env("PendulumXi-Harder-v0", None, None))
     try:
         cfg = load_config(config)
     except ValueError as exc:
         fail(str(exc))
-    model = MVC(source, seed=seed, config=cfg)
-    # eval_every = the whole run: one evaluation before training and one after.
-    _learn_with_progress(model, steps, source_eval, steps, episodes, "train PendulumXi-v0")
-    model.save(source_dir)
-    untrained, trained = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
-    model.set_env(target, transfer=True)
-    model.run.metrics, model.run.episodes = [], 0
-    _learn_with_progress(model, transfer_steps, target_eval, transfer_steps, episodes,
-                         "transfer PendulumXi-Harder-v0")
-    model.save(target_dir)
-    zero_shot, tuned = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
+    result = run_demo(root, steps=steps, transfer_steps=transfer_steps, seed=seed,
+                      episodes=episodes, config=cfg, learn=_learn_with_progress)
     table = Table(title=f"MVC on Pendulum, seed {seed}: mean return over {episodes} episodes")
     for col, justify in (("agent", "left"), ("env", "left"), ("steps", "right"), ("return", "right")):
         table.add_column(col, justify=justify)
-    table.add_row("untrained", "PendulumXi-v0", "0", f"{untrained:.1f}")
-    table.add_row("trained", "PendulumXi-v0", str(steps), f"{trained:.1f}")
-    table.add_row("zero-shot", "PendulumXi-Harder-v0", "0", f"{zero_shot:.1f}")
-    table.add_row("fine-tuned", "PendulumXi-Harder-v0", str(transfer_steps), f"{tuned:.1f}")
+    for agent, env_id, n, value in result.rows():
+        table.add_row(agent, env_id, str(n), f"{value:.1f}")
     console.print(table)
-    console.print(f"checkpoints: {source_dir}, {target_dir}")
-
+    console.print(f"checkpoints: {result.source_dir}, {result.target_dir}", soft_wrap=True)
 
 
 # --- benchmark: bench / plot / report -----------------------------------------------------------

@@ -44,8 +44,9 @@ from mvc_agent.checkpoint import (
     space_to_dict,
 )
 from mvc_agent.config import MVCConfig
+from mvc_envs.evaluation import evaluate_policy
 
-TRAIN_STREAM, EVAL_STREAM, PLAN_STREAM = 0, 1, 2
+TRAIN_STREAM, PLAN_STREAM = 0, 2  # stream 1 is mvc_envs.evaluation.EVAL_STREAM
 
 
 def make_env(env_id: str, variant: str | None = None, xi: dict | None = None, **kwargs) -> gym.Env:
@@ -87,26 +88,23 @@ def derived_seed(seed: int, stream: int, index: int) -> int:
     return int(np.random.SeedSequence([seed, stream, index]).generate_state(1)[0])
 
 
+def evaluation_policy(agent: MVCAgent, seed: int = 0) -> Callable[[np.ndarray], np.ndarray]:
+    """The agent's deterministic policy (planner only, no noise) for an evaluation seeded with
+    `seed`: observations (n, obs_dim) -> env actions (n, action_dim).
+
+    The planner's random starts come from a generator of its own, seeded from `seed`, so two
+    evaluations with the same seed choose the same actions and leave the agent's state untouched.
+    """
+    generator = torch.Generator().manual_seed(derived_seed(seed, PLAN_STREAM, 0))
+    return lambda obs: agent.to_env_action(agent.plan(obs, generator))
+
+
 def evaluate(
     agent: MVCAgent, env: gym.Env, episodes: int = 10, seed: int = 0
 ) -> list[float]:
-    """Returns of `episodes` deterministic episodes (planner only, no noise).
-
-    The resets and the planner's random starts come from `seed` alone, so two evaluations
-    with the same seed start from the same states and leave the agent's state untouched.
-    """
-    generator = torch.Generator().manual_seed(derived_seed(seed, PLAN_STREAM, 0))
-    returns = []
-    for i in range(episodes):
-        obs, _ = env.reset(seed=derived_seed(seed, EVAL_STREAM, i))
-        total, done = 0.0, False
-        while not done:
-            action = agent.to_env_action(agent.plan(obs[None], generator)[0])
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += float(reward)
-            done = terminated or truncated
-        returns.append(total)
-    return returns
+    """Returns of `episodes` deterministic episodes by the shared protocol
+    (`mvc_envs.evaluation.evaluate_policy`: resets seeded from (`seed`, episode index))."""
+    return evaluate_policy(evaluation_policy(agent, seed), env, episodes, seed)
 
 
 @dataclass
@@ -281,6 +279,11 @@ class MVC:
             action = (action + self._predict_noise(len(batch))).clamp(-1.0, 1.0)
         env_action = self.agent.to_env_action(action)
         return (env_action[0] if obs.ndim == 1 else env_action), None
+
+    def evaluation_policy(self, seed: int) -> Callable[[np.ndarray], np.ndarray]:
+        """The policy `mvc_bench` evaluates with (the same as `learn`'s own evaluations):
+        deterministic, with planner starts seeded from `seed`; see `evaluation_policy`."""
+        return evaluation_policy(self.agent, seed)
 
     def _predict_noise(self, n: int) -> torch.Tensor:
         train = self.agent.noise

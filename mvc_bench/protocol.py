@@ -34,9 +34,6 @@ from mvc_bench.agents import (
 )
 
 SOURCE = "source"
-EVAL_SEED_OFFSET = 10_000
-"""Evaluation envs are seeded with ``seed + EVAL_SEED_OFFSET``: the same start states at every
-evaluation point of a phase, and none shared with the training episodes."""
 
 
 @dataclass(frozen=True)
@@ -140,14 +137,22 @@ def _env_id(task: Any, variant: str | None, env: gym.Env) -> str:
     return env.spec.id if env.spec is not None else task.env_id
 
 
-def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
-    """Returns of ``episodes`` deterministic episodes, by SB3's ``evaluate_policy``."""
-    from stable_baselines3.common.evaluation import evaluate_policy
+def policy_of(agent: Agent, seed: int) -> Callable[[np.ndarray], Any]:
+    """The deterministic policy an agent is evaluated with: its ``evaluation_policy(seed)`` if it
+    offers one (MVC: planner starts seeded as in its own ``learn``), else
+    ``predict(obs, deterministic=True)`` on the batch of observations."""
+    own = getattr(agent, "evaluation_policy", None)
+    if callable(own):
+        return own(seed)
+    return lambda obs: agent.predict(obs, deterministic=True)[0]
 
-    env.seed(seed)
-    returns, _ = evaluate_policy(agent, env, n_eval_episodes=episodes, deterministic=True,
-                                 return_episode_rewards=True, warn=False)
-    return [float(r) for r in returns]
+
+def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
+    """Returns of ``episodes`` deterministic episodes by the shared protocol
+    (``mvc_envs.evaluation.evaluate_policy``, resets seeded from ``seed`` and the episode index)."""
+    from mvc_envs.evaluation import evaluate_policy
+
+    return evaluate_policy(policy_of(agent, seed), env, episodes, seed)
 
 
 def _learn(agent: Agent, steps: int, first: bool) -> None:
@@ -161,18 +166,16 @@ def _learn(agent: Agent, steps: int, first: bool) -> None:
 
 def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpec
            ) -> tuple[list[dict[str, Any]], dict[str, float]]:
-    """Learn ``steps`` steps on the agent's env, evaluating on a fresh env of ``variant``."""
-    from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv
-
+    """Learn ``steps`` steps on the agent's env, evaluating on a fresh env of ``variant``
+    (the shared protocol, seeded with the run's seed: the same episodes at every point)."""
     cfg = run.config
-    eval_env = DummyVecEnv([lambda: Monitor(task.make(variant))])
+    eval_env = task.make(variant)
     curve: list[dict[str, Any]] = []
     learn_s = eval_s = 0.0
     done = 0
     while True:
         tic = time.perf_counter()
-        returns = evaluate(agent, eval_env, cfg.eval_episodes, run.seed + EVAL_SEED_OFFSET)
+        returns = evaluate(agent, eval_env, cfg.eval_episodes, run.seed)
         eval_s += time.perf_counter() - tic
         point = {"step": done, "mean": float(np.mean(returns)), "std": float(np.std(returns)),
                  "returns": returns}

@@ -54,6 +54,19 @@ def copy_checkpoint(src_dir: Path, dst_dir: Path) -> None:
             shutil.copyfile(path, dst_dir / path.name)
 
 
+def find_phase(path: Path) -> tuple[Path, dict[str, Any], str] | None:
+    """The finished bench phase that ``path`` names (its directory, or the checkpoint in it):
+    ``(phase directory, its metrics, the env id the run started from)``; ``None`` if none."""
+    path = Path(path)
+    for phase_dir in (path, path.parent):
+        if phase_done(phase_dir) and checkpoint_files(phase_dir):
+            metrics = read_json(phase_dir / "metrics.json")
+            source = phase_dir.parent / "source" / "metrics.json"
+            start = read_json(source)["env_id"] if source.is_file() else metrics["env_id"]
+            return phase_dir, metrics, start
+    return None
+
+
 def phase_done(phase_dir: Path) -> bool:
     """Whether the phase in ``phase_dir`` finished."""
     return (phase_dir / "metrics.json").is_file()

@@ -177,3 +177,31 @@ def test_source_from_refuses_settings_a_trained_agent_cannot_take(tmp_path: Path
         tmp_path, f"{MVC_TINY.replace('value_hidden: [16]', 'value_hidden: [32]')}}}")
     assert result.exit_code == 2 and "Traceback" not in result.stderr
     assert "cannot change value_hidden (agent: [16], asked: [32])" in " ".join(result.stderr.split())
+
+
+def test_eval_takes_any_bench_checkpoint_by_its_recorded_agent_spec(results_dir: Path,
+                                                                      tmp_path: Path):
+    import json
+
+    run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / "seed_1"
+    curve = store.read_json(run / "hard" / "metrics.json")["curve"]
+    # The bench's last evaluation, repeated: the same spec, env, seed and protocol.
+    for path in (run / "hard", run / "hard" / "model"):
+        result = runner.invoke(app, ["eval", str(path), "--episodes", "1", "--seed", "1", "--json"])
+        assert result.exit_code == 0, result.output
+        report = json.loads(result.output)
+        assert (report["agent"], report["env_id"]) == (TINY, "PendulumXi-Hard-v0")
+        assert report["returns"] == curve[-1]["returns"]
+    # The target rule: --variant applies to the env the run started from.
+    result = runner.invoke(app, ["eval", str(run / "hard"), "--variant", "harder", "--episodes",
+                                 "1", "--json"])
+    assert json.loads(result.output)["env_id"] == "PendulumXi-Harder-v0"
+    # A model file without its record needs the spec and the env.
+    alone = tmp_path / "alone" / "model"
+    alone.parent.mkdir()
+    alone.write_bytes((run / "hard" / "model").read_bytes())
+    result = runner.invoke(app, ["eval", str(alone), "--agent", TINY, "--episodes", "1"])
+    assert result.exit_code == 2 and "give its env with --env" in " ".join(result.stderr.split())
+    result = runner.invoke(app, ["eval", str(alone), "--agent", TINY, "--env", "PendulumXi-Hard-v0",
+                                 "--episodes", "1", "--seed", "1", "--json"])
+    assert json.loads(result.output)["returns"] == curve[-1]["returns"]

@@ -93,12 +93,19 @@ def test_transfer_by_env_id_and_xi(source, tmp_path):
     assert read_manifest(tmp_path / "xi")["xi"]["mass"] == {"rod": 1.5}
 
 
-def test_demo_prints_zero_shot_and_fine_tuned(tmp_path, tiny):
+def test_demo_prints_what_the_library_pipeline_measures(tmp_path, tiny):
+    from mvc_agent.demo import run_demo
+
     result = mvc("demo", "--steps", 40, "--transfer-steps", 20, "--episodes", 1,
-                 "--config", tiny, "--out", tmp_path)
+                 "--config", tiny, "--out", tmp_path / "cli")
     assert result.exit_code == 0, result.output
-    assert "zero-shot" in result.output and "fine-tuned" in result.output
-    assert read_manifest(tmp_path / "transfer")["env_id"] == "PendulumXi-Harder-v0"
+    assert read_manifest(tmp_path / "cli" / "transfer")["env_id"] == "PendulumXi-Harder-v0"
+    demo = run_demo(tmp_path / "lib", steps=40, transfer_steps=20, episodes=1, config=str(tiny))
+    assert read_manifest(demo.target_dir)["counters"]["steps"] == 20
+    lines = result.output.splitlines()
+    for name, env_id, steps, value in demo.rows():
+        row = next(line for line in lines if f" {name} " in line)
+        assert [c.strip() for c in row.split("│")[1:5]] == [name, env_id, str(steps), f"{value:.1f}"]
 
 
 def test_help_documents_every_option_with_its_default():
@@ -228,3 +235,56 @@ def test_each_bench_phase_applies_the_run_settings_itself(monkeypatch, tmp_path)
     with pytest.raises(_SettingsApplied):
         execute_run(run, tmp_path / "run")
     assert seen == [3]
+
+
+def _help(*command: str, columns: int = 80) -> str:
+    """A command's --help as rendered at ``columns``, box drawing removed, whitespace collapsed."""
+    import re
+
+    result = runner.invoke(app, [*command, "--help"], env={**ENV, "COLUMNS": str(columns)})
+    assert result.exit_code == 0, result.output
+    return " ".join(re.sub("[│╭╮╰╯─]", " ", result.output).split())
+
+
+def test_target_env_rule():
+    from cli import target_env_id
+
+    trained = {"env_id": "PendulumXi-v0"}
+    tuned = {"env_id": "PendulumXi-Harder-v0", "source_env_id": "PendulumXi-v0"}
+    assert target_env_id(tuned, "ReacherXi-v0", "hard", ["mass=2"]) == "ReacherXi-v0"
+    assert target_env_id(tuned, None, "hard", None) == "PendulumXi-v0"
+    assert target_env_id(tuned, None, None, ["mass=2"]) == "PendulumXi-v0"
+    assert target_env_id(trained, None, None, ["mass=2"]) == "PendulumXi-v0"
+    assert target_env_id(tuned, None, None, None) is None
+
+
+def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
+    harder = tmp_path / "harder"
+    assert mvc("transfer", source, "--variant", "harder", "--steps", 5, "--out", harder,
+               "--eval-every", 0, "--eval-episodes", 1).exit_code == 0
+    # --xi without ENV_ID perturbs the env the run started from, for both commands.
+    again = tmp_path / "again"
+    result = mvc("transfer", harder, "--xi", "mass=1.5", "--steps", 5, "--out", again,
+                 "--eval-every", 0, "--eval-episodes", 1)
+    assert result.exit_code == 0, result.output
+    manifest = read_manifest(again)
+    assert (manifest["env_id"], manifest["xi"]["mass"], manifest["xi"]["length"]) == (
+        "PendulumXi-v0", {"rod": 1.5}, {"rod": 1.0})
+    report = json.loads(mvc("eval", harder, "--xi", "mass=1.5", "--episodes", 1, "--json").output)
+    assert (report["env_id"], report["xi"]["mass"], report["xi"]["length"]) == (
+        "PendulumXi-v0", {"rod": 1.5}, {"rod": 1.0})
+    # With neither, eval uses the checkpoint's own env; an explicit env always wins.
+    assert json.loads(mvc("eval", harder, "--episodes", 1, "--json").output)["env_id"] == (
+        "PendulumXi-Harder-v0")
+    report = json.loads(mvc("eval", harder, "--env", "PendulumXi-Hard-v0", "--xi", "length=1.5",
+                            "--episodes", 1, "--json").output)
+    assert (report["env_id"], report["xi"]["mass"], report["xi"]["length"]) == (
+        "PendulumXi-Hard-v0", {"rod": 2.0}, {"rod": 1.5})
+    # The table's title names the physics asked for.
+    table = mvc("eval", harder, "--xi", "mass=1.5", "--episodes", 1).output
+    assert "on PendulumXi-v0 (mass=1.5)" in " ".join(table.split())
+    # And --help says so, in full, at 80 columns.
+    from cli import _TARGET_RULE
+
+    assert " ".join(_TARGET_RULE.split()) in _help("eval")
+    assert "otherwise --variant and --xi apply to the env the run started from" in _help("transfer")
