@@ -8,6 +8,9 @@ rate, OU's theta, the noise decay) the default says so in its docstring. Presets
 from __future__ import annotations
 
 import dataclasses
+import math
+import types
+import typing
 from dataclasses import dataclass, field, fields
 from importlib import resources
 from pathlib import Path
@@ -91,30 +94,28 @@ class MVCConfig:
     """Uniformly random actions for the first steps of training from scratch (0 in the paper)."""
 
     def validate(self) -> MVCConfig:
-        """Raise ValueError with a readable message if a field has an impossible value."""
-        positive = ["model_train_every", "model_updates", "model_batch_size", "buffer_size",
-                    "planner_starts", "value_updates_per_step", "value_batch_size",
-                    "k_increase_every", "noise_decay_steps"]
-        for name in positive:
-            if int(getattr(self, name)) <= 0:
-                raise ValueError(f"config field {name} must be positive, got {getattr(self, name)}")
-        for name in ["k_initial", "k_max", "transfer_k", "random_steps"]:
-            if int(getattr(self, name)) < 0:
-                raise ValueError(f"config field {name} must be >= 0, got {getattr(self, name)}")
-        if not 0.0 <= self.gamma <= 1.0:
-            raise ValueError(f"config field gamma must lie in [0, 1], got {self.gamma}")
-        if not 0.0 < self.tau <= 1.0:
-            raise ValueError(f"config field tau must lie in (0, 1], got {self.tau}")
-        if self.value_td not in ("online", "replay"):
-            raise ValueError(f"config field value_td must be 'online' or 'replay', got {self.value_td!r}")
-        if self.termination not in ("auto", "on", "off"):
-            raise ValueError(
-                f"config field termination must be 'auto', 'on' or 'off', got {self.termination!r}"
-            )
-        for name in ["transition_hidden", "reward_hidden", "termination_hidden", "value_hidden"]:
-            sizes = getattr(self, name)
-            if not sizes or any(int(h) <= 0 for h in sizes):
-                raise ValueError(f"config field {name} must be a non-empty list of positive sizes")
+        """Raise ValueError naming the field, what it takes and the value given, if a field has
+        the wrong type or an impossible value; return the config.
+
+        Types come from the annotations and ranges from `_RANGES` and `_CHOICES`, so a field
+        added later is type-checked with nothing more to write; a number not in `_RANGES` must be
+        finite and, if its default is not negative, >= 0.
+        """
+        hints = typing.get_type_hints(type(self))
+        for f in fields(self):
+            value, annotation = getattr(self, f.name), hints[f.name]
+            if not _conforms(value, annotation):
+                raise ValueError(f"config field {f.name} must be {_describe(annotation)}, got "
+                                 f"{value!r} ({type(value).__name__})")
+            if f.name in _CHOICES and value not in _CHOICES[f.name]:
+                raise ValueError(f"config field {f.name} must be one of "
+                                 f"{', '.join(map(repr, _CHOICES[f.name]))}, got {value!r}")
+            if isinstance(value, list) and f.name.endswith("_hidden"):
+                if not value or any(h <= 0 for h in value):
+                    raise ValueError(f"config field {f.name} must be a non-empty list of positive "
+                                     f"sizes, got {value!r}")
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                _check_range(f, value)
         return self
 
     def to_dict(self) -> dict[str, Any]:
@@ -136,6 +137,87 @@ class MVCConfig:
         merged = (base or cls()).to_dict()
         merged.update(values)
         return cls(**merged).validate()
+
+
+_CHOICES: dict[str, tuple[str, ...]] = {
+    "value_td": ("online", "replay"),
+    "termination": ("auto", "on", "off"),
+}
+"""The values a string field may take."""
+
+_RANGES: dict[str, str] = {
+    **dict.fromkeys(["model_train_every", "model_updates", "model_batch_size", "buffer_size",
+                     "planner_starts", "value_updates_per_step", "value_batch_size",
+                     "k_increase_every", "noise_decay_steps", "model_lr", "value_lr",
+                     "planner_lr", "termination_temperature", "noise_dt"], "(0, inf)"),
+    "gamma": "[0, 1]",
+    "tau": "(0, 1]",
+    "termination_threshold": "[0, 1]",
+    "noise_final_scale": "[0, 1]",
+}
+"""Interval of each number field that needs more than the default rule (finite, >= 0)."""
+
+
+def _check_range(f: dataclasses.Field, value: float) -> None:
+    if not math.isfinite(value):
+        raise ValueError(f"config field {f.name} must be a finite number, got {value!r}")
+    interval = _RANGES.get(f.name)
+    if interval is None:
+        default = f.default if f.default is not dataclasses.MISSING else 0
+        interval = "[0, inf)" if not (isinstance(default, (int, float)) and default < 0) else None
+    if interval is None:
+        return
+    low, high = (float(x) for x in interval[1:-1].split(","))
+    above = value > low if interval[0] == "(" else value >= low
+    below = value < high if interval[-1] == ")" else value <= high
+    if not (above and below):
+        raise ValueError(f"config field {f.name} must lie in {interval}, got {value!r}")
+
+
+def _conforms(value: Any, annotation: Any) -> bool:
+    """Whether `value` has the type `annotation` (bool is no number; an integer is a float)."""
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if annotation is Any:
+        return True
+    if origin in (typing.Union, types.UnionType):
+        return any(_conforms(value, arg) for arg in args)
+    if origin is typing.Literal:
+        return value in args
+    if annotation is type(None):
+        return value is None
+    if annotation is bool:
+        return isinstance(value, bool)
+    if annotation is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if annotation is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if origin in (list, tuple):
+        if not isinstance(value, origin):
+            return False
+        if origin is tuple and args and args[-1] is not Ellipsis:
+            return len(value) == len(args) and all(map(_conforms, value, args))
+        return all(_conforms(v, args[0]) for v in value) if args else True
+    if origin is dict:
+        return isinstance(value, dict) and (not args or all(
+            _conforms(k, args[0]) and _conforms(v, args[1]) for k, v in value.items()))
+    return isinstance(value, origin or annotation)
+
+
+def _describe(annotation: Any) -> str:
+    """`annotation` in words, for an error message."""
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    names = {bool: "true or false", int: "an integer", float: "a number", str: "a string",
+             type(None): "null"}
+    if annotation in names:
+        return names[annotation]
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_describe(arg) for arg in args)
+    if origin is typing.Literal:
+        return "one of " + ", ".join(map(repr, args))
+    if origin in (list, tuple) and args:
+        item = _describe(args[0])
+        return f"a list of {item.removeprefix('an ').removeprefix('a ')}s"
+    return f"a {getattr(origin or annotation, '__name__', str(annotation))}"
 
 
 def preset_names() -> list[str]:
@@ -177,5 +259,7 @@ def load_config(name_or_path: str | None = None) -> MVCConfig:
         )
     # A preset may start from another one, so short-run presets state only what they change.
     base_name = values.pop("base", None)
+    if base_name is not None and not isinstance(base_name, str):
+        raise ValueError(f"{name_or_path}: base must be a preset name or a YAML path, got {base_name!r}")
     base = load_config(base_name) if base_name is not None else None
     return MVCConfig.from_dict(values, base)

@@ -75,3 +75,38 @@ def test_unpacking_a_run_replaces_its_record_but_never_a_finished_phase(tmp_path
     assert (run / "source" / "metrics.json").read_bytes() == source
     assert (run / "hard" / "metrics.json").read_bytes() == b"{}\n"
     assert store.read_json(run / "results.json") == {"phases": ["source", "hard"]}
+
+
+def test_result_files_respect_the_umask(tmp_path: Path):
+    import os
+
+    previous = os.umask(0o022)
+    try:
+        store.write_json(tmp_path / "a" / "results.json", {"x": 1})
+        store.unpack_dir(tmp_path / "b", {"seed_0/source/metrics.json": b"{}"})
+        os.umask(0o027)
+        store.write_json(tmp_path / "c.json", {"x": 1})
+    finally:
+        os.umask(previous)
+    assert (tmp_path / "a" / "results.json").stat().st_mode & 0o777 == 0o644
+    assert (tmp_path / "b" / "seed_0" / "source" / "metrics.json").stat().st_mode & 0o777 == 0o644
+    assert (tmp_path / "c.json").stat().st_mode & 0o777 == 0o640
+    assert store.read_json(tmp_path / "a" / "results.json") == {"x": 1}
+    assert not list(tmp_path.rglob("*.tmp"))
+
+
+def test_a_bench_under_umask_022_writes_every_result_file_0o644(tmp_path: Path):
+    import os
+
+    previous = os.umask(0o022)
+    try:
+        run_transfer(SPEC, TASK, seeds=1, source_steps=50, target_steps=50, eval_every=50,
+                     eval_episodes=1, out=tmp_path, variants=["hard"])
+    finally:
+        os.umask(previous)
+    written = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.json"))
+    assert written == ["PendulumXi-v0/test_bench_agents-make_tiny_agent/seed_0/hard/metrics.json",
+                       "PendulumXi-v0/test_bench_agents-make_tiny_agent/seed_0/results.json",
+                       "PendulumXi-v0/test_bench_agents-make_tiny_agent/seed_0/source/metrics.json",
+                       "bench.json"]
+    assert {oct(p.stat().st_mode & 0o777) for p in tmp_path.rglob("*.json")} == {"0o644"}

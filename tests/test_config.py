@@ -1,0 +1,102 @@
+"""MVCConfig validation: every field's type and range, from the dataclass itself, and the CLI's
+one red line for a bad YAML config."""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+
+import pytest
+from typer.testing import CliRunner
+
+from cli import app
+from mvc_agent import MVCConfig, load_config, preset_names
+from mvc_agent.config import _describe
+
+FIELDS = dataclasses.fields(MVCConfig)
+HINTS = typing.get_type_hints(MVCConfig)
+
+
+def wrong_type(annotation) -> object:
+    """A value no field of this annotation takes: a number for a string, a string otherwise."""
+    return 5 if annotation is str else "abc"
+
+
+def test_defaults_and_presets_validate():
+    MVCConfig().validate()
+    for name in preset_names():
+        load_config(name)
+
+
+@pytest.mark.parametrize("field", FIELDS, ids=[f.name for f in FIELDS])
+def test_a_wrong_type_names_the_field_the_type_and_the_value(field):
+    value = wrong_type(HINTS[field.name])
+    with pytest.raises(ValueError) as info:
+        MVCConfig(**{field.name: value}).validate()
+    assert str(info.value) == (f"config field {field.name} must be {_describe(HINTS[field.name])}, "
+                               f"got {value!r} ({type(value).__name__})")
+
+
+@pytest.mark.parametrize("field", FIELDS, ids=[f.name for f in FIELDS])
+def test_a_yaml_with_a_wrong_type_is_exit_2_without_a_traceback(field, tmp_path):
+    value = wrong_type(HINTS[field.name])
+    path = tmp_path / "bad.yaml"
+    path.write_text(f"{field.name}: {value}\n")
+    result = CliRunner().invoke(app, ["train", "PendulumXi-v0", "--steps", "5", "--config", str(path),
+                                      "--out", str(tmp_path / "run")], env={"COLUMNS": "200"})
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output and isinstance(result.exception, SystemExit)
+    assert f"config field {field.name} must be {_describe(HINTS[field.name])}" in " ".join(
+        result.stderr.split())
+    assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize(("values", "message"), [
+    ({"transition_hidden": 512}, "transition_hidden must be a list of integers, got 512 (int)"),
+    ({"gamma": "abc"}, "gamma must be a number, got 'abc' (str)"),
+    ({"planner_bf16": 1}, "planner_bf16 must be true or false, got 1 (int)"),
+    ({"k_max": 2.0}, "k_max must be an integer, got 2.0 (float)"),
+    ({"value_hidden": [16, True]}, "value_hidden must be a list of integers"),
+    ({"value_hidden": []}, "value_hidden must be a non-empty list of positive sizes"),
+    ({"gamma": 1.5}, "gamma must lie in [0, 1], got 1.5"),
+    ({"tau": 0}, "tau must lie in (0, 1], got 0"),
+    ({"planner_starts": 0}, "planner_starts must lie in (0, inf), got 0"),
+    ({"model_lr": float("nan")}, "model_lr must be a finite number, got nan"),
+    ({"noise_sigma": -0.1}, "noise_sigma must lie in [0, inf), got -0.1"),
+    ({"random_steps": -1}, "random_steps must lie in [0, inf), got -1"),
+    ({"value_td": "offline"}, "value_td must be one of 'online', 'replay', got 'offline'"),
+    ({"termination": "maybe"}, "termination must be one of 'auto', 'on', 'off', got 'maybe'"),
+])
+def test_values_out_of_range_are_refused(values, message):
+    with pytest.raises(ValueError, match="config field " + __import__("re").escape(message)):
+        MVCConfig(**values).validate()
+
+
+def test_integers_are_numbers_but_booleans_are_not():
+    assert MVCConfig(tau=1, gamma=1).validate().tau == 1
+    with pytest.raises(ValueError, match="gamma must be a number, got True"):
+        MVCConfig(gamma=True).validate()
+
+
+def test_a_field_added_later_is_validated_from_its_annotation():
+    @dataclasses.dataclass
+    class Extended(MVCConfig):
+        widths: list[float] = dataclasses.field(default_factory=lambda: [0.5])
+        mode: typing.Literal["a", "b"] = "a"
+        offset: float = -1.0  # a negative default: any finite value
+
+    Extended().validate()
+    Extended(offset=-7.5).validate()
+    with pytest.raises(ValueError, match=r"widths must be a list of numbers, got \['x'\]"):
+        Extended(widths=["x"]).validate()
+    with pytest.raises(ValueError, match="mode must be one of 'a', 'b', got 'c'"):
+        Extended(mode="c").validate()
+    with pytest.raises(ValueError, match="offset must be a finite number"):
+        Extended(offset=float("inf")).validate()
+
+
+def test_a_bad_base_is_a_value_error(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text("base: 5\n")
+    with pytest.raises(ValueError, match="base must be a preset name"):
+        load_config(str(path))
