@@ -599,19 +599,31 @@ def plot(
     results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
     out: Annotated[Path | None, typer.Option(
         help="Directory for the PNGs (default: the results directory).")] = None,
+    metric: Annotated[str, typer.Option(
+        help="Score of the interval and profile figures: final, auc or zero_shot.")] = "final",
+    reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
+    seed: Annotated[int, typer.Option(help="Seed of the bootstrap.")] = 0,
 ) -> None:
-    """Draw the curves of a results directory: one PNG per env, one panel per phase."""
-    from mvc_bench.plot import plot_results
+    """Draw a results directory: the curves (one PNG per env, one panel per phase), and rliable's
+    interval estimates and performance profile of the normalised target scores."""
+    from mvc_bench import stats
+    from mvc_bench.plot import plot_results, plot_statistics
     from mvc_bench.store import load_records
 
+    if metric not in stats.METRICS:
+        fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {metric!r}")
+    _check_positive("--reps", reps)
     try:
         records = load_records(results)
     except ValueError as exc:
         fail(str(exc))
     if not records:
         fail(f"no finished runs under {results}")
-    for path in plot_results(records, out if out is not None else results):
-        console.print(f"wrote {path}")
+    directory = out if out is not None else results
+    paths = plot_results(records, directory)
+    paths += plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
+    for path in paths:
+        console.print(f"wrote {path}", soft_wrap=True)
 
 
 @app.command()
@@ -619,28 +631,52 @@ def report(
     results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
     threshold: Annotated[float, typer.Option(
         help="Steps-to-threshold level, as a fraction of each run's source score.")] = 0.9,
+    metric: Annotated[list[str] | None, typer.Option(
+        help="Repeatable: final, auc or zero_shot, for the interval estimates "
+             "(default: final and auc).")] = None,
+    reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
+    seed: Annotated[int, typer.Option(help="Seed of the bootstrap (the same seed, the same "
+                                           "intervals).")] = 0,
     out: Annotated[Path | None, typer.Option(
         help="Markdown file to write (default: RESULTS/report.md).")] = None,
 ) -> None:
-    """Print and write the tables: from scratch (final, AUC) and transfer (zero-shot, final, AUC,
-    steps to threshold)."""
-    from mvc_bench.report import markdown, rich_tables, summarize, summarize_source
+    """Print and write the tables: IQM and mean of normalised scores with 95 % bootstrap
+    intervals and the probability of improvement (rliable), per task and over tasks; then per
+    seed from scratch (final, AUC) and transfer (zero-shot, final, AUC, steps to threshold)."""
+    from mvc_bench import stats
+    from mvc_bench.report import (
+        markdown,
+        rich_tables,
+        stats_markdown,
+        stats_tables,
+        summarize,
+        summarize_source,
+    )
     from mvc_bench.store import load_records
 
     if not 0.0 < threshold <= 1.0:
         fail(f"--threshold must be in (0, 1], got {threshold}")
+    metrics = metric or ["final", "auc"]
+    for name in metrics:
+        if name not in stats.METRICS:
+            fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {name!r}")
+    _check_positive("--reps", reps)
     try:
         records = load_records(results)
     except ValueError as exc:
         fail(str(exc))
     if not records:
         fail(f"no finished runs under {results}")
+    summaries = [("from scratch", stats.summarize(records, m, targets=False, reps=reps, seed=seed))
+                 for m in metrics if m != "zero_shot"]
+    summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]
+    summaries = [(phase, s) for phase, s in summaries if s.tasks]
     rows, sources = summarize(records, threshold), summarize_source(records)
-    for table in rich_tables(rows, sources):
+    for table in [*stats_tables(summaries), *rich_tables(rows, sources)]:
         console.print(table)
     path = out if out is not None else results / "report.md"
-    path.write_text(markdown(rows, threshold, sources))
-    console.print(f"wrote {path}")
+    path.write_text(stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources))
+    console.print(f"wrote {path}", soft_wrap=True)
 
 
 # --- the illustrative MDP ----------------------------------------------------------------------

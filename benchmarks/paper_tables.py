@@ -12,9 +12,13 @@ docs/data/ and prints Markdown tables:
 
     .venv/bin/python benchmarks/paper_tables.py [--data docs/data] [--write docs/RESULTS.md]
 
+- the paper's claims in rliable's terms (`mvc_bench.stats`): normalised scores with 95 %
+  stratified-bootstrap intervals, and P(MVC > X) per task with its interval; a claim holds
+  against an agent when the interval says so (`REPS` resamples, seed 0, so reproducible).
+
 With `--write`, each block of the file between `<!-- table:NAME -->` and `<!-- /table -->` is
-replaced by the table NAME (table3, transfer-<env id>, planner, value), so the file's tables are
-regenerated in place.
+replaced by the table NAME (table3, transfer-<env id>, planner, value, intervals, claims), so the
+file's tables are regenerated in place.
 """
 
 from __future__ import annotations
@@ -25,8 +29,12 @@ from pathlib import Path
 
 import numpy as np
 
+from mvc_bench import stats
 from mvc_bench.report import summarize, summarize_source
 from mvc_bench.store import load_records
+
+REPS = 2000
+"""Bootstrap resamples per interval (seed 0)."""
 
 ENV, TARGET = "PendulumXi-v0", "harder"
 BENCHES = {"table3_pendulum": "", "pendulum_onpolicy": " (100k source steps)",
@@ -120,6 +128,101 @@ def value_table(data: Path) -> str:
     return _markdown(head, rows)
 
 
+def _labelled(data: Path, directory: str, label: str, agent: str | None = None) -> list[dict]:
+    """Records of a bench with ``label`` appended to their agent names (one name per setting)."""
+    out = []
+    for rec in _records(data, directory):
+        if agent is None or rec["agent"]["spec"] == agent:
+            rec = {**rec, "agent": {**rec["agent"], "spec": rec["agent"]["spec"] + label}}
+            out.append(rec)
+    return out
+
+
+def _all_records(data: Path) -> list[dict]:
+    return [r for directory, label in BENCHES.items() for r in _labelled(data, directory, label)]
+
+
+OFF_POLICY = ("sb3:DDPG", "sb3:SAC", "sb3:TD3")
+
+
+def intervals_table(data: Path) -> str:
+    """Normalised final score and AUC per task and agent: IQM [95 % CI] over seeds, and each
+    agent aggregated over the targets it ran."""
+    records = _all_records(data)
+    rows = []
+    for targets in (False, True):
+        final = stats.summarize(records, "final", targets=targets, reps=REPS)
+        auc = {(r.task, r.agent): r for r in stats.summarize(records, "auc", targets=targets,
+                                                             reps=REPS).tasks}
+        for r in final.tasks:
+            rows.append([r.task, r.agent, str(r.runs), str(r.iqm), str(auc[(r.task, r.agent)].iqm)])
+    return _markdown(["task", "agent", "seeds", "final: IQM [95 % CI]", "AUC: IQM [95 % CI]"],
+                     rows)
+
+
+def _versus(records: list[dict], task: str, metric: str, targets: bool, x: str,
+            others: list[str]) -> tuple[list[str], dict[str, stats.Interval]]:
+    scores = stats.task_scores(records, metric, targets=targets, normalised=False)
+    found = {}
+    for y in others:
+        if task in scores.get(x, {}) and task in scores.get(y, {}):
+            found[y] = stats.probability_of_improvement(
+                stats.score_matrix(scores[x], [task]), stats.score_matrix(scores[y], [task]),
+                reps=REPS)
+    return list(found), found
+
+
+def _claim_row(claim: str, records: list[dict], task: str, metric: str, targets: bool, x: str,
+               others: list[str], holds_if: str) -> list[str]:
+    """One claim on one task: P(x > y) per other agent, and whether the intervals support it:
+    ``holds_if`` "better" (every interval above 0.5) or "not worse" (none below)."""
+    names, found = _versus(records, task, metric, targets, x, others)
+    verdicts = {y: stats.verdict(found[y]) for y in names}
+    cells = "; ".join(f"{y} {found[y].format(2)}" for y in names)
+    if any(np.isnan(found[y].low) for y in names):
+        holds = "no interval (1 seed)"
+    elif holds_if == "better":
+        better = [y for y in names if verdicts[y] == "better"]
+        holds = ("yes" if len(better) == len(names) else
+                 f"against {', '.join(better)} only" if better else "no")
+    else:
+        worse = [y for y in names if verdicts[y] == "worse"]
+        holds = "yes" if not worse else f"no: worse than {', '.join(worse)}"
+    label = {"final": "final", "auc": "AUC"}[metric]
+    return [claim, task, label, x, cells, holds]
+
+
+def claims_table(data: Path) -> str:
+    """The paper's claims, each per task: P(MVC > X) [95 % CI] and whether the intervals say so."""
+    records = _all_records(data)
+    rows = []
+    for task in ("PendulumXi-v0", "InvertedPendulumXi-v0", "HalfCheetahXi-v0"):
+        rows.append(_claim_row("comparable with the baselines from scratch (Table 3)", records, task,
+                               "final", False, "mvc", list(OFF_POLICY), "not worse"))
+    on_policy = ["sb3-contrib:TRPO (100k source steps)", "sb3:PPO (100k source steps)"]
+    for task in ("PendulumXi-v0 → hard", "PendulumXi-v0 → harder",
+                 "InvertedPendulumXi-v0 → harder", "HalfCheetahXi-v0 → harder"):
+        others = [*OFF_POLICY, *(on_policy if task.startswith("PendulumXi") else
+                                 ["sb3-contrib:TRPO", "sb3:PPO"])]
+        for metric in ("auc", "final"):
+            rows.append(_claim_row("transfers better than the baselines (Fig. 3)", records, task,
+                                   metric, True, "mvc", others, "better"))
+    planner = [*_labelled(data, "ablation_planner/starts1000_k0", " 1000×0"),
+               *_labelled(data, "ablation_planner/starts200_k4", " 200×4")]
+    for metric in ("auc", "final"):
+        rows.append(_claim_row("planner: 200 starts × 4 Adam steps beat 1000 × 0 (Sec. 6.3)", planner,
+                               "PendulumXi-v0 → harder", metric, True, "mvc 200×4",
+                               ["mvc 1000×0"], "better"))
+    value = [*_labelled(data, "table3_pendulum", " replay TD", "mvc"),
+             *_labelled(data, "ablation_value", " Eq. 5 TD")]
+    rows.append(_claim_row("value: TD on replay minibatches (ours) beats Eq. 5", value, "PendulumXi-v0",
+                           "final", False, "mvc replay TD", ["mvc Eq. 5 TD"], "better"))
+    rows.append(_claim_row("value: TD on replay minibatches (ours) beats Eq. 5", value,
+                           "PendulumXi-v0 → harder", "final", True, "mvc replay TD",
+                           ["mvc Eq. 5 TD"], "better"))
+    return _markdown(["claim", "task", "score", "A", "X: P(A > X) [95 % CI]", "holds?"], rows)
+
+
 def _markdown(head: list[str], rows: list[list[str]]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
@@ -127,7 +230,8 @@ def _markdown(head: list[str], rows: list[list[str]]) -> str:
 
 def tables(data: Path) -> dict[str, str]:
     """Every table by name."""
-    named = {"table3": table3(data), "planner": planner_table(data), "value": value_table(data)}
+    named = {"table3": table3(data), "planner": planner_table(data), "value": value_table(data),
+             "intervals": intervals_table(data), "claims": claims_table(data)}
     for env_id in PAPER_TABLE3:
         named[f"transfer-{env_id}"] = transfer(data, env_id)
     return named
@@ -164,6 +268,10 @@ def main() -> None:
     print(named["planner"])
     print(f"\nValue learning, {ENV} from scratch and -> {TARGET}:\n")
     print(named["value"])
+    print("\nNormalised scores (random 0, reference 100), IQM [95 % CI] over seeds:\n")
+    print(named["intervals"])
+    print("\nThe paper's claims: P(MVC > X) [95 % CI] per task:\n")
+    print(named["claims"])
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Fig. 3-style curves: one panel per phase (source, then each target), mean ± std over seeds."""
+"""Fig. 3-style curves (one panel per phase: source, then each target; mean ± std over seeds), and
+rliable's interval-estimate and performance-profile figures of the normalised target scores."""
 
 from __future__ import annotations
 
@@ -62,3 +63,61 @@ def plot_results(records: list[dict[str, Any]], directory: Path) -> list[Path]:
     for rec in records:
         by_env.setdefault(rec["env_id"], []).append(rec)
     return [plot_env(recs, Path(directory) / f"{env_id}.png") for env_id, recs in by_env.items()]
+
+
+def _aggregate_matrices(records: list[dict[str, Any]], metric: str) -> dict[str, np.ndarray]:
+    """Each agent's normalised ``(runs, tasks)`` matrix over all target tasks it ran."""
+    from mvc_bench import stats
+
+    scores = stats.task_scores(records, metric)
+    return {agent: stats.score_matrix(tasks, sorted(tasks)) for agent, tasks in sorted(
+        scores.items())}
+
+
+def plot_statistics(records: list[dict[str, Any]], directory: Path, metric: str = "final",
+                    reps: int = 2000, seed: int = 0) -> list[Path]:
+    """rliable's two figures of the normalised target scores, over all targets of each agent:
+    ``interval_estimates.png`` (IQM and mean with 95 % bootstrap intervals) and
+    ``performance_profile.png`` (fraction of runs above each score, with intervals). Nothing
+    when no target has stated random and reference scores."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from rliable import plot_utils
+
+    from mvc_bench import stats
+
+    matrices = {k: m for k, m in _aggregate_matrices(records, metric).items() if m.size}
+    if not matrices:
+        return []
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    what = {"final": "final return", "auc": "AUC", "zero_shot": "zero-shot return"}[metric]
+    estimates = stats.interval_estimates(matrices, reps, seed)
+    agents = list(matrices)
+    points = {a: np.array([estimates[a]["IQM"].point, estimates[a]["mean"].point]) for a in agents}
+    intervals = {a: np.array([[estimates[a]["IQM"].low, estimates[a]["mean"].low],
+                              [estimates[a]["IQM"].high, estimates[a]["mean"].high]])
+                 for a in agents}
+    fig, _ = plot_utils.plot_interval_estimates(
+        points, intervals, metric_names=["IQM", "mean"], algorithms=agents,
+        xlabel=f"normalised {what} (random 0, reference 100), 95 % CI", subfigure_width=4.0,
+        row_height=0.5)
+    first = directory / "interval_estimates.png"
+    fig.savefig(first, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+
+    values = np.concatenate([m.ravel() for m in matrices.values()])
+    taus = np.linspace(min(0.0, values.min()), max(100.0, values.max()), 101)
+    profiles, cis = stats.performance_profiles(matrices, taus, reps, seed)
+    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=DPI)
+    plot_utils.plot_performance_profiles(
+        profiles, taus, performance_profile_cis=cis, ax=ax,
+        xlabel=rf"normalised {what} ($\tau$)", ylabel=r"fraction of runs with score $> \tau$",
+        labelsize="medium", ticklabelsize="medium")
+    ax.legend(fontsize="small", loc="upper right")
+    second = directory / "performance_profile.png"
+    fig.savefig(second, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+    return [first, second]

@@ -176,24 +176,128 @@ def markdown(rows: list[Row], fraction: float = 0.9, sources: list[SourceRow] = 
     return "\n".join(lines)
 
 
-def rich_tables(rows: list[Row], sources: list[SourceRow] = ()) -> list[Any]:
-    """The tables as rich ``Table`` objects: from scratch per env, then one per (env, target)."""
+LABELS = ("agent", "X", "Y")
+"""Columns of names: kept whole on one line up to 20 characters (longer ones fold, never cut);
+the numbers wrap around them."""
+
+
+def _table(title: str, headers: list[str], rows: list[list[str]]) -> Any:
+    """A rich table whose cells wrap rather than cut: at 80 columns nothing is lost."""
     from rich.table import Table
 
+    table = Table(title=title, title_justify="left")
+    for i, header in enumerate(headers):
+        if header in LABELS:
+            width = min(20, max([len(header), *(len(row[i]) for row in rows)]))
+            table.add_column(header, justify="left", overflow="fold", min_width=width)
+        else:
+            table.add_column(header, justify="right", overflow="fold")
+    for row in rows:
+        table.add_row(*row)
+    return table
+
+
+def _long_table(title: str, groups: list[tuple[str, list[tuple[str, str]]]]) -> Any:
+    """A rich table of ``(agent, [(quantity, value), ...])`` groups, one row per quantity: the
+    wide Markdown tables' content in three columns, so that it fits 80 columns."""
+    from rich.table import Table
+
+    width = min(34, max([5, *(len(agent) for agent, _ in groups)]))
+    table = Table(title=title, title_justify="left")
+    table.add_column("agent", min_width=width, overflow="fold")
+    table.add_column("quantity")
+    table.add_column("value", justify="right", overflow="fold")
+    for agent, items in groups:
+        for i, (quantity, value) in enumerate(items):
+            table.add_row(agent if i == 0 else "", quantity, value, end_section=i == len(items) - 1)
+    return table
+
+
+def rich_tables(rows: list[Row], sources: list[SourceRow] = ()) -> list[Any]:
+    """The tables as rich ``Table`` objects: from scratch per env, then one per (env, target);
+    mean ± std over seeds in return units, one row per quantity."""
     tables = []
     for env_id in dict.fromkeys(row.env_id for row in sources):
-        table = Table(title=f"{env_id} from scratch")
-        for header in SOURCE_HEADERS:
-            table.add_column(header, justify="left" if header == "agent" else "right")
-        for row in sources:
-            if row.env_id == env_id:
-                table.add_row(*_source_cells(row))
-        tables.append(table)
+        groups = []
+        for row in (r for r in sources if r.env_id == env_id):
+            cells = dict(zip(SOURCE_HEADERS, _source_cells(row), strict=True))
+            groups.append((row.agent, [(h, cells[h]) for h in SOURCE_HEADERS[1:]]))
+        tables.append(_long_table(f"{env_id} from scratch (returns, mean ± std over seeds)",
+                                  groups))
     for (env_id, phase), group in _tables(rows).items():
-        table = Table(title=f"{env_id} → {phase}")
-        for header in HEADERS:
-            table.add_column(header, justify="left" if header == "agent" else "right")
+        groups = []
         for row in group:
-            table.add_row(*_cells(row))
-        tables.append(table)
+            cells = dict(zip(HEADERS, _cells(row), strict=True))
+            groups.append((row.agent, [(h, cells[h]) for h in HEADERS[1:]]))
+        tables.append(_long_table(f"{env_id} → {phase} (returns, mean ± std over seeds)", groups))
+    return tables
+
+
+METRIC_NAMES = {"final": "final return", "auc": "AUC (average return over the phase)",
+                "zero_shot": "zero-shot return"}
+
+
+def _scale(summary: Any) -> str:
+    return ("normalised score (random 0, reference 100)" if summary.normalised
+            else "return (no stated scores to normalise by)")
+
+
+def stats_sections(summary: Any, phase: str) -> list[tuple[str, list[str], list[list[str]]]]:
+    """``(title, headers, rows)`` of the tables of one ``stats.Summary``: per task, aggregated
+    over tasks, and the probability of improvement of each pair of agents."""
+    from mvc_bench.stats import verdict
+
+    what = f"{phase}, {METRIC_NAMES[summary.metric]}, {_scale(summary)}"
+    sections = []
+    for task in dict.fromkeys(row.task for row in summary.tasks):
+        rows = [[r.agent, str(r.runs), str(r.iqm), str(r.mean)]
+                for r in summary.tasks if r.task == task]
+        sections.append((f"{task}: {what}; IQM and mean [95 % CI]",
+                         ["agent", "runs", "IQM", "mean"], rows))
+    if summary.aggregates:
+        rows = [[r.agent, str(len(r.tasks)), str(r.runs), str(r.iqm), str(r.mean)]
+                for r in summary.aggregates]
+        sections.append((f"All tasks of each agent: {what}; IQM and mean [95 % CI]",
+                         ["agent", "tasks", "runs", "IQM", "mean"], rows))
+    if summary.improvements:
+        counts = {len(r.tasks) for r in summary.improvements}
+        if len(counts) == 1:
+            n = counts.pop()
+            over = f"the {n} tasks both ran" if n > 1 else "the one task both ran"
+        else:
+            over = "the tasks both ran (their number in brackets)"
+        rows = [[r.x, r.y, r.probability.format(2) + ("" if len(counts) <= 1 else
+                                                      f" ({len(r.tasks)})"),
+                 {"better": "X better", "worse": "X worse"}.get(verdict(r.probability), "unclear")]
+                for r in summary.improvements]
+        sections.append((f"{phase}, {METRIC_NAMES[summary.metric]}: probability that a run of X "
+                         f"beats one of Y [95 % CI], averaged over {over}",
+                         ["X", "Y", "P(X > Y)", "verdict"], rows))
+    return sections
+
+
+def stats_markdown(summaries: list[tuple[str, Any]], reps: int, seed: int) -> str:
+    """The rliable tables of ``(phase label, stats.Summary)`` pairs as Markdown."""
+    lines = ["# Interval estimates (rliable)", "",
+             f"95 % stratified-bootstrap confidence intervals ({reps} resamples, seed {seed}) "
+             "over runs (seeds). Normalised score: 100 · (return − random) / (reference − "
+             "random), with the random and reference scores of `mvc_bench/references.json`. "
+             "P(X > Y): the probability that a run of X beats a run of Y on a task, averaged "
+             "over tasks; the verdict is \"X better\" or \"X worse\" only when the interval "
+             "excludes 0.5, \"unclear\" otherwise.", ""]
+    for phase, summary in summaries:
+        for title, headers, rows in stats_sections(summary, phase):
+            lines += [f"## {title}", "", "| " + " | ".join(headers) + " |",
+                      "|" + "---|" * len(headers)]
+            lines += ["| " + " | ".join(row) + " |" for row in rows]
+            lines.append("")
+    return "\n".join(lines)
+
+
+def stats_tables(summaries: list[tuple[str, Any]]) -> list[Any]:
+    """The rliable tables of ``(phase label, stats.Summary)`` pairs as rich tables."""
+    tables = []
+    for phase, summary in summaries:
+        for title, headers, rows in stats_sections(summary, phase):
+            tables.append(_table(title, headers, rows))
     return tables
