@@ -289,7 +289,8 @@ def train(
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
     seed: Annotated[int, typer.Option(help="Random seed of the run.")] = 0,
     config: Annotated[str | None, typer.Option(
-        help="Preset name (paper, pendulum-short, ...) or a YAML file; default: the paper's values.")] = None,
+        help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file; default: the "
+             "env's task preset (presets/<task>.yaml) if there is one, else the paper's values.")] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(help="Evaluate every N steps (0: only at the end).")] = 5000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
@@ -303,9 +304,14 @@ def train(
     _check_out(out, resume, overwrite)
     from mvc_agent import MVC, load_config
     from mvc_agent.agent import resolve_device
+    from mvc_agent.config import preset_for
 
     _torch_setup(threads)
     env, eval_env = _agent_env(env_id, variant, xi), _agent_env(env_id, variant, xi)
+    if config is None and not resume:
+        config = preset_for(env.spec.id)
+        console.print(f"config: the {config} preset for {env.spec.id} (--config picks another)"
+                      if config else f"config: the paper's values (no preset for {env.spec.id})")
     try:
         resolve_device(device)
         cfg = load_config(config)

@@ -3,7 +3,8 @@
     python benchmarks/diagnose.py RUN [--episodes 3] [--states 50] [--candidates 64] [--json F]
 
 RUN is a checkpoint directory (`mvc train --out RUN`, or a phase's `model/` in a bench). The env
-is the one the checkpoint last trained on (its id and physics). Prints:
+is the registered id the checkpoint last trained on; `--xi JSON` adds physics keywords, and the
+script says so when the env's resolved physics differ from the checkpoint's. Prints:
 
 - model: f_T's one-step RMSE per state dimension over the std of that dimension's true change
   (1.0 = no better than the mean change), f_R's likewise, f_D's accuracy;
@@ -35,11 +36,15 @@ def main() -> None:
     parser.add_argument("--states", type=int, default=50)
     parser.add_argument("--candidates", type=int, default=64)
     parser.add_argument("--json", default=None)
+    parser.add_argument("--xi", default="{}", help="physics keywords for gym.make, as JSON")
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)
     agent, run, _ = load_checkpoint(args.run, load_replay=False)
-    env = gym.make(run.env_id, **run.xi, **run.env_kwargs)
+    env = gym.make(run.env_id, **json.loads(args.xi), **run.env_kwargs)
+    if run.xi and getattr(env.unwrapped, "xi", run.xi) != run.xi:
+        print(f"note: the checkpoint trained on physics {run.xi}; this env has "
+              f"{env.unwrapped.xi} (pass --xi)")
     out = diagnose(agent, env, args.episodes, args.states, args.candidates)
     m, v, p = out["model"], out["value"], out["planner"]
     print(f"{args.run}: {run.env_id} {run.xi or ''}, phase {agent.phase}, {agent.total_steps} steps, "

@@ -288,3 +288,16 @@ def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
 
     assert " ".join(_TARGET_RULE.split()) in _help("eval")
     assert "otherwise --variant and --xi apply to the env the run started from" in _help("transfer")
+
+
+@pytest.mark.parametrize("env_id, preset", [("HalfCheetahXi-Harder-v0", "halfcheetah"),
+                                            ("MountainCarContinuous-v0", None)])
+def test_train_without_config_takes_the_tasks_preset_and_says_which(tmp_path, env_id, preset):
+    from mvc_agent import load_config
+
+    result = mvc("train", env_id, "--steps", 3, "--eval-every", 0, "--eval-episodes", 1,
+                 "--out", tmp_path / "run")
+    assert result.exit_code == 0, result.output
+    said = f"the {preset} preset for {env_id}" if preset else f"the paper's values (no preset for {env_id})"
+    assert said in " ".join(result.output.split())
+    assert read_manifest(tmp_path / "run")["config"] == load_config(preset).to_dict()
