@@ -80,7 +80,12 @@ class XiEnv:
 
     def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
         self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
+        self.adapt_task(model)
         return model
+
+    def adapt_task(self, model: mujoco.MjModel) -> None:
+        """Let the task follow a newly built model (nothing by default; the Reacher scales its
+        target disc with the arm's reach)."""
 
     @property
     def xi(self) -> dict[str, Any]:

@@ -47,10 +47,27 @@ class ModelFacts:
     gravity_xy: tuple[float, float]
     """The model's own x and y gravity components, kept when a scalar gravity is given."""
     default_xi: dict[str, Any]
+    lift_height: float | None = None
+    """Default height of the schema's ``lift`` reference in the initial pose."""
 
 
-def _mass_bodies(spec: mujoco.MjSpec) -> list[mujoco.MjsBody]:
-    return [b for b in spec.bodies if b.name != "world" and (b.geoms or b.explicitinertial)]
+def _mass_bodies(spec: mujoco.MjSpec, schema: PhysicsSchema) -> list[mujoco.MjsBody]:
+    return [
+        b for b in spec.bodies
+        if b.name not in ("world", *schema.passive_bodies) and (b.geoms or b.explicitinertial)
+    ]
+
+
+def colliding_geoms(model: mujoco.MjModel) -> list[int]:
+    """Geoms that can touch another geom (contype / conaffinity), the only ones friction acts on."""
+    if model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
+        return []
+    contype, conaffinity, body = model.geom_contype, model.geom_conaffinity, model.geom_bodyid
+    return [
+        i for i in range(model.ngeom)
+        if any((contype[i] & conaffinity[j]) or (contype[j] & conaffinity[i])
+               for j in range(model.ngeom) if body[j] != body[i])
+    ]
 
 
 @functools.cache
@@ -63,12 +80,14 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         raw = mujoco.MjSpec.from_file(path)
         raw.compiler.settotalmass = -1
         scale = spec.compiler.settotalmass / float(compile_spec(raw).body_mass.sum())
-    bodies = [b.name for b in _mass_bodies(spec)]
+    bodies = [b.name for b in _mass_bodies(spec, schema)]
     names = {
         "mass": tuple(bodies),
-        "density": tuple(b.name for b in _mass_bodies(spec) if b.geoms and not b.explicitinertial),
+        "density": tuple(
+            b.name for b in _mass_bodies(spec, schema) if b.geoms and not b.explicitinertial
+        ),
         "damping": schema.damping_joints,
-        "friction": tuple(g.name for g in spec.geoms if g.name),
+        "friction": tuple(n for i in colliding_geoms(model) if (n := model.geom(i).name)),
         "length": tuple(schema.links),
     }
     gravity_xy = (float(model.opt.gravity[0]), float(model.opt.gravity[1]))
@@ -77,7 +96,8 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         default_masses={b: float(model.body(b).mass[0]) for b in bodies},
         total_mass_scale=scale,
         gravity_xy=gravity_xy,
-        default_xi=read_xi(spec, model, schema, names, gravity_xy, scale),
+        default_xi=read_xi(model, schema, names, gravity_xy),
+        lift_height=lift_reference_height(model, schema.lift) if schema.lift else None,
     )
 
 
@@ -98,34 +118,123 @@ def set_damping(spec: mujoco.MjSpec, damping: Mapping[str, float]) -> None:
         spec.joint(name).damping = [value, 0.0, 0.0]
 
 
-def set_friction(spec: mujoco.MjSpec, friction: Mapping[str, float]) -> None:
-    """Set each named geom's sliding friction, keeping torsional and rolling friction."""
+def set_friction(spec: mujoco.MjSpec, friction: float | Mapping[str, float]) -> None:
+    """Set each named geom's sliding friction, keeping torsional and rolling friction.
+
+    MuJoCo gives a contact the larger friction of its two geoms when their ``priority`` is equal,
+    so a lower value on one geom alone would not act. A per-geom edit (a mapping) therefore
+    also raises the edited geoms' ``priority`` above every other geom's: a contact between an
+    edited geom and an unedited one then uses the edited geom's friction (two edited geoms still
+    combine by the maximum). With priority MuJoCo takes the whole contact's parameters from that
+    geom, so its ``condim`` is raised to the largest of the model's colliding geoms and the
+    frictional dimensions of its contacts are kept. A scalar sets every geom alike and needs none
+    of this.
+    """
+    if not isinstance(friction, Mapping):
+        for geom in spec.geoms:
+            geom.friction = [friction, geom.friction[1], geom.friction[2]]
+        return
+    top = max(g.priority for g in spec.geoms) + 1
+    condim = max(g.condim for g in spec.geoms if g.contype or g.conaffinity)
     for name, value in friction.items():
         geom = spec.geom(name)
         geom.friction = [value, geom.friction[1], geom.friction[2]]
+        geom.priority = top
+        geom.condim = max(geom.condim, condim)
 
 
 def set_length(spec: mujoco.MjSpec, lengths: Mapping[str, float], links: Mapping[str, str]) -> None:
-    """Stretch link bodies to new lengths, moving what hangs off their far end along with it.
+    """Stretch links to new lengths about their joint; what they carry keeps its place along them.
 
-    The link geom's ``fromto`` end moves along the link; child bodies and sites are shifted by the
-    same displacement so the model stays connected. Geom-derived inertia follows from the new
+    A link is a capsule geom, given by ``fromto`` or by ``pos``, ``size`` and ``quat``. It is
+    stretched along its axis about the anchor (the point of the axis nearest the body's joint, or
+    the capsule's start where the body has none). Every child body, site and other geom of the
+    body moves with the point of the link it sits at: a point at a fraction of the link stays at
+    that fraction, one beyond an end moves with that end (the Reacher's fingertip keeps its 0.01 m
+    past the link), one behind the anchor stays. Geom-derived inertia follows from the new
     geometry; an explicit inertial is rescaled as a uniform rod (centre of mass x f, inertia x f^2).
     """
-    for body_name, length in lengths.items():
-        body = spec.body(body_name)
-        fromto = np.array(spec.geom(links[body_name]).fromto, dtype=float)
-        start, end = fromto[:3], fromto[3:]
+    for link, length in lengths.items():
+        geom = spec.geom(links[link])
+        body = geom.parent
+        start, end = _segment(geom)
+        axis = (end - start) / np.linalg.norm(end - start)
         factor = length / float(np.linalg.norm(end - start))
-        shift = (factor - 1.0) * (end - start)
-        spec.geom(links[body_name]).fromto = np.concatenate([start, start + factor * (end - start)])
+        joint_pos = np.asarray(body.joints[0].pos, dtype=float) if body.joints else start
+        anchor = start + axis * float(np.dot(joint_pos - start, axis))
+        lo, hi = sorted((float(np.dot(start - anchor, axis)), float(np.dot(end - anchor, axis))))
+
+        def moved(point: np.ndarray, anchor=anchor, axis=axis, lo=lo, hi=hi, f=factor) -> np.ndarray:
+            along = min(max(float(np.dot(np.asarray(point, dtype=float) - anchor, axis)), lo), hi)
+            return np.asarray(point, dtype=float) + (f - 1.0) * along * axis
+
         for child in body.bodies:
-            child.pos = np.asarray(child.pos) + shift
+            child.pos = moved(child.pos)
         for site in body.sites:
-            site.pos = np.asarray(site.pos) + shift
+            site.pos = moved(site.pos)
+        for other in body.geoms:
+            if other.name == geom.name:  # the link itself (links are named)
+                continue
+            if np.isnan(other.fromto[0]):
+                other.pos = moved(other.pos)
+            else:
+                other.fromto = np.concatenate([moved(other.fromto[:3]), moved(other.fromto[3:])])
+        new_start, new_end = moved(start), moved(end)
+        if np.isnan(geom.fromto[0]):
+            geom.pos = (new_start + new_end) / 2
+            geom.size = [geom.size[0], float(np.linalg.norm(new_end - new_start)) / 2, geom.size[2]]
+        else:
+            geom.fromto = np.concatenate([new_start, new_end])
         if body.explicitinertial:
             body.ipos = np.asarray(body.ipos) * factor
             body.inertia = np.asarray(body.inertia) * factor**2
+
+
+def _segment(geom: mujoco.MjsGeom) -> tuple[np.ndarray, np.ndarray]:
+    """A capsule's axis end points in its body's frame."""
+    if not np.isnan(geom.fromto[0]):
+        fromto = np.asarray(geom.fromto, dtype=float)
+        return fromto[:3], fromto[3:]
+    axis = np.zeros(3)
+    mujoco.mju_rotVecQuat(axis, np.array([0.0, 0.0, 1.0]), np.asarray(geom.quat, dtype=float))
+    centre, half = np.asarray(geom.pos, dtype=float), float(geom.size[1])
+    return centre - half * axis, centre + half * axis
+
+
+def lift(spec: mujoco.MjSpec, rule: tuple[str, str], height: float) -> None:
+    """Raise the root body of ``rule`` so that its reference is at ``height`` in the initial pose.
+
+    A vertical slide joint of the root (the Hopper's ``rootz``) has its ``ref`` raised alike, so
+    that its position still reads the root's height.
+    """
+    body = spec.body(rule[0])
+    rise = height - lift_reference_height(compile_spec(spec.copy()), rule)
+    body.pos = np.asarray(body.pos, dtype=float) + [0.0, 0.0, rise]
+    for joint in body.joints:
+        if joint.type == mujoco.mjtJoint.mjJNT_SLIDE and tuple(joint.axis) == (0.0, 0.0, 1.0):
+            joint.ref = joint.ref + rise
+
+
+def lift_reference_height(model: mujoco.MjModel, rule: tuple[str, str]) -> float:
+    """Height of a lift reference in the model's initial pose: a site, or the lowest geom point."""
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    root, site = rule
+    if site:
+        return float(data.site(site).xpos[2])
+    subtree = model.body_rootid == model.body(root).id
+    lowest = math.inf
+    for i in np.flatnonzero(subtree[model.geom_bodyid]):
+        size, z_axis = model.geom_size[i], abs(float(data.geom_xmat[i][8]))
+        kind = model.geom_type[i]
+        if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+            extent = size[0]
+        elif kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
+            extent = size[0] + z_axis * size[1]
+        else:
+            raise ValueError(f"lift handles spheres and capsules, not geom {model.geom(i).name!r}")
+        lowest = min(lowest, float(data.geom_xpos[i][2]) - extent)
+    return lowest
 
 
 def scale_mass(spec: mujoco.MjSpec, factors: Mapping[str, float]) -> None:
@@ -141,6 +250,13 @@ def scale_mass(spec: mujoco.MjSpec, factors: Mapping[str, float]) -> None:
                 geom.density = geom.density * factor
             else:
                 geom.mass = geom.mass * factor
+
+
+def set_density(spec: mujoco.MjSpec, densities: Mapping[str, float]) -> None:
+    """Set the density of each named body's geoms (a geom with an explicit mass keeps its mass)."""
+    for name, density in densities.items():
+        for geom in spec.body(name).geoms:
+            geom.density = density
 
 
 def fold_total_mass(spec: mujoco.MjSpec, scale: float) -> None:
@@ -172,16 +288,25 @@ def build_model(
     if "damping" in request:
         set_damping(spec, _per_element(request["damping"], schema.damping_joints))
     if "friction" in request:
-        set_friction(spec, _per_element(request["friction"], facts.names["friction"]))
+        set_friction(spec, request["friction"])
     if "length" in request:
-        set_length(spec, _per_element(request["length"], tuple(schema.links)), schema.links)
-    if "mass" in request or "density" in request:
+        set_length(spec, _per_element(request["length"], _length_links(schema)), schema.links)
+        if schema.lift:
+            lift(spec, schema.lift, facts.lift_height)
+    if "mass" in request or "density" in request or "length" in request:
         if spec.compiler.settotalmass > 0:
+            # The compiler would rescale the new masses back to its total: fold it in first.
             fold_total_mass(spec, scale)
-            scale = 1.0
+    if "density" in request:
+        set_density(spec, _per_element(request["density"], facts.names["density"]))
+    if "mass" in request:
         scale_mass(spec, _mass_factors(spec, schema, facts, request))
     model = compile_spec(spec)
-    return spec, model, read_xi(spec, model, schema, facts.names, facts.gravity_xy, scale)
+    return spec, model, read_xi(model, schema, facts.names, facts.gravity_xy)
+
+
+def _length_links(schema: PhysicsSchema) -> tuple[str, ...]:
+    return schema.length_bodies or tuple(schema.links)
 
 
 def _per_element(value: float | Mapping[str, float], names: tuple[str, ...]) -> dict[str, float]:
@@ -191,12 +316,9 @@ def _per_element(value: float | Mapping[str, float], names: tuple[str, ...]) -> 
 def _mass_factors(
     spec: mujoco.MjSpec, schema: PhysicsSchema, facts: ModelFacts, request: Mapping[str, Any]
 ) -> dict[str, float]:
-    if "density" in request:
-        targets = _per_element(request["density"], facts.names["density"])
-        return {b: d / facts.default_xi["density"][b] for b, d in targets.items()}
     masses = facts.default_masses
-    stretched = _per_element(request.get("length", {}), tuple(schema.links))
-    if any(not spec.body(b).explicitinertial for b in stretched):
+    stretched = _per_element(request.get("length", {}), _length_links(schema))
+    if any(not spec.geom(schema.links[b]).parent.explicitinertial for b in stretched):
         # Stretched links changed their geom-derived masses: read the current ones.
         current = compile_spec(spec.copy())
         masses = {b: float(current.body(b).mass[0]) for b in masses}
@@ -208,16 +330,16 @@ def _mass_factors(
 
 
 def read_xi(
-    spec: mujoco.MjSpec,
     model: mujoco.MjModel,
     schema: PhysicsSchema,
     element_names: Mapping[str, tuple[str, ...]],
     gravity_xy: tuple[float, float],
-    total_mass_scale: float,
 ) -> dict[str, Any]:
-    """The resolved parameters, read from the compiled model (and, for density, the spec).
+    """The resolved parameters, read from the compiled model.
 
     Gravity is reported as its z-component while x and y are the model's own, else as a vector.
+    A body's density is its mass over the volume of its geoms: what the model really holds, also
+    where its geoms had different densities or the compiler rescaled the masses.
     """
     xi: dict[str, Any] = {}
     for param in schema.params:
@@ -228,9 +350,7 @@ def read_xi(
         elif param == "mass":
             xi[param] = {b: float(model.body(b).mass[0]) for b in names}
         elif param == "density":
-            xi[param] = {
-                b: float(spec.body(b).geoms[0].density) * total_mass_scale for b in names
-            }
+            xi[param] = {b: float(model.body(b).mass[0]) / body_volume(model, b) for b in names}
         elif param == "damping":
             xi[param] = {j: float(model.dof_damping[model.joint(j).dofadr[0]]) for j in names}
         elif param == "friction":
@@ -238,3 +358,26 @@ def read_xi(
         elif param == "length":
             xi[param] = {b: 2.0 * float(model.geom(schema.links[b]).size[1]) for b in names}
     return xi
+
+
+def body_volume(model: mujoco.MjModel, body: str) -> float:
+    """Total volume of a body's own geoms, from their compiled sizes."""
+    volume = 0.0
+    for i in np.flatnonzero(model.geom_bodyid == model.body(body).id):
+        a, b, c = (float(v) for v in model.geom_size[i])
+        kind = model.geom_type[i]
+        # The formulas in the order MuJoCo's compiler evaluates them, so that at a uniform density
+        # the mass over this volume gives that density back exactly.
+        if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+            volume += 4 * math.pi * a * a * a / 3
+        elif kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
+            volume += math.pi * (a * a * 2 * b + 4.0 / 3.0 * a * a * a)
+        elif kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
+            volume += math.pi * a * a * 2 * b
+        elif kind == mujoco.mjtGeom.mjGEOM_ELLIPSOID:
+            volume += 4 * math.pi * a * b * c / 3
+        elif kind == mujoco.mjtGeom.mjGEOM_BOX:
+            volume += a * b * c * 8
+        else:
+            raise ValueError(f"no volume formula for geom {model.geom(i).name!r} of body {body!r}")
+    return volume

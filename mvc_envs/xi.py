@@ -49,11 +49,22 @@ class PhysicsSchema:
     mass_bodies: tuple[str, ...] = ()
     """Bodies whose total mass is the scalar ``mass``; a scalar scales all of them alike."""
     links: Mapping[str, str] = field(default_factory=dict)
-    """Link body -> its capsule geom (given by ``fromto``) whose length is that body's ``length``."""
+    """Link -> its capsule geom, whose length is that link's ``length``. A link is named by its
+    body, or by the geom itself where the body has no name (the Ant's lower legs)."""
     damping_joints: tuple[str, ...] = ()
     """The robot joints: the scalar ``damping`` sets all of them; root joints are not among them."""
     scalar_doc: Mapping[str, str] = field(default_factory=dict)
     """Parameter -> what its scalar form means for this env, where it differs from ``SCALAR_DOC``."""
+    refused: Mapping[str, str] = field(default_factory=dict)
+    """Parameter -> why it cannot change this env's physics; asking for it raises ``ValueError``."""
+    passive_bodies: tuple[str, ...] = ()
+    """Bodies whose mass never acts on the task (a target moved only by ``reset``): not offered."""
+    length_bodies: tuple[str, ...] = ()
+    """Link bodies the scalar ``length`` sets (default: every link)."""
+    lift: tuple[str, str] | None = None
+    """``(root body, reference)``: after a length edit the root body is raised or lowered so the
+    reference (a site name, or ``""`` for the lowest point of the root's geoms) stays at its default
+    height in the initial pose: a legged robot keeps standing on the floor."""
 
     def scalar_meaning(self, param: str) -> str:
         """What the scalar form of ``param`` means for this env (shown by ``mvc envs``)."""
@@ -99,6 +110,8 @@ def normalize_request(
     for param, value in request.items():
         if value is None:
             continue
+        if param in schema.refused:
+            raise ValueError(f"{param} cannot change the physics of {env}: {schema.refused[param]}")
         if param not in schema.params:
             raise ValueError(
                 f"unknown physics parameter {param!r} for {env}; valid: {', '.join(schema.params)}"

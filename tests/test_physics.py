@@ -68,10 +68,10 @@ def test_friction_sets_sliding_only():
 def test_xi_is_json_serialisable_and_reports_what_was_applied():
     import json
 
-    env = gym.make("ReacherXi-v0", damping=3.0, friction=0.5).unwrapped
+    env = gym.make("ReacherXi-v0", damping=3.0, density=500.0).unwrapped
     xi = json.loads(json.dumps(env.xi))
     assert xi["damping"] == {"joint0": 3.0, "joint1": 3.0}
-    assert set(xi["friction"].values()) == {0.5}
+    assert xi["density"] == pytest.approx({"body0": 500.0, "body1": 500.0, "fingertip": 500.0})
     # The target's slide joints are not robot joints: untouched.
     assert env.model.joint("target_x").damping[0] == 0.0
 
@@ -83,17 +83,18 @@ def test_xi_is_json_serialisable_and_reports_what_was_applied():
         ({"length": 0.0}, "length must be > 0"),
         ({"damping": -0.1}, "damping must be >= 0"),
         ({"density": {"body1": -5.0}}, "density['body1'] must be > 0"),
-        ({"friction": float("inf")}, "friction must be finite"),
+        ({"mass": float("inf")}, "mass must be finite"),
         ({"mass": float("nan")}, "mass must be finite"),
         ({"mass": "2"}, "mass must be a number"),
         ({"damping": True}, "damping must be a number"),
-        ({"gravity": [0, -9.81]}, "needs 3 components"),
-        ({"gravity": {"z": 1}}, "gravity has no mapping form"),
+        ({"gravity": -9.81}, "gravity cannot change the physics of ReacherXi-v0: the arm moves "
+         "in a horizontal plane"),
+        ({"friction": 0.5}, "friction cannot change the physics of ReacherXi-v0: no geom"),
         ({"viscosity": 1.0}, "unknown keyword 'viscosity'"),
         ({"damping": {"target_x": 1.0}},
          "unknown joint 'target_x' in damping for ReacherXi-v0; valid: joint0, joint1"),
         ({"density": {"body9": 1.0}}, "unknown body 'body9'"),
-        ({"friction": {"nope": 1.0}}, "unknown geom 'nope'"),
+        ({"density": {"target": 1.0}}, "unknown body 'target'"),
         ({"mass": 1.0, "density": 1.0}, "pass one of them"),
     ],
 )
@@ -101,6 +102,14 @@ def test_bad_physics_raise_value_error_naming_the_input(kwargs, message):
     with pytest.raises(ValueError, match=None) as err:
         gym.make("ReacherXi-v0", **kwargs)
     assert message in str(err.value)
+
+
+def test_bad_gravity_forms():
+    for gravity, message in [([0, -9.81], "needs 3 components"), ({"z": 1}, "no mapping form")]:
+        with pytest.raises(ValueError, match=message):
+            gym.make("InvertedPendulumXi-v0", gravity=gravity)
+    with pytest.raises(ValueError, match="unknown geom 'nope' in friction for HalfCheetahXi-v0"):
+        gym.make("HalfCheetahXi-v0", friction={"nope": 1.0})
 
 
 def test_unsupported_parameter_lists_valid_ones():
