@@ -1,5 +1,6 @@
-"""The four Gymnasium MuJoCo tasks with settable physics: Reacher, InvertedPendulum,
-InvertedDoublePendulum and HalfCheetah.
+"""The eleven Gymnasium MuJoCo tasks with settable physics: Reacher, InvertedPendulum,
+InvertedDoublePendulum, HalfCheetah, Hopper, Walker2d, Ant, Swimmer, Humanoid, HumanoidStandup
+and Pusher.
 
 Each class is its Gymnasium v5 env plus ``XiEnv``: same observation, reward, termination,
 keywords and defaults (see the v5 class docstrings, which this module does not repeat), built
@@ -13,10 +14,17 @@ import functools
 
 import mujoco
 import numpy as np
+from gymnasium.envs.mujoco.ant_v5 import AntEnv
 from gymnasium.envs.mujoco.half_cheetah_v5 import HalfCheetahEnv
+from gymnasium.envs.mujoco.hopper_v5 import HopperEnv
+from gymnasium.envs.mujoco.humanoid_v5 import HumanoidEnv
+from gymnasium.envs.mujoco.humanoidstandup_v5 import HumanoidStandupEnv
 from gymnasium.envs.mujoco.inverted_double_pendulum_v5 import InvertedDoublePendulumEnv
 from gymnasium.envs.mujoco.inverted_pendulum_v5 import InvertedPendulumEnv
+from gymnasium.envs.mujoco.pusher_v5 import PusherEnv
 from gymnasium.envs.mujoco.reacher_v5 import ReacherEnv
+from gymnasium.envs.mujoco.swimmer_v5 import SwimmerEnv
+from gymnasium.envs.mujoco.walker2d_v5 import Walker2dEnv
 
 from mvc_envs.base import XiEnv
 from mvc_envs.xi import PhysicsSchema
@@ -211,5 +219,268 @@ class HalfCheetahXiEnv(XiEnv, HalfCheetahEnv):
             "mass": "total mass of the cheetah",
             "damping": "damping of the six leg joints",
             "friction": "sliding friction of every geom (floor included)",
+        },
+    )
+
+
+HUMANOID_JOINTS = (
+    "abdomen_z", "abdomen_y", "abdomen_x", "right_hip_x", "right_hip_z", "right_hip_y",
+    "right_knee", "left_hip_x", "left_hip_z", "left_hip_y", "left_knee", "right_shoulder1",
+    "right_shoulder2", "right_elbow", "left_shoulder1", "left_shoulder2", "left_elbow",
+)
+HUMANOID_LIMBS = {
+    "right_thigh": "right_thigh1", "right_shin": "right_shin1",
+    "left_thigh": "left_thigh1", "left_shin": "left_shin1",
+    "right_upper_arm": "right_uarm1", "right_lower_arm": "right_larm",
+    "left_upper_arm": "left_uarm1", "left_lower_arm": "left_larm",
+}
+LEGGED_LENGTH_NOTE = (
+    "A length edit stretches the limb about its joint; the robot is raised or lowered so that its "
+    "lowest point is where it is by default in the initial pose (it still stands on the floor). "
+    "The ``healthy_z_range`` and other thresholds are v5 keywords: they do not follow the new "
+    "geometry, pass them to suit it."
+)
+
+
+class HopperXiEnv(XiEnv, HopperEnv):
+    """``Hopper-v5`` with settable physics (``HopperXi-v0``).
+
+    All ``Hopper-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
+
+    | Parameter  | Scalar form means                               | Default | Mapping keys                     |
+    |------------|-------------------------------------------------|---------|----------------------------------|
+    | `gravity`  | z-component of gravity, m/s^2                   | -9.81   | - (or a 3-vector)                |
+    | `mass`     | total mass of the hopper, kg                    | 15.82   | torso, thigh, leg, foot          |
+    | `length`   | length of the leg (shin), m                     | 0.5     | thigh 0.45, leg 0.5, foot 0.39   |
+    | `damping`  | damping of the three leg joints, N*m*s/rad      | 1       | thigh_joint, leg_joint, foot_joint |
+    | `density`  | density of every geom, kg/m^3                   | 1000    | torso, thigh, leg, foot          |
+    | `friction` | sliding friction of every geom (floor included) | see keys| floor 1, torso_geom 0.9, thigh_geom 0.9, leg_geom 0.9, foot_geom 2 |
+
+    The root joints (rootx, rootz, rooty) are not among the damped joints. A length edit moves
+    ``rootz``'s reference with the torso, so the observed height is still the torso's height.
+    """ + LEGGED_LENGTH_NOTE
+
+    env_id = "HopperXi-v0"
+    physics = PhysicsSchema(
+        params=ALL,
+        mass_bodies=("torso", "thigh", "leg", "foot"),
+        links={"thigh": "thigh_geom", "leg": "leg_geom", "foot": "foot_geom"},
+        length_bodies=("leg",),
+        damping_joints=("thigh_joint", "leg_joint", "foot_joint"),
+        lift=("torso", ""),
+        scalar_doc={
+            "mass": "total mass of the hopper",
+            "length": "length of the leg (shin; thigh and foot by name)",
+            "damping": "damping of the three leg joints",
+            "friction": "sliding friction of every geom (floor included)",
+        },
+    )
+
+
+class Walker2dXiEnv(XiEnv, Walker2dEnv):
+    """``Walker2d-v5`` with settable physics (``Walker2dXi-v0``).
+
+    All ``Walker2d-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
+
+    | Parameter  | Scalar form means                               | Default | Mapping keys                     |
+    |------------|-------------------------------------------------|---------|----------------------------------|
+    | `gravity`  | z-component of gravity, m/s^2                   | -9.81   | - (or a 3-vector)                |
+    | `mass`     | total mass of the walker, kg                    | 23.68   | torso, thigh, leg, foot, thigh_left, leg_left, foot_left |
+    | `length`   | length of both legs (shins), m                  | 0.5     | thigh(_left) 0.45, leg(_left) 0.5, foot(_left) 0.2 |
+    | `damping`  | damping of the six leg joints, N*m*s/rad        | 0.1     | thigh_joint, leg_joint, foot_joint, thigh_left_joint, leg_left_joint, foot_left_joint |
+    | `density`  | density of every geom, kg/m^3                   | 1000    | the seven bodies                 |
+    | `friction` | sliding friction of every geom (floor included) | see keys| floor 0.7, torso, thigh, leg geoms 0.9, foot geoms 1.9 |
+
+    The root joints (rootx, rootz, rooty) are not among the damped joints. A length edit moves
+    ``rootz``'s reference with the torso, so the observed height is still the torso's height.
+    """ + LEGGED_LENGTH_NOTE
+
+    env_id = "Walker2dXi-v0"
+    physics = PhysicsSchema(
+        params=ALL,
+        mass_bodies=("torso", "thigh", "leg", "foot", "thigh_left", "leg_left", "foot_left"),
+        links={
+            "thigh": "thigh_geom", "leg": "leg_geom", "foot": "foot_geom",
+            "thigh_left": "thigh_left_geom", "leg_left": "leg_left_geom",
+            "foot_left": "foot_left_geom",
+        },
+        length_bodies=("leg", "leg_left"),
+        damping_joints=("thigh_joint", "leg_joint", "foot_joint",
+                        "thigh_left_joint", "leg_left_joint", "foot_left_joint"),
+        lift=("torso", ""),
+        scalar_doc={
+            "mass": "total mass of the walker",
+            "length": "length of both legs (shins; thighs and feet by name)",
+            "damping": "damping of the six leg joints",
+            "friction": "sliding friction of every geom (floor included)",
+        },
+    )
+
+
+class AntXiEnv(XiEnv, AntEnv):
+    """``Ant-v5`` with settable physics (``AntXi-v0``).
+
+    All ``Ant-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
+
+    | Parameter  | Scalar form means                                  | Default | Mapping keys                  |
+    |------------|----------------------------------------------------|---------|-------------------------------|
+    | `gravity`  | z-component of gravity, m/s^2                      | -9.81   | - (or a 3-vector)             |
+    | `mass`     | total mass of the ant (every body), kg             | 0.9109  | the named bodies: torso, front_left_leg, aux_1, ... |
+    | `length`   | length of the four lower legs, m                   | 0.5657  | aux_1 ... aux_4 (upper legs, 0.2828); left_ankle_geom, right_ankle_geom, third_ankle_geom, fourth_ankle_geom (lower legs) |
+    | `damping`  | damping of the eight leg joints, N*m*s/rad         | 1       | hip_1 ... hip_4, ankle_1 ... ankle_4 |
+    | `density`  | density of every geom, kg/m^3                      | 5       | the named bodies              |
+    | `friction` | sliding friction of every geom (floor included)    | 1       | any colliding geom name       |
+
+    The lower legs' bodies have no name in ``ant.xml``: their lengths are keyed by their geoms,
+    and their masses are reached by the scalar ``mass`` and ``density`` only. The root (free)
+    joint is not among the damped joints.
+    """ + LEGGED_LENGTH_NOTE
+
+    env_id = "AntXi-v0"
+    physics = PhysicsSchema(
+        params=ALL,
+        links={
+            "aux_1": "left_leg_geom", "aux_2": "right_leg_geom", "aux_3": "back_leg_geom",
+            "aux_4": "rightback_leg_geom", "left_ankle_geom": "left_ankle_geom",
+            "right_ankle_geom": "right_ankle_geom", "third_ankle_geom": "third_ankle_geom",
+            "fourth_ankle_geom": "fourth_ankle_geom",
+        },
+        length_bodies=("left_ankle_geom", "right_ankle_geom", "third_ankle_geom",
+                       "fourth_ankle_geom"),
+        damping_joints=("hip_1", "ankle_1", "hip_2", "ankle_2", "hip_3", "ankle_3", "hip_4",
+                        "ankle_4"),
+        lift=("torso", ""),
+        scalar_doc={
+            "mass": "total mass of the ant (every body)",
+            "length": "length of the four lower legs (upper legs by name)",
+            "damping": "damping of the eight leg joints",
+            "friction": "sliding friction of every geom (floor included)",
+        },
+    )
+
+
+class SwimmerXiEnv(XiEnv, SwimmerEnv):
+    """``Swimmer-v5`` with settable physics (``SwimmerXi-v0``).
+
+    All ``Swimmer-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
+
+    | Parameter  | Scalar form means                                  | Default | Mapping keys          |
+    |------------|----------------------------------------------------|---------|-----------------------|
+    | `mass`     | total mass of the swimmer, kg                      | 106.81  | torso, mid, back      |
+    | `damping`  | damping of the two body joints, N*m*s/rad          | 0       | motor1_rot, motor2_rot|
+    | `density`  | density of every geom, kg/m^3                      | 1000    | torso, mid, back      |
+
+    ``gravity`` and ``friction`` are refused (``ValueError``): the swimmer moves in a horizontal
+    plane (slides along x and y, hinges about z), so gravity does no work on it, and no geom
+    collides. The root joints (slider1, slider2, free_body_rot) are not among the damped joints.
+    """
+
+    env_id = "SwimmerXi-v0"
+    physics = PhysicsSchema(
+        params=("mass", "damping", "density"),
+        mass_bodies=("torso", "mid", "back"),
+        damping_joints=("motor1_rot", "motor2_rot"),
+        refused={
+            "gravity": "the swimmer moves in a horizontal plane (slides along x and y, hinges "
+                       "about z), so gravity does no work on it",
+            "friction": NO_CONTACT,
+        },
+        scalar_doc={
+            "mass": "total mass of the swimmer",
+            "damping": "damping of the two body joints (motor1_rot, motor2_rot)",
+        },
+    )
+
+
+_HUMANOID_TABLE = """
+    | Parameter  | Scalar form means                                  | Default | Mapping keys             |
+    |------------|----------------------------------------------------|---------|--------------------------|
+    | `gravity`  | z-component of gravity, m/s^2                      | -9.81   | - (or a 3-vector)        |
+    | `mass`     | total mass of the humanoid, kg                     | 42.12   | the 13 bodies: torso, lwaist, pelvis, right_thigh, ... |
+    | `damping`  | damping of the 17 body joints, N*m*s/rad           | see keys| abdomen_*, *_hip_* 5; *_knee, *_shoulder*, *_elbow 1 |
+    | `density`  | density of every geom, kg/m^3                      | 1000    | the 13 bodies            |
+    | `friction` | sliding friction of every geom (floor included)    | 1       | any geom name            |
+"""
+
+
+class HumanoidXiEnv(XiEnv, HumanoidEnv):
+    """``Humanoid-v5`` with settable physics (``HumanoidXi-v0``).
+
+    All ``Humanoid-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
+    """ + _HUMANOID_TABLE + """\
+    | `length`   | length of both shins, m                            | 0.3     | right_thigh, left_thigh 0.3401; right_shin, left_shin 0.3; right/left_upper_arm 0.2771; right/left_lower_arm 0.2771 |
+
+    The root (free) joint is not among the damped joints.
+    """ + LEGGED_LENGTH_NOTE
+
+    env_id = "HumanoidXi-v0"
+    physics = PhysicsSchema(
+        params=ALL,
+        links=HUMANOID_LIMBS,
+        length_bodies=("right_shin", "left_shin"),
+        damping_joints=HUMANOID_JOINTS,
+        lift=("torso", ""),
+        scalar_doc={
+            "mass": "total mass of the humanoid",
+            "length": "length of both shins (thighs and arms by name)",
+            "damping": "damping of the 17 body joints",
+            "friction": "sliding friction of every geom (floor included)",
+        },
+    )
+
+
+class HumanoidStandupXiEnv(XiEnv, HumanoidStandupEnv):
+    """``HumanoidStandup-v5`` with settable physics (``HumanoidStandupXi-v0``).
+
+    All ``HumanoidStandup-v5`` keywords are accepted with the same defaults and meaning. Physics
+    keywords (the humanoid lies on the floor; ``length`` is not offered):
+    """ + _HUMANOID_TABLE + """
+    The root (free) joint is not among the damped joints.
+    """
+
+    env_id = "HumanoidStandupXi-v0"
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density", "friction"),
+        damping_joints=HUMANOID_JOINTS,
+        scalar_doc=HumanoidXiEnv.physics.scalar_doc,
+    )
+
+
+class PusherXiEnv(XiEnv, PusherEnv):
+    """``Pusher-v5`` with settable physics (``PusherXi-v0``).
+
+    All ``Pusher-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
+
+    | Parameter  | Scalar form means                                  | Default | Mapping keys           |
+    |------------|----------------------------------------------------|---------|------------------------|
+    | `gravity`  | z-component of gravity, m/s^2 (v5 has none)        | 0       | - (or a 3-vector)      |
+    | `mass`     | total mass of the arm (ten links), kg              | 13.67   | the arm's links, object |
+    | `damping`  | damping of the seven arm joints, N*m*s/rad         | see keys| r_shoulder_pan_joint 1, r_shoulder_lift_joint 1, the other five 0.1 |
+    | `density`  | density of every geom, kg/m^3                      | see keys| arm links 300, object 0.01 |
+
+    ``friction`` is refused (``ValueError``): every geom has ``condim`` 1, so every contact is
+    frictionless. The goal is placed by ``reset`` and never moves, so its mass is not offered; the
+    object's and the goal's slide joints are not among the damped joints.
+    """
+
+    env_id = "PusherXi-v0"
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density"),
+        refused={"friction": "every geom has condim 1, so every contact is frictionless"},
+        mass_bodies=(
+            "r_shoulder_pan_link", "r_shoulder_lift_link", "r_upper_arm_roll_link",
+            "r_upper_arm_link", "r_elbow_flex_link", "r_forearm_roll_link", "r_forearm_link",
+            "r_wrist_flex_link", "r_wrist_roll_link", "tips_arm",
+        ),
+        damping_joints=(
+            "r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint",
+            "r_elbow_flex_joint", "r_forearm_roll_joint", "r_wrist_flex_joint",
+            "r_wrist_roll_joint",
+        ),
+        passive_bodies=("goal",),
+        scalar_doc={
+            "gravity": "z-component of gravity (Pusher-v5 has none)",
+            "mass": "total mass of the arm (ten links)",
+            "damping": "damping of the seven arm joints",
         },
     )

@@ -40,8 +40,8 @@ class ModelFacts:
 
     names: dict[str, tuple[str, ...]]
     """Parameter -> element names valid in its mapping form."""
-    default_masses: dict[str, float]
-    """Body -> compiled mass (after any ``settotalmass`` rescaling)."""
+    body_masses: np.ndarray
+    """Compiled mass of every body, by model id (after any ``settotalmass`` rescaling)."""
     total_mass_scale: float
     """Factor the compiler's ``settotalmass`` applies to every mass (1.0 when absent)."""
     gravity_xy: tuple[float, float]
@@ -54,18 +54,21 @@ class ModelFacts:
 def _mass_bodies(spec: mujoco.MjSpec, schema: PhysicsSchema) -> list[mujoco.MjsBody]:
     return [
         b for b in spec.bodies
-        if b.name not in ("world", *schema.passive_bodies) and (b.geoms or b.explicitinertial)
+        if b.name not in ("", "world", *schema.passive_bodies) and (b.geoms or b.explicitinertial)
     ]
 
 
 def colliding_geoms(model: mujoco.MjModel) -> list[int]:
-    """Geoms that can touch another geom (contype / conaffinity), the only ones friction acts on."""
+    """Geoms that friction can act on: those that can touch another geom (contype /
+    conaffinity) in a contact with friction (the larger ``condim`` of the two is 3 or more)."""
     if model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
         return []
     contype, conaffinity, body = model.geom_contype, model.geom_conaffinity, model.geom_bodyid
+    condim = model.geom_condim
     return [
         i for i in range(model.ngeom)
-        if any((contype[i] & conaffinity[j]) or (contype[j] & conaffinity[i])
+        if any(((contype[i] & conaffinity[j]) or (contype[j] & conaffinity[i]))
+               and max(condim[i], condim[j]) >= 3
                for j in range(model.ngeom) if body[j] != body[i])
     ]
 
@@ -93,7 +96,7 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
     gravity_xy = (float(model.opt.gravity[0]), float(model.opt.gravity[1]))
     return ModelFacts(
         names=names,
-        default_masses={b: float(model.body(b).mass[0]) for b in bodies},
+        body_masses=model.body_mass.copy(),
         total_mass_scale=scale,
         gravity_xy=gravity_xy,
         default_xi=read_xi(model, schema, names, gravity_xy),
@@ -126,9 +129,9 @@ def set_friction(spec: mujoco.MjSpec, friction: float | Mapping[str, float]) -> 
     also raises the edited geoms' ``priority`` above every other geom's: a contact between an
     edited geom and an unedited one then uses the edited geom's friction (two edited geoms still
     combine by the maximum). With priority MuJoCo takes the whole contact's parameters from that
-    geom, so its ``condim`` is raised to the largest of the model's colliding geoms and the
-    frictional dimensions of its contacts are kept. A scalar sets every geom alike and needs none
-    of this.
+    geom, so its ``condim`` is raised to the largest of the model's colliding geoms, so that its
+    contacts keep their friction (its contacts with other geoms of condim 1, the Humanoid's
+    self-contacts, then gain friction too). A scalar sets every geom alike and needs none of this.
     """
     if not isinstance(friction, Mapping):
         for geom in spec.geoms:
@@ -237,10 +240,9 @@ def lift_reference_height(model: mujoco.MjModel, rule: tuple[str, str]) -> float
     return lowest
 
 
-def scale_mass(spec: mujoco.MjSpec, factors: Mapping[str, float]) -> None:
-    """Multiply each named body's mass and inertia by a factor, through its geoms or inertial."""
-    for name, factor in factors.items():
-        body = spec.body(name)
+def scale_mass(factors: list[tuple[mujoco.MjsBody, float]]) -> None:
+    """Multiply each body's mass and inertia by a factor, through its geoms or inertial."""
+    for body, factor in factors:
         if body.explicitinertial:
             body.mass = body.mass * factor
             body.inertia = np.asarray(body.inertia) * factor
@@ -252,11 +254,18 @@ def scale_mass(spec: mujoco.MjSpec, factors: Mapping[str, float]) -> None:
                 geom.mass = geom.mass * factor
 
 
-def set_density(spec: mujoco.MjSpec, densities: Mapping[str, float]) -> None:
-    """Set the density of each named body's geoms (a geom with an explicit mass keeps its mass)."""
-    for name, density in densities.items():
-        for geom in spec.body(name).geoms:
-            geom.density = density
+def set_density(spec: mujoco.MjSpec, density: float | Mapping[str, float]) -> None:
+    """Set the density of each named body's geoms, or of every body's geoms for a number.
+
+    A geom with an explicit mass keeps its mass.
+    """
+    if isinstance(density, Mapping):
+        bodies = [(spec.body(name), value) for name, value in density.items()]
+    else:
+        bodies = [(b, density) for b in spec.bodies[1:]]
+    for body, value in bodies:
+        for geom in body.geoms:
+            geom.density = value
 
 
 def fold_total_mass(spec: mujoco.MjSpec, scale: float) -> None:
@@ -298,9 +307,9 @@ def build_model(
             # The compiler would rescale the new masses back to its total: fold it in first.
             fold_total_mass(spec, scale)
     if "density" in request:
-        set_density(spec, _per_element(request["density"], facts.names["density"]))
+        set_density(spec, request["density"])
     if "mass" in request:
-        scale_mass(spec, _mass_factors(spec, schema, facts, request))
+        scale_mass(_mass_factors(spec, schema, facts, request))
     model = compile_spec(spec)
     return spec, model, read_xi(model, schema, facts.names, facts.gravity_xy)
 
@@ -315,18 +324,25 @@ def _per_element(value: float | Mapping[str, float], names: tuple[str, ...]) -> 
 
 def _mass_factors(
     spec: mujoco.MjSpec, schema: PhysicsSchema, facts: ModelFacts, request: Mapping[str, Any]
-) -> dict[str, float]:
-    masses = facts.default_masses
+) -> list[tuple[mujoco.MjsBody, float]]:
     stretched = _per_element(request.get("length", {}), _length_links(schema))
     if any(not spec.geom(schema.links[b]).parent.explicitinertial for b in stretched):
         # Stretched links changed their geom-derived masses: read the current ones.
-        current = compile_spec(spec.copy())
-        masses = {b: float(current.body(b).mass[0]) for b in masses}
+        masses = compile_spec(spec.copy()).body_mass
+    else:
+        masses = facts.body_masses
+    # Spec bodies are in the compiled model's order: a body's index is its model id.
+    index = {b.name: i for i, b in enumerate(spec.bodies) if b.name}
     mass = request["mass"]
     if isinstance(mass, Mapping):
-        return {b: m / masses[b] for b, m in mass.items()}
-    factor = mass / sum(masses[b] for b in schema.mass_bodies)
-    return dict.fromkeys(schema.mass_bodies, factor)
+        return [(spec.body(b), m / masses[index[b]]) for b, m in mass.items()]
+    if schema.mass_bodies:
+        ids = [index[b] for b in schema.mass_bodies]
+    else:  # every body that has mass, named or not (the Ant's lower legs have no name)
+        passive = set(schema.passive_bodies)
+        ids = [i for i, b in enumerate(spec.bodies) if i and b.name not in passive and masses[i] > 0]
+    factor = mass / sum(float(masses[i]) for i in ids)
+    return [(spec.bodies[i], factor) for i in ids]
 
 
 def read_xi(

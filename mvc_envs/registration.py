@@ -16,6 +16,13 @@ ENVS: dict[str, tuple[str, str]] = {
         "InvertedDoublePendulum-v5",
     ),
     "HalfCheetahXi-v0": ("mvc_envs.mujoco_envs:HalfCheetahXiEnv", "HalfCheetah-v5"),
+    "HopperXi-v0": ("mvc_envs.mujoco_envs:HopperXiEnv", "Hopper-v5"),
+    "Walker2dXi-v0": ("mvc_envs.mujoco_envs:Walker2dXiEnv", "Walker2d-v5"),
+    "AntXi-v0": ("mvc_envs.mujoco_envs:AntXiEnv", "Ant-v5"),
+    "SwimmerXi-v0": ("mvc_envs.mujoco_envs:SwimmerXiEnv", "Swimmer-v5"),
+    "HumanoidXi-v0": ("mvc_envs.mujoco_envs:HumanoidXiEnv", "Humanoid-v5"),
+    "HumanoidStandupXi-v0": ("mvc_envs.mujoco_envs:HumanoidStandupXiEnv", "HumanoidStandup-v5"),
+    "PusherXi-v0": ("mvc_envs.mujoco_envs:PusherXiEnv", "Pusher-v5"),
 }
 
 

@@ -12,7 +12,17 @@ MUJOCO_PAIRS = [
     ("InvertedPendulumXi-v0", "InvertedPendulum-v5"),
     ("InvertedDoublePendulumXi-v0", "InvertedDoublePendulum-v5"),
     ("HalfCheetahXi-v0", "HalfCheetah-v5"),
+    ("HopperXi-v0", "Hopper-v5"),
+    ("Walker2dXi-v0", "Walker2d-v5"),
+    ("AntXi-v0", "Ant-v5"),
+    ("SwimmerXi-v0", "Swimmer-v5"),
+    ("HumanoidXi-v0", "Humanoid-v5"),
+    ("HumanoidStandupXi-v0", "HumanoidStandup-v5"),
+    ("PusherXi-v0", "Pusher-v5"),
 ]
+# Steps per pair: enough for at least one episode end (a termination, or the time limit).
+STEPS = {"HalfCheetahXi-v0": 1200, "SwimmerXi-v0": 1100, "HumanoidStandupXi-v0": 1050,
+         "PusherXi-v0": 250}
 
 
 @pytest.mark.parametrize(("xi_id", "ref_id"), MUJOCO_PAIRS)
@@ -26,7 +36,7 @@ def test_default_env_reproduces_v5_exactly(xi_id, ref_id):
     ref_obs, _ = ref.reset(seed=7)
     np.testing.assert_array_equal(obs, ref_obs)
     resets = 0
-    for t in range(1200):
+    for t in range(STEPS.get(xi_id, 300)):
         a = actions.uniform(env.action_space.low, env.action_space.high).astype(np.float32)
         o, r, term, trunc, _ = env.step(a)
         ro, rr, rterm, rtrunc, _ = ref.step(a)

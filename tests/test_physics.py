@@ -145,9 +145,117 @@ def test_set_xi_rebuilds_and_bad_request_leaves_env_unchanged():
 
 
 def test_ids_cover_every_env_and_variant():
-    assert len(mvc_envs.ENV_IDS) == 15
+    assert len(mvc_envs.ENV_IDS) == 12 + 5 * 2  # every env, and the Table 2 variants of five
     assert mvc_envs.variant_id("HalfCheetahXi-v0", "harder") == "HalfCheetahXi-Harder-v0"
     with pytest.raises(ValueError, match="valid: hard, harder"):
         mvc_envs.variant_id("HalfCheetahXi-v0", "hardest")
     with pytest.raises(ValueError, match="no task for 'Hopper-v5'"):
         mvc_envs.variant_id("Hopper-v5", "hard")
+
+
+def test_per_geom_friction_below_the_floor_takes_effect():
+    def run(**xi):
+        env = gym.make("HalfCheetahXi-v0", **xi)
+        env.reset(seed=0)
+        a = np.full(6, 0.5, dtype=np.float32)
+        return np.array([env.step(a)[0] for _ in range(60)])
+
+    feet = {"ffoot": 0.05, "bfoot": 0.05}
+    assert not np.array_equal(run(friction=feet), run())
+    m = model("HalfCheetahXi-v0", friction=feet)
+    assert (m.geom("ffoot").priority[0], m.geom("floor").priority[0]) == (1, 0)
+    assert m.geom("ffoot").friction[0] == 0.05 and m.geom("floor").friction[0] == 0.4
+    # The scalar form sets every geom alike: no priority needed.
+    assert set(model("HalfCheetahXi-v0", friction=0.05).geom_priority) == {0}
+
+
+def test_set_length_keeps_children_at_their_fraction_along_the_link():
+    import mujoco
+
+    from mvc_envs.physics import set_length
+
+    spec = mujoco.MjSpec.from_string("""
+    <mujoco><worldbody><body name="link">
+      <joint name="j" type="hinge" axis="0 1 0"/>
+      <geom name="g" type="capsule" fromto="0 0 0 0 0 1" size="0.05"/>
+      <site name="quarter" pos="0 0 0.25"/>
+      <body name="middle" pos="0.1 0 0.5"><geom type="sphere" size="0.01"/></body>
+      <body name="beyond" pos="0 0 1.2"><geom type="sphere" size="0.01"/></body>
+    </body></worldbody></mujoco>""")
+    set_length(spec, {"link": 2.0}, {"link": "g"})
+    m = spec.compile()
+    np.testing.assert_allclose(m.site("quarter").pos, [0, 0, 0.5])
+    np.testing.assert_allclose(m.body("middle").pos, [0.1, 0, 1.0])  # the offset across stays
+    np.testing.assert_allclose(m.body("beyond").pos, [0, 0, 2.2])  # past the end: with the end
+    assert m.geom("g").size[1] == pytest.approx(1.0)
+
+
+def test_double_pendulum_length_keeps_the_termination_height_meaningful():
+    env = gym.make("InvertedDoublePendulumXi-v0", length=0.45)
+    env.reset(seed=0)
+    _, _, terminated, _, _ = env.step(np.zeros(1, dtype=np.float32))
+    assert not terminated  # v5's y <= 1 would end it at once: the upright tip is at 0.9 + lift
+    m = env.unwrapped.model
+    assert m.body("cart").pos[2] == pytest.approx(0.3)
+    data = __import__("mujoco").MjData(m)
+    __import__("mujoco").mj_kinematics(m, data)
+    assert data.site("tip").xpos[2] == pytest.approx(1.2)
+    np.testing.assert_array_equal(model("InvertedDoublePendulumXi-v0").body("cart").pos, [0, 0, 0])
+
+
+def test_reacher_target_disc_follows_the_arm():
+    default = gym.make("ReacherXi-v0").unwrapped
+    long = gym.make("ReacherXi-v0", length=0.2).unwrapped
+    scale = 0.41 / 0.21
+    for seed in range(5):
+        default.reset(seed=seed)
+        long.reset(seed=seed)
+        np.testing.assert_allclose(long.goal, default.goal * scale, rtol=1e-12)
+        np.testing.assert_allclose(long.data.qpos[-2:], long.goal)
+    assert long.model.joint("target_x").range[1] == pytest.approx(0.27 * scale)
+    assert default.model.joint("target_x").range[1] == 0.27
+
+
+def test_legged_length_edit_keeps_the_robot_on_the_floor():
+    import mujoco
+
+    from mvc_envs.physics import lift_reference_height
+
+    hopper = gym.make("HopperXi-v0", length={"leg": 0.7}).unwrapped
+    assert hopper.init_qpos[1] == pytest.approx(1.45)  # rootz reads the torso's height
+    assert hopper.model.body("torso").pos[2] == pytest.approx(1.45)
+    default = gym.make("HopperXi-v0").unwrapped
+    rule = ("torso", "")
+    assert lift_reference_height(hopper.model, rule) == pytest.approx(
+        lift_reference_height(default.model, rule), abs=1e-12)
+    human = gym.make("HumanoidXi-v0", length=0.4).unwrapped  # both shins 0.3 -> 0.4
+    # The shin stretches about the knee, 0.02 above the capsule's start: the foot, 0.32 below
+    # the knee along the shin (past its end), moves by 0.32 x (0.4 / 0.3 - 1), and so does the
+    # whole humanoid, up.
+    drop = 0.32 * (0.4 / 0.3 - 1)
+    assert human.model.body("right_foot").pos[2] == pytest.approx(-0.45 - drop)
+    # Up by that drop in the world, less the cosine of the waist's slight tilt.
+    assert human.init_qpos[2] == pytest.approx(1.4 + drop, abs=1e-5)
+    assert mujoco.MjData(human.model).qpos[2] == human.init_qpos[2]
+    assert lift_reference_height(human.model, rule) == pytest.approx(
+        lift_reference_height(gym.make("HumanoidXi-v0").unwrapped.model, rule), abs=1e-12)
+
+
+def test_density_is_read_per_body_as_mass_over_volume(tmp_path):
+    import pathlib
+
+    import gymnasium.envs.mujoco as gm
+
+    xml = (pathlib.Path(gm.__file__).parent / "assets" / "inverted_pendulum.xml").read_text()
+    # Give the cart a second geom of another density: the body holds their volume-weighted mean.
+    xml = xml.replace('<geom name="cart"', '<geom name="cart2" type="sphere" size="0.1" '
+                      'density="3000"/>\n<geom name="cart"')
+    path = tmp_path / "ip.xml"
+    path.write_text(xml)
+    env = gym.make("InvertedPendulumXi-v0", xml_file=str(path)).unwrapped
+    m = env.model
+    sphere = 4 * np.pi * 0.1**3 / 3
+    cart_mass = m.body("cart").mass[0]
+    box = (cart_mass - 3000 * sphere) / 1000
+    assert env.xi["density"]["cart"] == pytest.approx(cart_mass / (box + sphere), rel=1e-12)
+    assert 1000 < env.xi["density"]["cart"] < 3000

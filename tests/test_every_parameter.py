@@ -1,0 +1,105 @@
+"""Every accepted physics parameter changes the physics, in every env, in both of its forms.
+
+For each env and each parameter it accepts: the scalar form, and one entry of the mapping form,
+each give a seeded rollout that differs from the default one, and the compiled model holds the
+requested value. Parameters that cannot act are refused, with the reason.
+"""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import mvc_envs
+from mvc_envs.physics import colliding_geoms
+
+STEPS = 40
+
+
+def rollout(env_id: str, **xi) -> np.ndarray:
+    env = gym.make(env_id, **xi)
+    obs, _ = env.reset(seed=3)
+    rng = np.random.default_rng(0)
+    out = [obs]
+    for _ in range(STEPS):
+        a = rng.uniform(env.action_space.low, env.action_space.high).astype(np.float32)
+        obs, _, term, trunc, _ = env.step(a)
+        out.append(obs)
+        if term or trunc:
+            break
+    return np.concatenate(out)
+
+
+def changed(default: float) -> float:
+    return 1.5 * default if default else 0.5
+
+
+def cases():
+    for env_id in mvc_envs.ENVS:
+        env = gym.make(env_id).unwrapped
+        for param in env.physics.params:
+            default = env.default_xi[param]
+            if param == "gravity":
+                yield env_id, param, "scalar", (-9.81 if default == 0 else changed(default))
+                continue
+            # A scalar: the value the scalar form's elements share (or the first one's) x 1.5.
+            yield env_id, param, "scalar", changed(next(iter(default.values())))
+            name = next(iter(default))
+            yield env_id, param, "entry", {name: changed(default[name])}
+
+
+CASES = list(cases())
+REFERENCE: dict[str, np.ndarray] = {}
+
+
+@pytest.mark.parametrize(("env_id", "param", "form", "value"), CASES,
+                         ids=[f"{e}-{p}-{f}" for e, p, f, _ in CASES])
+def test_parameter_changes_the_rollout_and_reaches_the_model(env_id, param, form, value):
+    if env_id not in REFERENCE:
+        REFERENCE[env_id] = rollout(env_id)
+    changed_rollout = rollout(env_id, **{param: value})
+    assert changed_rollout.shape != REFERENCE[env_id].shape or not np.array_equal(
+        changed_rollout, REFERENCE[env_id]), f"{param}={value} changes nothing in {env_id}"
+    env = gym.make(env_id, **{param: value}).unwrapped
+    xi, schema, model = env.xi, env.physics, env.model
+    if param == "gravity":
+        assert xi["gravity"] == value and model.opt.gravity[2] == value
+    elif form == "entry":
+        [(name, v)] = value.items()
+        assert xi[param][name] == pytest.approx(v, rel=1e-12)
+    elif param == "mass":
+        bodies = schema.mass_bodies or list(xi["mass"])
+        total = sum(xi["mass"][b] for b in bodies) if schema.mass_bodies else model.body_mass.sum()
+        assert total == pytest.approx(value, rel=1e-12)
+    elif param == "length":
+        for link in schema.length_bodies or schema.links:
+            assert xi["length"][link] == pytest.approx(value, rel=1e-12)
+    elif param == "friction":
+        np.testing.assert_array_equal(model.geom_friction[:, 0], value)
+    elif param == "damping":
+        assert set(xi["damping"].values()) == {value}
+    elif param == "density":
+        assert xi["density"] == pytest.approx(dict.fromkeys(xi["density"], value), rel=1e-12)
+
+
+def test_every_env_is_covered_and_refusals_say_why():
+    assert {e for e, *_ in CASES} == set(mvc_envs.ENVS)
+    for env_id in mvc_envs.ENVS:
+        env = gym.make(env_id).unwrapped
+        schema = env.physics
+        # friction is offered exactly where some geom can collide.
+        assert ("friction" in schema.params) == bool(colliding_geoms(env.model)), env_id
+        for param, reason in schema.refused.items():
+            with pytest.raises(ValueError, match=f"{param} cannot change the physics of {env_id}: "):
+                gym.make(env_id, **{param: 1.0})
+            assert reason
+
+
+def test_refused_parameters():
+    refused = {e: set(gym.make(e).unwrapped.physics.refused) for e in mvc_envs.ENVS}
+    assert {e: r for e, r in refused.items() if r} == {
+        "ReacherXi-v0": {"gravity", "friction"},
+        "InvertedPendulumXi-v0": {"friction"},
+        "InvertedDoublePendulumXi-v0": {"friction"},
+        "SwimmerXi-v0": {"gravity", "friction"},
+        "PusherXi-v0": {"friction"},
+    }
