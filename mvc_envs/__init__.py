@@ -10,7 +10,10 @@
     mvc_envs.suites.load("table2")                    # the Hard / Harder suite as data
 
 Ids: PendulumXi-v0, ReacherXi-v0, InvertedPendulumXi-v0, InvertedDoublePendulumXi-v0,
-HalfCheetahXi-v0, each also as ``-Hard-v0`` and ``-Harder-v0``. This package does not import torch.
+HalfCheetahXi-v0 (each also as ``-Hard-v0`` and ``-Harder-v0``, Table 2), HopperXi-v0,
+Walker2dXi-v0, AntXi-v0, SwimmerXi-v0, HumanoidXi-v0, HumanoidStandupXi-v0, PusherXi-v0; where
+gravity or friction acts, also as ``-GravityHalf-v0``, ``-GravityDouble-v0``, ``-FrictionHalf-v0``
+and ``-FrictionDouble-v0`` (the ``shift`` suite). This package does not import torch.
 """
 
 from __future__ import annotations

@@ -234,16 +234,16 @@ HUMANOID_LIMBS = {
     "right_upper_arm": "right_uarm1", "right_lower_arm": "right_larm",
     "left_upper_arm": "left_uarm1", "left_lower_arm": "left_larm",
 }
-LEGGED_LENGTH_NOTE = (
-    "A length edit stretches the limb about its joint; the robot is raised or lowered so that its "
-    "lowest point is where it is by default in the initial pose (it still stands on the floor). "
-    "The ``healthy_z_range`` and other thresholds are v5 keywords: they do not follow the new "
-    "geometry, pass them to suit it."
-)
+LEGGED_LENGTH_NOTE = """
+    A length edit stretches the limb about its joint; the robot is then raised or lowered so that
+    its lowest point is where it is by default in the initial pose (it still stands on the floor).
+    ``healthy_z_range`` and the other thresholds are v5 keywords: they do not follow the new
+    geometry; pass them to suit it.
+    """
 
 
 class HopperXiEnv(XiEnv, HopperEnv):
-    """``Hopper-v5`` with settable physics (``HopperXi-v0``).
+    __doc__ = """``Hopper-v5`` with settable physics (``HopperXi-v0``).
 
     All ``Hopper-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
 
@@ -278,7 +278,7 @@ class HopperXiEnv(XiEnv, HopperEnv):
 
 
 class Walker2dXiEnv(XiEnv, Walker2dEnv):
-    """``Walker2d-v5`` with settable physics (``Walker2dXi-v0``).
+    __doc__ = """``Walker2d-v5`` with settable physics (``Walker2dXi-v0``).
 
     All ``Walker2d-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
 
@@ -318,7 +318,7 @@ class Walker2dXiEnv(XiEnv, Walker2dEnv):
 
 
 class AntXiEnv(XiEnv, AntEnv):
-    """``Ant-v5`` with settable physics (``AntXi-v0``).
+    __doc__ = """``Ant-v5`` with settable physics (``AntXi-v0``).
 
     All ``Ant-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
 
@@ -404,7 +404,7 @@ _HUMANOID_TABLE = """
 
 
 class HumanoidXiEnv(XiEnv, HumanoidEnv):
-    """``Humanoid-v5`` with settable physics (``HumanoidXi-v0``).
+    __doc__ = """``Humanoid-v5`` with settable physics (``HumanoidXi-v0``).
 
     All ``Humanoid-v5`` keywords are accepted with the same defaults and meaning. Physics keywords:
     """ + _HUMANOID_TABLE + """\
@@ -430,7 +430,7 @@ class HumanoidXiEnv(XiEnv, HumanoidEnv):
 
 
 class HumanoidStandupXiEnv(XiEnv, HumanoidStandupEnv):
-    """``HumanoidStandup-v5`` with settable physics (``HumanoidStandupXi-v0``).
+    __doc__ = """``HumanoidStandup-v5`` with settable physics (``HumanoidStandupXi-v0``).
 
     All ``HumanoidStandup-v5`` keywords are accepted with the same defaults and meaning. Physics
     keywords (the humanoid lies on the floor; ``length`` is not offered):

@@ -128,22 +128,26 @@ def set_friction(spec: mujoco.MjSpec, friction: float | Mapping[str, float]) -> 
     so a lower value on one geom alone would not act. A per-geom edit (a mapping) therefore
     also raises the edited geoms' ``priority`` above every other geom's: a contact between an
     edited geom and an unedited one then uses the edited geom's friction (two edited geoms still
-    combine by the maximum). With priority MuJoCo takes the whole contact's parameters from that
-    geom, so its ``condim`` is raised to the largest of the model's colliding geoms, so that its
-    contacts keep their friction (its contacts with other geoms of condim 1, the Humanoid's
-    self-contacts, then gain friction too). A scalar sets every geom alike and needs none of this.
+    combine by the maximum, as before). With priority MuJoCo also takes the contact's ``condim``
+    from that geom, so an edited geom's ``condim`` is raised to the largest of the unedited geoms
+    it can touch: its contacts with them keep their friction (the Humanoid's feet, condim 1, keep
+    the floor's 3; their contacts with the robot's other condim-1 geoms then gain friction too).
+    Editing every colliding geom (as the ``shift`` suite does) changes no ``condim``. A scalar
+    sets every geom alike and needs none of this.
     """
     if not isinstance(friction, Mapping):
         for geom in spec.geoms:
             geom.friction = [friction, geom.friction[1], geom.friction[2]]
         return
     top = max(g.priority for g in spec.geoms) + 1
-    condim = max(g.condim for g in spec.geoms if g.contype or g.conaffinity)
+    unedited = [g for g in spec.geoms if g.name not in friction]
     for name, value in friction.items():
         geom = spec.geom(name)
         geom.friction = [value, geom.friction[1], geom.friction[2]]
         geom.priority = top
-        geom.condim = max(geom.condim, condim)
+        touching = [g.condim for g in unedited
+                    if (geom.contype & g.conaffinity) or (g.contype & geom.conaffinity)]
+        geom.condim = max([geom.condim, *touching])
 
 
 def set_length(spec: mujoco.MjSpec, lengths: Mapping[str, float], links: Mapping[str, str]) -> None:

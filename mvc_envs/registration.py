@@ -1,4 +1,4 @@
-"""Register the Xi envs and their ``table2`` variants with Gymnasium."""
+"""Register the Xi envs and the variants of the suites in ``REGISTERED_SUITES`` with Gymnasium."""
 
 from __future__ import annotations
 
@@ -25,6 +25,9 @@ ENVS: dict[str, tuple[str, str]] = {
     "PusherXi-v0": ("mvc_envs.mujoco_envs:PusherXiEnv", "Pusher-v5"),
 }
 
+REGISTERED_SUITES = ("table2", "shift")
+"""Suites whose targets are registered as ids (``HopperXi-GravityHalf-v0``)."""
+
 
 def reference_id(env_id: str) -> str:
     """The Gymnasium env an Xi env reproduces at default parameters."""
@@ -32,14 +35,15 @@ def reference_id(env_id: str) -> str:
 
 
 def register_envs() -> list[str]:
-    """Register every Xi id and its Table 2 variants (idempotent); return the ids."""
+    """Register every Xi id and its suite variants (idempotent); return the ids."""
     for env_id in ENVS:
         _register(env_id, env_id, {})
     ids = list(ENVS)
     # Variants second: the suite file names its tasks by the (now registered) base ids.
-    for env_id, task in suites.load("table2").tasks.items():
-        for variant, xi in task.targets.items():
-            ids.append(_register(suites.variant_env_id(env_id, variant), env_id, xi))
+    for suite in REGISTERED_SUITES:
+        for env_id, task in suites.load(suite).tasks.items():
+            for variant, xi in task.targets.items():
+                ids.append(_register(suites.variant_env_id(env_id, variant), env_id, xi))
     return ids
 
 

@@ -94,3 +94,33 @@ def test_perturbed_env_pickles_with_its_physics():
     clone = pickle.loads(pickle.dumps(env))
     assert clone.xi["gravity"] == -20.0 and clone.xi["damping"]["bthigh"] == 12.0
     assert clone.model.opt.gravity[2] == -20.0
+
+
+@pytest.mark.parametrize(("xi_id", "ref_id", "kwargs"), [
+    ("HopperXi-v0", "Hopper-v5", {"healthy_z_range": (1.0, 2.0), "forward_reward_weight": 2.0}),
+    ("Walker2dXi-v0", "Walker2d-v5", {"exclude_current_positions_from_observation": False}),
+    ("AntXi-v0", "Ant-v5", {"include_cfrc_ext_in_observation": False, "ctrl_cost_weight": 0.1}),
+    ("SwimmerXi-v0", "Swimmer-v5", {"forward_reward_weight": 0.5}),
+    ("HumanoidXi-v0", "Humanoid-v5", {"include_cinert_in_observation": False}),
+    ("HumanoidStandupXi-v0", "HumanoidStandup-v5", {"uph_cost_weight": 2.0}),
+    ("PusherXi-v0", "Pusher-v5", {"reward_near_weight": 1.0}),
+])
+def test_new_envs_take_v5_keywords(xi_id, ref_id, kwargs):
+    env, ref = gym.make(xi_id, **kwargs), gym.make(ref_id, **kwargs)
+    assert env.observation_space == ref.observation_space
+    np.testing.assert_array_equal(env.reset(seed=1)[0], ref.reset(seed=1)[0])
+    a = np.full(env.action_space.shape, 0.3, dtype=np.float32)
+    for _ in range(5):
+        o, r, *_ = env.step(a)
+        ro, rr, *_ = ref.step(a)
+    np.testing.assert_array_equal(o, ro)
+    assert r == rr
+
+
+@pytest.mark.parametrize("env_id", list(mvc_envs.ENVS))
+def test_docstring_documents_every_parameter(env_id):
+    cls = type(gym.make(env_id).unwrapped)
+    for param in cls.physics.params:
+        assert f"| `{param}`" in cls.__doc__, param
+    for param in cls.physics.refused:
+        assert f"``{param}``" in cls.__doc__ and "refused" in cls.__doc__, param

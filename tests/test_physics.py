@@ -145,7 +145,8 @@ def test_set_xi_rebuilds_and_bad_request_leaves_env_unchanged():
 
 
 def test_ids_cover_every_env_and_variant():
-    assert len(mvc_envs.ENV_IDS) == 12 + 5 * 2  # every env, and the Table 2 variants of five
+    # Every env, the Table 2 variants of five, and four shift variants of six, two of three.
+    assert len(mvc_envs.ENV_IDS) == 12 + 5 * 2 + 6 * 4 + 3 * 2
     assert mvc_envs.variant_id("HalfCheetahXi-v0", "harder") == "HalfCheetahXi-Harder-v0"
     with pytest.raises(ValueError, match="valid: hard, harder"):
         mvc_envs.variant_id("HalfCheetahXi-v0", "hardest")

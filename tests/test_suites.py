@@ -119,7 +119,31 @@ def test_malformed_suite_files_are_refused(tmp_path, text, message):
 
 
 def test_unknown_suite_name():
-    with pytest.raises(ValueError, match="unknown suite 'table9'; shipped suites: table2"):
+    with pytest.raises(ValueError, match="unknown suite .table9.; shipped suites: shift, table2"):
         suites.load("table9")
     with pytest.raises(ValueError, match="does not exist"):
         suites.load("/no/such/suite.yaml")
+
+
+def test_shift_suite_halves_and_doubles_gravity_and_friction():
+    shift = suites.load("shift")
+    assert "shift" in suites.available()
+    # Every env where gravity or friction acts; the three where neither does are left out.
+    assert set(shift.tasks) == set(mvc_envs.ENVS) - {"ReacherXi-v0", "SwimmerXi-v0", "PusherXi-v0"}
+    for env_id, task in shift.tasks.items():
+        default = gym.make(env_id).unwrapped.default_xi
+        for variant in task.targets:
+            param, which = variant.split("_")
+            factor = {"half": 0.5, "double": 2.0}[which]
+            env = task.make(variant).unwrapped
+            assert set(task.xi(variant)) == {param}
+            if param == "gravity":
+                assert env.xi["gravity"] == pytest.approx(factor * default["gravity"], rel=1e-12)
+            else:
+                assert env.xi["friction"] == pytest.approx(
+                    {g: factor * v for g, v in default["friction"].items()}, rel=1e-12)
+                # Every colliding geom is edited alike: no contact changes its condim.
+                np.testing.assert_array_equal(env.model.geom_condim,
+                                              gym.make(env_id).unwrapped.model.geom_condim)
+    assert mvc_envs.variant_id("HopperXi-v0", "gravity_half", suite="shift") == "HopperXi-GravityHalf-v0"
+    assert gym.make("HopperXi-FrictionDouble-v0").unwrapped.xi["friction"]["foot_geom"] == 4.0

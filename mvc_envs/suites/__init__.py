@@ -12,7 +12,9 @@ A suite is a YAML file::
           harder: {mass: 2.0, length: 2.0}
 
 ``load("table2")`` reads a suite shipped with the package; ``load("my_suite.yaml")`` a user's file.
-The ``<Name>-Hard-v0`` / ``<Name>-Harder-v0`` ids are registered from ``table2.yaml`` itself.
+The ``<Name>-Hard-v0`` / ``<Name>-Harder-v0`` ids are registered from ``table2.yaml`` itself, and
+the ``shift`` suite's (gravity and friction at 0.5x and 2x their defaults) from ``shift.yaml``:
+``<Name>-GravityHalf-v0``, ``-GravityDouble-v0``, ``-FrictionHalf-v0``, ``-FrictionDouble-v0``.
 """
 
 from __future__ import annotations
@@ -65,7 +67,7 @@ class Task:
         return gym.make(self.env_id, **{**self.xi(variant), **kwargs})
 
     def variant_id(self, variant: str) -> str:
-        """The registered id of a target, e.g. ``PendulumXi-Harder-v0`` (for the ``table2`` suite)."""
+        """The registered id of a target, e.g. ``PendulumXi-Harder-v0`` (``table2`` and ``shift``)."""
         self.xi(variant)
         return variant_env_id(self.env_id, variant)
 

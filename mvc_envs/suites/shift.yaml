@@ -1,0 +1,67 @@
+# Shifted physics for every env where gravity or friction acts: each at 0.5x and 2x its default.
+# Values are keyword arguments of gym.make (absolute, SI units), as in table2.yaml. Friction is
+# one number where every geom's default is the same, else every colliding geom by name.
+# Left out, because neither parameter can act there (the envs refuse them): ReacherXi-v0 and
+# SwimmerXi-v0 (planar in a horizontal plane, no contacts), PusherXi-v0 (no gravity by default,
+# frictionless contacts). Each target is registered as an id, like table2's:
+# HopperXi-GravityHalf-v0, HopperXi-FrictionDouble-v0, ...
+name: shift
+description: Gravity and friction at 0.5x and 2x their defaults, for every env where they act.
+tasks:
+  PendulumXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -5.0}
+      gravity_double: {gravity: -20.0}
+  InvertedPendulumXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  InvertedDoublePendulumXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  HalfCheetahXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.2}
+      friction_double: {friction: 0.8}
+  HopperXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {floor: 0.5, torso_geom: 0.45, thigh_geom: 0.45, leg_geom: 0.45, foot_geom: 1.0}}
+      friction_double: {friction: {floor: 2.0, torso_geom: 1.8, thigh_geom: 1.8, leg_geom: 1.8, foot_geom: 4.0}}
+  Walker2dXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {floor: 0.35, torso_geom: 0.45, thigh_geom: 0.45, leg_geom: 0.45, foot_geom: 0.95, thigh_left_geom: 0.45, leg_left_geom: 0.45, foot_left_geom: 0.95}}
+      friction_double: {friction: {floor: 1.4, torso_geom: 1.8, thigh_geom: 1.8, leg_geom: 1.8, foot_geom: 3.8, thigh_left_geom: 1.8, leg_left_geom: 1.8, foot_left_geom: 3.8}}
+  AntXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
+  HumanoidXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
+  HumanoidStandupXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
