@@ -97,6 +97,8 @@ def envs(
                 row.append(_summary(p.value) if p.value != p.default else "=")
             table.add_row(*row)
         console.print(table)
+        for param, reason in info.refused.items():
+            console.print(f"  refused: [red]{param}[/] ({reason})")
         if not env_id:
             for vid, kwargs in variants(info.base_id).items():
                 console.print(f"  variant [cyan]{vid}[/]: {_kwargs(kwargs)}")

@@ -1,18 +1,20 @@
 """Steps/s and construction time of each Xi env beside its reference env, measured in one run.
 
-    python benchmarks/env_speed.py [--steps 5000] [--rounds 7]
+    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--envs HopperXi-v0 AntXi-v0 ...]
 
-Per env, stepped with the same pre-drawn random actions in interleaved rounds (medians over
-rounds; ratios are Xi / reference):
+Per env, stepped with the same pre-drawn random actions in interleaved rounds, in alternating
+order (medians over rounds; ratios are Xi / reference):
 
 - ``xi`` vs ``ref``: the Xi env at default physics vs its reference (Gymnasium's v5 env, or
   classic Pendulum-v1);
-- ``harder`` vs ``ref@harder``: the Xi env at Table 2 Harder physics vs the reference env class
+- ``harder`` vs ``ref@harder``: the Xi env at perturbed physics vs the reference env class
   running the very same compiled model (swapped in), so that both simulate the same physics and
   the ratio measures only the cost of the Xi env's code (classic Pendulum-v1 gets m, l, g set).
+  The perturbation is Table 2 Harder where the env has it, else the ``shift`` suite's
+  GravityDouble; the Swimmer and the Pusher have neither and get no such column.
 
 Construction is ``gym.make`` + ``reset``, median of ``--rounds * 3`` builds, at default and at
-Harder physics, against the reference's ``gym.make``.
+the perturbed physics, against the reference's ``gym.make``.
 """
 
 from __future__ import annotations
@@ -51,6 +53,16 @@ def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
     return env
 
 
+def perturbed_id(base: str) -> str | None:
+    """Table 2 Harder where the env has it, else the shift suite's GravityDouble, else none."""
+    for variant, suite in (("harder", "table2"), ("gravity_double", "shift")):
+        try:
+            return mvc_envs.variant_id(base, variant, suite=suite)
+        except ValueError:
+            continue
+    return None
+
+
 def build_seconds(env_id: str) -> float:
     start = time.perf_counter()
     env = gym.make(env_id)
@@ -64,21 +76,28 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--envs", nargs="*", default=list(mvc_envs.ENVS), help="Xi ids (default: all)")
     args = parser.parse_args()
 
     rows = []
-    for base in mvc_envs.ENVS:
-        ids = {"xi": base, "xi-harder": mvc_envs.variant_id(base, "harder"),
-               "ref": mvc_envs.reference_id(base)}
+    for base in args.envs:
+        ids = {"xi": base, "ref": mvc_envs.reference_id(base)}
+        perturbed = perturbed_id(base)
+        if perturbed:
+            ids["xi-harder"] = perturbed
         envs = {k: gym.make(v) for k, v in ids.items()}
-        envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
+        if perturbed:
+            envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
         space = envs["ref"].action_space
         rng = np.random.default_rng(0)
         actions = rng.uniform(space.low, space.high, size=(args.steps, *space.shape)).astype(np.float32)
         speeds: dict[str, list[float]] = {k: [] for k in envs}
         builds: dict[str, list[float]] = {k: [] for k in ids}
-        for _ in range(args.rounds):
-            for k, env in envs.items():
+        for r in range(args.rounds):
+            # Alternate the order from round to round, so a drift in the machine's load (2 shared
+            # cores) does not favour whichever env runs first.
+            order = list(envs.items()) if r % 2 == 0 else list(envs.items())[::-1]
+            for k, env in order:
                 speeds[k].append(steps_per_second(env, actions))
             for _ in range(3):
                 for k, env_id in ids.items():
@@ -94,12 +113,16 @@ def main() -> None:
     )
     print(header)
     for base, ref, s, b in rows:
-        print(
-            f"{base:<30}{ref:<26}{s['ref']:>12.0f}{s['xi']:>10.0f}{s['xi'] / s['ref']:>7.3f}"
-            f"{s['ref@harder']:>11.0f}{s['xi-harder']:>10.0f}{s['xi-harder'] / s['ref@harder']:>7.3f}"
-            f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}{b['xi-harder']:>10.2f}"
-            f"{b['xi-harder'] / b['ref']:>7.2f}"
-        )
+        line = f"{base:<30}{ref:<26}{s['ref']:>12.0f}{s['xi']:>10.0f}{s['xi'] / s['ref']:>7.3f}"
+        if "xi-harder" in s:
+            line += (f"{s['ref@harder']:>11.0f}{s['xi-harder']:>10.0f}"
+                     f"{s['xi-harder'] / s['ref@harder']:>7.3f}")
+        else:
+            line += f"{'-':>11}{'-':>10}{'-':>7}"
+        line += f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}"
+        if "xi-harder" in b:
+            line += f"{b['xi-harder']:>10.2f}{b['xi-harder'] / b['ref']:>7.2f}"
+        print(line)
 
 
 if __name__ == "__main__":

@@ -20,7 +20,16 @@ from __future__ import annotations
 
 from mvc_envs import suites
 from mvc_envs.registration import ENVS, reference_id, register_envs
-from mvc_envs.wrappers import Choice, LogUniform, RandomizedXi, Uniform, XiObservation, make_vec
+from mvc_envs.wrappers import (
+    Choice,
+    LogUniform,
+    RandomizedXi,
+    Schedule,
+    ScheduledXi,
+    Uniform,
+    XiObservation,
+    make_vec,
+)
 from mvc_envs.xi import PARAMETERS, flatten_xi, parse_xi, unflatten_xi
 
 __all__ = [
@@ -29,6 +38,8 @@ __all__ = [
     "Choice",
     "LogUniform",
     "RandomizedXi",
+    "Schedule",
+    "ScheduledXi",
     "Uniform",
     "XiObservation",
     "flatten_xi",

@@ -18,8 +18,16 @@ import mujoco
 from gymnasium import utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
-from mvc_envs.physics import build_model, model_facts
-from mvc_envs.xi import PARAMETERS, PhysicsSchema
+from mvc_envs.physics import (
+    LIVE_PARAMS,
+    body_volume,
+    build_model,
+    can_edit_live,
+    edit_live,
+    model_facts,
+    read_xi,
+)
+from mvc_envs.xi import PARAMETERS, PhysicsSchema, normalize_request
 
 
 @functools.cache
@@ -80,8 +88,13 @@ class XiEnv:
 
     def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
         self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
+        self._xi_checked = self._check(request)
         self.adapt_task(model)
         return model
+
+    def _check(self, request: dict[str, Any]) -> dict[str, Any]:
+        facts = model_facts(self.fullpath, self.physics)
+        return normalize_request(request, self.physics, facts.names, self.env_id)
 
     def adapt_task(self, model: mujoco.MjModel) -> None:
         """Let the task follow a newly built model (nothing by default; the Reacher scales its
@@ -111,13 +124,47 @@ class XiEnv:
         model = self._compile(request)
         model.vis.global_.offwidth = self.model.vis.global_.offwidth
         model.vis.global_.offheight = self.model.vis.global_.offheight
-        self._xi_request = dict(request)
         self.model, self.data = model, mujoco.MjData(model)
         renderer = self.mujoco_renderer
         renderer.close()
         renderer.model, renderer.data, renderer._viewers, renderer.viewer = model, self.data, {}, None
         self.init_qpos = self.data.qpos.ravel().copy()
         self.init_qvel = self.data.qvel.ravel().copy()
+        self._remember(request)
+
+    def update_xi(self, request: dict[str, Any]) -> bool:
+        """Apply a new request, in place where it can be: return whether it was.
+
+        Where the request differs from the current one only in the values of gravity, damping,
+        friction or mass (same forms, same element names), the live model is edited in place
+        (``physics.edit_live``): no recompile, and the state is kept, so this also serves changes
+        within an episode. Otherwise the model is rebuilt as ``set_xi`` does (the state is reset;
+        call ``reset`` afterwards). A bad request raises ``ValueError`` and changes nothing.
+        """
+        checked = self._check(request)
+        if not can_edit_live(self._xi_checked, checked):
+            self.set_xi(request)
+            return False
+        if getattr(self, "_scratch_model", None) is not self.model:
+            self._scratch_model = self.model
+            self._scratch = mujoco.MjData(self.model)  # mj_setConst's workspace, made once
+            facts = model_facts(self.fullpath, self.physics)
+            self._volumes = {b: body_volume(self.model, b) for b in facts.names["density"]}
+        facts = model_facts(self.fullpath, self.physics)
+        edit_live(self.model, self._scratch, self.physics, facts, checked)
+        # Read back only what a live edit can change (a mass changes the density too).
+        changed = tuple(p for p in self.physics.params if p in checked and p in LIVE_PARAMS)
+        if "mass" in changed and "density" in self.physics.params:
+            changed += ("density",)
+        self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
+                                params=changed, volumes=self._volumes))
+        self._xi_checked = checked
+        self._remember(request)
+        return True
+
+    def _remember(self, request: dict[str, Any]) -> None:
+        # The request is what pickling and deepcopy rebuild the env from.
+        self._xi_request = dict(request)
         self._ezpickle_kwargs = {
             **{k: v for k, v in self._ezpickle_kwargs.items() if k not in PARAMETERS},
             **request,

@@ -34,6 +34,8 @@ class EnvInfo:
     reference_id: str
     kwargs: dict[str, Any]
     parameters: list[ParameterInfo]
+    refused: dict[str, str]
+    """Parameters this env refuses, each with the reason it cannot act."""
 
 
 def base_id_of(env_id: str) -> str:
@@ -69,6 +71,6 @@ def describe(env_id: str, xi: dict[str, Any] | None = None) -> EnvInfo:
         ]
         # As gym.make does: a keyword replaces the registered one (a mapping is not merged).
         kwargs = {**gym.spec(env_id).kwargs, **(xi or {})}
-        return EnvInfo(env_id, base, reference_id(base), kwargs, params)
+        return EnvInfo(env_id, base, reference_id(base), kwargs, params, dict(schema.refused))
     finally:
         env.close()

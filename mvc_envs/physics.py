@@ -47,6 +47,9 @@ class ModelFacts:
     gravity_xy: tuple[float, float]
     """The model's own x and y gravity components, kept when a scalar gravity is given."""
     default_xi: dict[str, Any]
+    index: dict[str, dict[str, int]]
+    """Parameter -> element name -> its id in the model: body (mass, density), dof address
+    (damping), geom (friction, and the link's geom for length). Looked up once: edits keep them."""
     lift_height: float | None = None
     """Default height of the schema's ``lift`` reference in the initial pose."""
 
@@ -94,12 +97,20 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         "length": tuple(schema.links),
     }
     gravity_xy = (float(model.opt.gravity[0]), float(model.opt.gravity[1]))
+    index = {
+        "mass": {b: model.body(b).id for b in names["mass"]},
+        "density": {b: model.body(b).id for b in names["density"]},
+        "damping": {j: int(model.joint(j).dofadr[0]) for j in names["damping"]},
+        "friction": {g: model.geom(g).id for g in names["friction"]},
+        "length": {k: model.geom(schema.links[k]).id for k in names["length"]},
+    }
     return ModelFacts(
         names=names,
         body_masses=model.body_mass.copy(),
         total_mass_scale=scale,
         gravity_xy=gravity_xy,
-        default_xi=read_xi(model, schema, names, gravity_xy),
+        index=index,
+        default_xi=read_xi(model, schema, index, gravity_xy),
         lift_height=lift_reference_height(model, schema.lift) if schema.lift else None,
     )
 
@@ -315,7 +326,7 @@ def build_model(
     if "mass" in request:
         scale_mass(_mass_factors(spec, schema, facts, request))
     model = compile_spec(spec)
-    return spec, model, read_xi(model, schema, facts.names, facts.gravity_xy)
+    return spec, model, read_xi(model, schema, facts.index, facts.gravity_xy)
 
 
 def _length_links(schema: PhysicsSchema) -> tuple[str, ...]:
@@ -352,31 +363,36 @@ def _mass_factors(
 def read_xi(
     model: mujoco.MjModel,
     schema: PhysicsSchema,
-    element_names: Mapping[str, tuple[str, ...]],
+    index: Mapping[str, Mapping[str, int]],
     gravity_xy: tuple[float, float],
+    params: tuple[str, ...] | None = None,
+    volumes: Mapping[str, float] | None = None,
 ) -> dict[str, Any]:
-    """The resolved parameters, read from the compiled model.
+    """The resolved parameters (or those in ``params``), read from the compiled model.
 
-    Gravity is reported as its z-component while x and y are the model's own, else as a vector.
-    A body's density is its mass over the volume of its geoms: what the model really holds, also
-    where its geoms had different densities or the compiler rescaled the masses.
+    ``index`` is ``ModelFacts.index``. Gravity is reported as its z-component while x and y are
+    the model's own, else as a vector. A body's density is its mass over the volume of its geoms
+    (``volumes``, if given, holds them): what the model really holds, also where its geoms had
+    different densities or the compiler rescaled the masses.
     """
     xi: dict[str, Any] = {}
-    for param in schema.params:
-        names = element_names.get(param, ())
+    for param in schema.params if params is None else params:
+        ids = index.get(param, {})
         if param == "gravity":
-            g = [float(v) for v in model.opt.gravity]
+            g = model.opt.gravity.tolist()
             xi[param] = g[2] if tuple(g[:2]) == gravity_xy else g
         elif param == "mass":
-            xi[param] = {b: float(model.body(b).mass[0]) for b in names}
+            xi[param] = dict(zip(ids, model.body_mass[list(ids.values())].tolist(), strict=True))
         elif param == "density":
-            xi[param] = {b: float(model.body(b).mass[0]) / body_volume(model, b) for b in names}
+            vol = volumes or {b: body_volume(model, b) for b in ids}
+            masses = model.body_mass[list(ids.values())].tolist()
+            xi[param] = {b: m / vol[b] for b, m in zip(ids, masses, strict=True)}
         elif param == "damping":
-            xi[param] = {j: float(model.dof_damping[model.joint(j).dofadr[0]]) for j in names}
+            xi[param] = dict(zip(ids, model.dof_damping[list(ids.values())].tolist(), strict=True))
         elif param == "friction":
-            xi[param] = {g: float(model.geom(g).friction[0]) for g in names}
+            xi[param] = dict(zip(ids, model.geom_friction[list(ids.values()), 0].tolist(), strict=True))
         elif param == "length":
-            xi[param] = {b: 2.0 * float(model.geom(schema.links[b]).size[1]) for b in names}
+            xi[param] = dict(zip(ids, (2.0 * model.geom_size[list(ids.values()), 1]).tolist(), strict=True))
     return xi
 
 
@@ -401,3 +417,86 @@ def body_volume(model: mujoco.MjModel, body: str) -> float:
         else:
             raise ValueError(f"no volume formula for geom {model.geom(i).name!r} of body {body!r}")
     return volume
+
+
+# --- live edits: the compiled model changed in place, no recompile --------------------------------
+
+LIVE_PARAMS = ("gravity", "damping", "friction", "mass")
+"""Parameters a compiled model can take in place, as a recompile would give them."""
+
+
+def can_edit_live(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
+    """Whether ``new`` differs from ``old`` (both checked requests) only in the values of live
+    parameters, with the same forms and the same mapping keys: then ``edit_live`` applies it."""
+    if set(old) != set(new):
+        return False
+    for param, value in new.items():
+        before = old[param]
+        if param not in LIVE_PARAMS:
+            if value != before:
+                return False
+        elif isinstance(value, Mapping) != isinstance(before, Mapping) or (
+            isinstance(value, list) != isinstance(before, list)
+        ):
+            return False
+        elif isinstance(value, Mapping) and set(value) != set(before):
+            return False
+    return True
+
+
+def edit_live(
+    model: mujoco.MjModel,
+    scratch: mujoco.MjData,
+    schema: PhysicsSchema,
+    facts: ModelFacts,
+    request: Mapping[str, Any],
+) -> None:
+    """Write a request's live parameters into a compiled model built with the same structure.
+
+    Gravity, damping and friction land in the fields a recompile fills, bit for bit (a per-geom
+    friction's ``priority`` and ``condim`` were set when the model was built with those geoms).
+    A mass scales the body's mass and inertia, as ``scale_mass`` does through the spec, and
+    ``mj_setConst`` (on ``scratch``, a data of this model, so the simulation's state is kept)
+    recomputes what depends on mass (``dof_M0``, ``body_invweight0``, ``actuator_acc0``,
+    ``body_subtreemass``, ...), with the statistics the solver scales by (``stat.meanmass``,
+    ``stat.meaninertia``): equal to a recompile to rounding (about 1e-15 relative), as the
+    compiler sums in its own order.
+    """
+    index = facts.index
+    if "gravity" in request:
+        gravity = request["gravity"]
+        if isinstance(gravity, list):
+            model.opt.gravity[:] = gravity
+        else:
+            model.opt.gravity[2] = gravity
+    if "damping" in request:
+        damping = request["damping"]
+        if isinstance(damping, Mapping):
+            for joint, value in damping.items():
+                model.dof_damping[index["damping"][joint]] = value
+        else:
+            model.dof_damping[list(index["damping"].values())] = damping
+    if "friction" in request:
+        friction = request["friction"]
+        if isinstance(friction, Mapping):
+            for geom, value in friction.items():
+                model.geom_friction[index["friction"][geom], 0] = value
+        else:
+            model.geom_friction[:, 0] = friction
+    if "mass" in request:
+        mass = request["mass"]
+        if isinstance(mass, Mapping):
+            ids = [index["mass"][b] for b in mass]
+            factors = np.array(list(mass.values())) / model.body_mass[ids]
+        else:
+            if schema.mass_bodies:
+                ids = [index["mass"][b] for b in schema.mass_bodies]
+            else:
+                passive = {model.body(b).id for b in schema.passive_bodies}
+                ids = [i for i in range(1, model.nbody) if i not in passive and facts.body_masses[i] > 0]
+            factors = np.full(len(ids), mass / float(model.body_mass[ids].sum()))
+        model.body_mass[ids] *= factors
+        model.body_inertia[ids] *= factors[:, None]
+        mujoco.mj_setConst(model, scratch)
+        model.stat.meanmass = float(model.body_mass[1:].mean())
+        model.stat.meaninertia = float(model.dof_M0.mean())

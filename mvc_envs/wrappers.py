@@ -2,6 +2,9 @@
 
 - ``RandomizedXi(env, {"mass": Uniform(0.5, 2), "damping.bthigh": LogUniform(3, 12)})`` draws new
   parameters at every reset, reproducibly from the reset seed, and puts the draw in ``info["xi"]``.
+- ``ScheduledXi(env, {"gravity": Schedule("saw_wave", -9.81, -15, -5, std=0.5)}, period=2,
+  every_steps=100)`` moves parameters along schedules (the Real-World RL suite's), every
+  ``period`` episodes and, for live-editable parameters, every N steps within an episode.
 - ``XiObservation(env)`` appends the resolved xi, divided by its defaults, to the observation.
 - ``make_vec(id, xis=[...])`` builds a ``SyncVectorEnv`` with a different xi per sub-env.
 
@@ -19,6 +22,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from mvc_envs.physics import LIVE_PARAMS
 from mvc_envs.xi import flatten_xi, merge_xi, unflatten_xi
 
 
@@ -66,43 +70,211 @@ class Choice:
         return self.values[int(rng.integers(len(self.values)))]
 
 
-class RandomizedXi(gym.Wrapper):
-    """Draw new physics parameters at each reset and rebuild the model with them.
+SCHEDULES = (
+    "constant", "random_walk", "drift_pos", "drift_neg", "cyclic_pos", "cyclic_neg", "uniform",
+    "saw_wave",
+)
+"""The schedule kinds, those of the Real-World RL suite's perturbation scheduler."""
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """How one physics parameter changes over time (the Real-World RL suite's schedulers).
+
+    The value starts at ``start`` and each change draws ``delta ~ N(0, std)``:
+
+    - ``constant``: stays at ``start``;
+    - ``random_walk``: adds ``delta``;
+    - ``drift_pos`` / ``drift_neg``: adds / subtracts ``|delta|``;
+    - ``cyclic_pos``: adds ``|delta|``, back to ``start`` once ``max`` is reached;
+      ``cyclic_neg``: subtracts ``|delta|``, back to ``start`` once ``min`` is reached;
+    - ``uniform``: a fresh draw from U(min, max);
+    - ``saw_wave``: drifts up (``drift_pos``) until ``max`` is reached, then down (``drift_neg``)
+      until ``min`` is reached, and so on. That is the suite's documented behaviour; its code
+      instead sets the value to ``+-|delta|`` (not added to the value) and turns only when such a
+      draw crosses a bound.
+
+    Values are clipped to ``[min, max]`` after every change.
+    """
+
+    kind: str
+    start: float
+    min: float
+    max: float
+    std: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in SCHEDULES:
+            raise ValueError(f"unknown schedule {self.kind!r}; valid: {', '.join(SCHEDULES)}")
+        values = (self.start, self.min, self.max, self.std)
+        if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values):
+            raise ValueError(f"schedule start, min, max and std must be finite numbers, got {values}")
+        if not self.min <= self.start <= self.max:
+            raise ValueError(f"schedule needs min <= start <= max, got {self.min}, {self.start}, {self.max}")
+        if self.std < 0:
+            raise ValueError(f"schedule std must be >= 0, got {self.std}")
+
+    def first(self, rng: np.random.Generator) -> tuple[float, float]:
+        """The value and direction (+1 up, -1 down, for ``saw_wave``) of the first episode."""
+        return float(self.start), 1.0
+
+    def advance(self, value: float, direction: float, rng: np.random.Generator) -> tuple[float, float]:
+        """The next value and direction."""
+        kind = self.kind
+        if kind == "constant":
+            return value, direction
+        if kind == "uniform":
+            return float(rng.uniform(self.min, self.max)), direction
+        delta = float(rng.normal(0.0, self.std))
+        if kind == "random_walk":
+            value += delta
+        elif kind in ("drift_pos", "cyclic_pos"):
+            value += abs(delta)
+            if kind == "cyclic_pos" and value >= self.max:
+                value = self.start
+        elif kind in ("drift_neg", "cyclic_neg"):
+            value -= abs(delta)
+            if kind == "cyclic_neg" and value <= self.min:
+                value = self.start
+        else:  # saw_wave
+            value += direction * abs(delta)
+            if value >= self.max:
+                direction = -1.0
+            elif value <= self.min:
+                direction = 1.0
+        return min(max(value, self.min), self.max), direction
+
+
+@dataclass(frozen=True)
+class _Draw:
+    """A distribution as a schedule: a fresh draw every time."""
+
+    distribution: Any
+
+    def first(self, rng: np.random.Generator) -> tuple[Any, float]:
+        return self.distribution.sample(rng), 1.0
+
+    def advance(self, value: Any, direction: float, rng: np.random.Generator) -> tuple[Any, float]:
+        return self.distribution.sample(rng), direction
+
+
+class ScheduledXi(gym.Wrapper):
+    """Physics that changes over time: each parameter follows its schedule, across episodes and,
+    optionally, within them.
+
+    ``schedules`` maps dotted keys (``"gravity"``, ``"mass"``, ``"damping.bthigh"``) to a
+    ``Schedule`` or to a distribution (``Uniform``, ... : a fresh draw at each change). Every
+    ``period`` episodes, at reset, each schedule takes its next value; with ``every_steps=N``
+    each also takes its next value every N steps within an episode, on the live model. The
+    current values are in ``info["xi"]`` of every reset and step.
+
+    Reproducible: ``reset(seed=s)`` reseeds the wrapper's generator from ``s`` and restarts every
+    schedule at its start, so the same seed and the same actions give the same values. Values are
+    merged over the keywords the env was made with. A change that touches only gravity, damping,
+    friction or mass edits the live model in place (``XiEnv.update_xi``); any other (``length``,
+    ``density``) recompiles the model, at reset only: ``every_steps`` with such a key raises
+    ``ValueError``.
+    """
+
+    def __init__(
+        self,
+        env: gym.Env,
+        schedules: Mapping[str, Any],
+        period: int = 1,
+        every_steps: int | None = None,
+    ) -> None:
+        super().__init__(env)
+        if not hasattr(env.unwrapped, "update_xi"):
+            raise ValueError(f"{env.unwrapped} has no settable physics (not an mvc_envs Xi env)")
+        if not schedules:
+            raise ValueError(f"{type(self).__name__} needs at least one schedule")
+        if not (isinstance(period, int) and period >= 1):
+            raise ValueError(f"period must be an int >= 1 (episodes), got {period!r}")
+        if every_steps is not None:
+            if not (isinstance(every_steps, int) and every_steps >= 1):
+                raise ValueError(f"every_steps must be an int >= 1 or None, got {every_steps!r}")
+            slow = [k for k in schedules if k.partition(".")[0] not in LIVE_PARAMS]
+            if slow:
+                raise ValueError(
+                    f"{', '.join(slow)} cannot change within an episode (the model would be "
+                    f"recompiled); live-editable: {', '.join(LIVE_PARAMS)}"
+                )
+        for key, schedule in schedules.items():
+            if not (hasattr(schedule, "first") and hasattr(schedule, "advance")):
+                raise ValueError(f"schedule for {key!r} must be a Schedule, got {schedule!r}")
+        self.schedules = dict(schedules)
+        self.period, self.every_steps = period, every_steps
+        self.base_xi = env.unwrapped.xi_request
+        self._rng = np.random.default_rng()
+        self._episode = self._steps = 0
+        # Fail now, not at the first reset, if the keys do not fit the env; this also builds the
+        # model once with every scheduled element, so that later changes can be live.
+        self._restart()
+        self._apply()
+
+    @property
+    def values(self) -> dict[str, Any]:
+        """The current value of every scheduled key."""
+        return dict(self._values)
+
+    def _restart(self) -> None:
+        firsts = {key: s.first(self._rng) for key, s in self.schedules.items()}
+        self._values = {key: v for key, (v, _) in firsts.items()}
+        self._directions = {key: d for key, (_, d) in firsts.items()}
+
+    def _advance(self) -> None:
+        for key, schedule in self.schedules.items():
+            self._values[key], self._directions[key] = schedule.advance(
+                self._values[key], self._directions[key], self._rng)
+
+    def _apply(self) -> bool:
+        return self.env.unwrapped.update_xi(merge_xi(self.base_xi, unflatten_xi(self._values)))
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Take the schedules' values for this episode, apply them, then reset the env."""
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+            self._episode = 0
+        if self._episode == 0:
+            self._restart()
+        elif self._episode % self.period == 0:
+            self._advance()
+        self._episode += 1
+        self._steps = 0
+        self._apply()
+        obs, info = self.env.reset(seed=seed, options=options)
+        return obs, {**info, "xi": dict(self._values)}
+
+    def step(self, action: Any):
+        """Step; every ``every_steps`` steps the schedules move on and the live model follows."""
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self._steps += 1
+        if self.every_steps and self._steps % self.every_steps == 0:
+            self._advance()
+            self._apply()
+        return obs, reward, terminated, truncated, {**info, "xi": dict(self._values)}
+
+
+class RandomizedXi(ScheduledXi):
+    """Draw new physics parameters at each reset: a ``ScheduledXi`` whose every schedule is a
+    fresh draw from a distribution, every episode.
 
     The draw is reproducible: ``reset(seed=s)`` reseeds the wrapper's generator from ``s``, so the
     same seed gives the same parameters (and, through the env, the same initial state). Drawn
     values are merged over the keywords the env was made with and must be valid for it; the draw
     is returned in ``info["xi"]`` (dotted keys), the full resolved set stays in
-    ``env.unwrapped.xi``.
+    ``env.unwrapped.xi``. Where every drawn parameter is live-editable (gravity, damping,
+    friction, mass), a new draw edits the live model instead of recompiling it.
     """
 
     def __init__(self, env: gym.Env, distributions: Mapping[str, Any]) -> None:
-        super().__init__(env)
-        if not hasattr(env.unwrapped, "set_xi"):
-            raise ValueError(f"{env.unwrapped} has no settable physics (not an mvc_envs Xi env)")
         if not distributions:
             raise ValueError("RandomizedXi needs at least one distribution")
         for key, dist in distributions.items():
             if not hasattr(dist, "sample"):
                 raise ValueError(f"distribution for {key!r} must have .sample(rng), got {dist!r}")
         self.distributions = dict(distributions)
-        self.base_xi = env.unwrapped.xi_request
-        self._rng = np.random.default_rng()
-        # Fail now, not at the first reset, if the keys do not fit the env.
-        self._draw_and_apply()
-
-    def _draw_and_apply(self) -> dict[str, Any]:
-        draw = {key: dist.sample(self._rng) for key, dist in self.distributions.items()}
-        self.env.unwrapped.set_xi(merge_xi(self.base_xi, unflatten_xi(draw)))
-        return draw
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Draw parameters, rebuild the model, then reset the env with the same seed."""
-        if seed is not None:
-            self._rng = np.random.default_rng(seed)
-        draw = self._draw_and_apply()
-        obs, info = self.env.reset(seed=seed, options=options)
-        return obs, {**info, "xi": draw}
+        super().__init__(env, {key: _Draw(dist) for key, dist in distributions.items()})
 
 
 class XiObservation(gym.ObservationWrapper):

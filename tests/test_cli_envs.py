@@ -16,6 +16,15 @@ def test_envs_lists_every_env_with_its_variants():
                    "HalfCheetahXi-v0", "HalfCheetahXi-Harder-v0"):
         assert env_id in result.output
     assert "variant PendulumXi-Harder-v0: mass=2, length=2" in result.output
+    assert "variant HopperXi-GravityHalf-v0: gravity=-4.905" in result.output
+    assert "refused: friction (every geom has condim 1" in result.output  # Pusher
+
+
+def test_envs_shows_a_new_env_with_its_physics_table():
+    result = runner.invoke(app, ["envs", "HumanoidXi-v0"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    assert "reproduces Humanoid-v5" in result.output
+    assert "length of both shins" in result.output and "right_shin 0.3" in result.output
 
 
 def test_envs_json_gives_resolved_and_default_xi():
