@@ -218,7 +218,6 @@ class HalfCheetahXiEnv(XiEnv, HalfCheetahEnv):
         scalar_doc={
             "mass": "total mass of the cheetah",
             "damping": "damping of the six leg joints",
-            "friction": "sliding friction of every geom (floor included)",
         },
     )
 
@@ -234,6 +233,10 @@ HUMANOID_LIMBS = {
     "right_upper_arm": "right_uarm1", "right_lower_arm": "right_larm",
     "left_upper_arm": "left_uarm1", "left_lower_arm": "left_larm",
 }
+PLANAR_ROOT_NOTE = """
+    The root joints (rootx, rootz, rooty) are not among the damped joints. A length edit moves
+    ``rootz``'s reference with the torso, so the observed height is still the torso's height.
+    """
 LEGGED_LENGTH_NOTE = """
     A length edit stretches the limb about its joint; the robot is then raised or lowered so that
     its lowest point is where it is by default in the initial pose (it still stands on the floor).
@@ -256,9 +259,7 @@ class HopperXiEnv(XiEnv, HopperEnv):
     | `density`  | density of every geom, kg/m^3                   | 1000    | torso, thigh, leg, foot          |
     | `friction` | sliding friction of every geom (floor included) | see keys| floor 1, torso_geom 0.9, thigh_geom 0.9, leg_geom 0.9, foot_geom 2 |
 
-    The root joints (rootx, rootz, rooty) are not among the damped joints. A length edit moves
-    ``rootz``'s reference with the torso, so the observed height is still the torso's height.
-    """ + LEGGED_LENGTH_NOTE
+    """ + PLANAR_ROOT_NOTE + LEGGED_LENGTH_NOTE
 
     env_id = "HopperXi-v0"
     physics = PhysicsSchema(
@@ -272,7 +273,6 @@ class HopperXiEnv(XiEnv, HopperEnv):
             "mass": "total mass of the hopper",
             "length": "length of the leg (shin; thigh and foot by name)",
             "damping": "damping of the three leg joints",
-            "friction": "sliding friction of every geom (floor included)",
         },
     )
 
@@ -291,9 +291,7 @@ class Walker2dXiEnv(XiEnv, Walker2dEnv):
     | `density`  | density of every geom, kg/m^3                   | 1000    | the seven bodies                 |
     | `friction` | sliding friction of every geom (floor included) | see keys| floor 0.7, torso, thigh, leg geoms 0.9, foot geoms 1.9 |
 
-    The root joints (rootx, rootz, rooty) are not among the damped joints. A length edit moves
-    ``rootz``'s reference with the torso, so the observed height is still the torso's height.
-    """ + LEGGED_LENGTH_NOTE
+    """ + PLANAR_ROOT_NOTE + LEGGED_LENGTH_NOTE
 
     env_id = "Walker2dXi-v0"
     physics = PhysicsSchema(
@@ -312,7 +310,6 @@ class Walker2dXiEnv(XiEnv, Walker2dEnv):
             "mass": "total mass of the walker",
             "length": "length of both legs (shins; thighs and feet by name)",
             "damping": "damping of the six leg joints",
-            "friction": "sliding friction of every geom (floor included)",
         },
     )
 
@@ -354,7 +351,6 @@ class AntXiEnv(XiEnv, AntEnv):
             "mass": "total mass of the ant (every body)",
             "length": "length of the four lower legs (upper legs by name)",
             "damping": "damping of the eight leg joints",
-            "friction": "sliding friction of every geom (floor included)",
         },
     )
 
@@ -424,7 +420,6 @@ class HumanoidXiEnv(XiEnv, HumanoidEnv):
             "mass": "total mass of the humanoid",
             "length": "length of both shins (thighs and arms by name)",
             "damping": "damping of the 17 body joints",
-            "friction": "sliding friction of every geom (floor included)",
         },
     )
 

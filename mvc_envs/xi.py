@@ -74,7 +74,7 @@ class PhysicsSchema:
 SCALAR_DOC = {
     "gravity": "z-component of gravity",
     "density": "density of every geom",
-    "friction": "sliding friction of every geom",
+    "friction": "sliding friction of every geom (floor included)",
 }
 """The scalar forms whose meaning is the same in every env."""
 
