@@ -4,8 +4,9 @@ The model edit stays apart from the task: a subclass of a Gymnasium MuJoCo env (
 ``MujocoEnv`` itself) adds this mixin first and declares its ``physics`` schema; reward,
 termination and observation stay those of the env it extends. The mixin takes the physics
 keywords out of the constructor's arguments, builds the model through ``physics.build_model``
-in place of ``MujocoEnv._initialize_simulation``, and can rebuild it later (``set_xi``) for
-per-reset randomisation.
+in place of ``MujocoEnv._initialize_simulation``, and can rebuild it later (``set_xi``) or edit
+the live model in place (``update_xi``, for gravity, damping, friction and mass) for physics that
+changes between or within episodes.
 """
 
 from __future__ import annotations
@@ -86,8 +87,12 @@ class XiEnv:
         model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
         return model, mujoco.MjData(model)
 
+    xi_version = 0
+    """Counts the changes of physics (builds and live edits), so a reader can tell it is stale."""
+
     def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
         self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
+        self.xi_version += 1
         self._xi_checked = self._check(request)
         self.adapt_task(model)
         return model
@@ -159,6 +164,7 @@ class XiEnv:
         self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
                                 params=changed, volumes=self._volumes))
         self._xi_checked = checked
+        self.xi_version += 1
         self._remember(request)
         return True
 

@@ -5,7 +5,9 @@ and Pusher.
 Each class is its Gymnasium v5 env plus ``XiEnv``: same observation, reward, termination,
 keywords and defaults (see the v5 class docstrings, which this module does not repeat), built
 from Gymnasium's own MJCF file edited in memory. With no physics keyword the model is the v5
-model bit for bit.
+model bit for bit. Only the cheetah's model rescales its masses (``settotalmass``, folded in by
+``physics``); every model takes its inertia from its geoms (``inertiafromgeom``), so mass follows
+a length edit, and its ``angle="degree"`` touches only joint ranges, which no edit changes.
 """
 
 from __future__ import annotations

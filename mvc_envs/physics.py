@@ -8,6 +8,10 @@ An empty request leaves the spec untouched, so the compiled model is the referen
 bit. A model whose compiler rescales masses (``settotalmass``, as in ``half_cheetah.xml``) keeps
 that rescaling unless masses are edited; then the rescaling is folded into the geom densities
 first (the cheetah's effective density is about 661 kg/m^3) so that the edit really holds.
+
+``edit_live`` is the other path, for changes of gravity, damping, friction and mass on a model
+already built with the same structure: it writes the compiled model in place, as a recompile
+would fill it, at a small fraction of a recompile's cost.
 """
 
 from __future__ import annotations

@@ -282,8 +282,8 @@ class XiObservation(gym.ObservationWrapper):
 
     ``keys`` picks dotted entries of the resolved xi (``"mass.rod"``, ``"gravity"``) or whole
     parameters (``"damping"``); by default every entry. At default physics the appended part is
-    all ones. Values are read at every reset, so this composes with ``RandomizedXi`` (put it
-    outside).
+    all ones. Values are read again whenever the env's physics changed, at a reset or within an
+    episode, so this composes with ``RandomizedXi`` and ``ScheduledXi`` (put it outside).
     """
 
     def __init__(self, env: gym.Env, keys: Sequence[str] | None = None) -> None:
@@ -312,6 +312,7 @@ class XiObservation(gym.ObservationWrapper):
         self._update()
 
     def _update(self) -> None:
+        self._version = self.env.unwrapped.xi_version
         values = _scalar_entries(self.env.unwrapped.xi)
         self._xi = (np.array([values[k] for k in self.keys]) / self._defaults).astype(
             self.observation_space.dtype
@@ -325,6 +326,8 @@ class XiObservation(gym.ObservationWrapper):
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
         """The env's observation with the normalised xi appended."""
+        if self.env.unwrapped.xi_version != self._version:  # changed within the episode
+            self._update()
         return np.concatenate([observation, self._xi])
 
 

@@ -171,3 +171,17 @@ def test_randomized_xi_edits_the_live_model_when_it_can():
     assert stretched.unwrapped.model is not model  # a length needs a recompile
     data = mujoco.MjData(stretched.unwrapped.model)
     assert data.qpos.shape == (2,)
+
+
+def test_xi_observation_follows_changes_within_an_episode():
+    from mvc_envs import XiObservation
+
+    env = XiObservation(ScheduledXi(gym.make("InvertedPendulumXi-v0"), {
+        "gravity": Schedule("drift_neg", -9.81, -30.0, -9.81, std=1.0)}, every_steps=2),
+        keys=["gravity"])
+    obs, _ = env.reset(seed=0)
+    assert obs[-1] == 1.0
+    a = np.zeros(1, dtype=np.float32)
+    first, second = env.step(a)[0][-1], env.step(a)[0][-1]
+    assert first == 1.0 and second == pytest.approx(env.unwrapped.model.opt.gravity[2] / -9.81)
+    assert second > 1.0
