@@ -3,7 +3,8 @@
     python benchmarks/xi_change_cost.py [--calls 200] [--rounds 5] [--envs HalfCheetahXi-v0 ...]
 
 Per env, two requests that differ only in live-editable values are applied in turn, in
-interleaved rounds (medians of the per-call time over rounds):
+interleaved rounds (medians over rounds of the per-call CPU time of this process, which other
+load on a shared machine does not inflate):
 
 - ``recompile``: ``env.unwrapped.set_xi(request)``, what ``RandomizedXi`` did at every reset
   before live edits: the spec is edited and compiled, the xi read back, a new ``MjData`` made;
@@ -12,7 +13,13 @@ interleaved rounds (medians of the per-call time over rounds):
   episode, and ``RandomizedXi`` at reset);
 - ``live mass``: the same for the total mass, which also runs ``mj_setConst``.
 
-Ratios are live / recompile (target: at most 0.01).
+And per reset of a randomised env (a new gravity and damping at every reset):
+
+- ``reset recompile``: ``set_xi`` then ``env.reset()``, what a ``RandomizedXi`` reset cost before;
+- ``reset live``: ``RandomizedXi(env, {"gravity": Uniform(..), "damping": Uniform(..)}).reset()``,
+  which now edits the live model (the draws, the merge and the env's own reset included).
+
+Ratios are live / recompile (target for a change: at most 0.01).
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ import time
 import gymnasium as gym
 
 import mvc_envs
+from mvc_envs import RandomizedXi, Uniform
 
 DEFAULT_ENVS = ["PendulumXi-v0", "HalfCheetahXi-v0", "HopperXi-v0", "AntXi-v0", "HumanoidXi-v0"]
 
@@ -46,10 +54,11 @@ def requests(env: gym.Env, kind: str) -> list[dict]:
 
 
 def per_call(apply, reqs: list[dict], calls: int) -> float:
-    start = time.perf_counter()
+    # CPU time of this process: the other users of a shared machine do not count.
+    start = time.process_time()
     for i in range(calls):
         apply(reqs[i % 2])
-    return (time.perf_counter() - start) / calls
+    return (time.process_time() - start) / calls
 
 
 def main() -> None:
@@ -59,25 +68,41 @@ def main() -> None:
     parser.add_argument("--envs", nargs="*", default=DEFAULT_ENVS)
     args = parser.parse_args()
     print(f"{'env':<24}{'recompile us':>14}{'live g/d/f us':>15}{'ratio':>9}"
-          f"{'live mass us':>14}{'ratio':>9}")
+          f"{'live mass us':>14}{'ratio':>9}{'reset recompile us':>20}{'reset live us':>15}"
+          f"{'ratio':>9}")
     for env_id in args.envs:
         assert env_id in mvc_envs.ENVS, env_id
-        timings: dict[str, list[float]] = {"recompile": [], "live": [], "mass": []}
-        envs = {k: gym.make(env_id) for k in timings}
+        timings: dict[str, list[float]] = {"recompile": [], "live": [], "mass": [],
+                                           "reset recompile": [], "reset live": []}
+        envs = {k: gym.make(env_id) for k in ("recompile", "live", "mass")}
         reqs = {"recompile": requests(envs["recompile"], "live"),
                 "live": requests(envs["live"], "live"), "mass": requests(envs["mass"], "mass")}
         for k in ("live", "mass"):
             envs[k].unwrapped.set_xi(reqs[k][0])  # built once with the structure; then live
             assert envs[k].unwrapped.update_xi(reqs[k][1])
+        g = envs["live"].unwrapped.default_xi["gravity"] or -1.0
+        randomized = RandomizedXi(gym.make(env_id), {"gravity": Uniform(1.5 * g, 0.5 * g),
+                                                     "damping": Uniform(0.5, 1.5)})
+        randomized.reset(seed=0)
+        plain = gym.make(env_id)
+
+        def rebuild_and_reset(request: dict, env: gym.Env = plain) -> None:
+            env.unwrapped.set_xi(request)
+            env.reset()
+
+        few = max(args.calls // 10, 2)
         for _ in range(args.rounds):
-            timings["recompile"].append(
-                per_call(envs["recompile"].unwrapped.set_xi, reqs["recompile"], max(args.calls // 10, 2)))
+            timings["recompile"].append(per_call(envs["recompile"].unwrapped.set_xi, reqs["recompile"], few))
             for k in ("live", "mass"):
                 timings[k].append(per_call(envs[k].unwrapped.update_xi, reqs[k], args.calls))
+            timings["reset recompile"].append(per_call(rebuild_and_reset, reqs["recompile"], few))
+            timings["reset live"].append(
+                per_call(lambda _, env=randomized: env.reset(), reqs["live"], args.calls))
         med = {k: statistics.median(v) * 1e6 for k, v in timings.items()}
         print(f"{env_id:<24}{med['recompile']:>14.1f}{med['live']:>15.1f}"
               f"{med['live'] / med['recompile']:>9.4f}{med['mass']:>14.1f}"
-              f"{med['mass'] / med['recompile']:>9.4f}")
+              f"{med['mass'] / med['recompile']:>9.4f}{med['reset recompile']:>20.1f}"
+              f"{med['reset live']:>15.1f}{med['reset live'] / med['reset recompile']:>9.4f}")
 
 
 if __name__ == "__main__":

@@ -51,6 +51,9 @@ class ModelFacts:
     gravity_xy: tuple[float, float]
     """The model's own x and y gravity components, kept when a scalar gravity is given."""
     default_xi: dict[str, Any]
+    scalar_mass_ids: tuple[int, ...]
+    """Model ids of the bodies the scalar ``mass`` scales: the schema's ``mass_bodies``, or every
+    body with mass (named or not: the Ant's lower legs have no name) but the passive ones."""
     index: dict[str, dict[str, int]]
     """Parameter -> element name -> its id in the model: body (mass, density), dof address
     (damping), geom (friction, and the link's geom for length). Looked up once: edits keep them."""
@@ -108,9 +111,15 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         "friction": {g: model.geom(g).id for g in names["friction"]},
         "length": {k: model.geom(schema.links[k]).id for k in names["length"]},
     }
+    passive = {model.body(b).id for b in schema.passive_bodies}
+    scalar_mass_ids = tuple(
+        [model.body(b).id for b in schema.mass_bodies] if schema.mass_bodies
+        else [i for i in range(1, model.nbody) if i not in passive and model.body_mass[i] > 0]
+    )
     return ModelFacts(
         names=names,
         body_masses=model.body_mass.copy(),
+        scalar_mass_ids=scalar_mass_ids,
         total_mass_scale=scale,
         gravity_xy=gravity_xy,
         index=index,
@@ -310,7 +319,6 @@ def build_model(
     facts = model_facts(path, schema)
     request = normalize_request(request, schema, facts.names, env)
     spec = mujoco.MjSpec.from_file(path)
-    scale = facts.total_mass_scale
     if "gravity" in request:
         set_gravity(spec, request["gravity"])
     if "damping" in request:
@@ -324,7 +332,7 @@ def build_model(
     if "mass" in request or "density" in request or "length" in request:
         if spec.compiler.settotalmass > 0:
             # The compiler would rescale the new masses back to its total: fold it in first.
-            fold_total_mass(spec, scale)
+            fold_total_mass(spec, facts.total_mass_scale)
     if "density" in request:
         set_density(spec, request["density"])
     if "mass" in request:
@@ -355,11 +363,7 @@ def _mass_factors(
     mass = request["mass"]
     if isinstance(mass, Mapping):
         return [(spec.body(b), m / masses[index[b]]) for b, m in mass.items()]
-    if schema.mass_bodies:
-        ids = [index[b] for b in schema.mass_bodies]
-    else:  # every body that has mass, named or not (the Ant's lower legs have no name)
-        passive = set(schema.passive_bodies)
-        ids = [i for i, b in enumerate(spec.bodies) if i and b.name not in passive and masses[i] > 0]
+    ids = facts.scalar_mass_ids
     factor = mass / sum(float(masses[i]) for i in ids)
     return [(spec.bodies[i], factor) for i in ids]
 
@@ -488,19 +492,19 @@ def edit_live(
         else:
             model.geom_friction[:, 0] = friction
     if "mass" in request:
-        mass = request["mass"]
+        mass, body_mass, inertia = request["mass"], model.body_mass, model.body_inertia
         if isinstance(mass, Mapping):
-            ids = [index["mass"][b] for b in mass]
-            factors = np.array(list(mass.values())) / model.body_mass[ids]
+            for name, value in mass.items():
+                body = index["mass"][name]
+                factor = value / body_mass[body]
+                body_mass[body] *= factor
+                inertia[body] *= factor
         else:
-            if schema.mass_bodies:
-                ids = [index["mass"][b] for b in schema.mass_bodies]
-            else:
-                passive = {model.body(b).id for b in schema.passive_bodies}
-                ids = [i for i in range(1, model.nbody) if i not in passive and facts.body_masses[i] > 0]
-            factors = np.full(len(ids), mass / float(model.body_mass[ids].sum()))
-        model.body_mass[ids] *= factors
-        model.body_inertia[ids] *= factors[:, None]
+            ids = list(facts.scalar_mass_ids)
+            factor = mass / float(body_mass[ids].sum())
+            body_mass[ids] *= factor
+            inertia[ids] *= factor
         mujoco.mj_setConst(model, scratch)
-        model.stat.meanmass = float(model.body_mass[1:].mean())
-        model.stat.meaninertia = float(model.dof_M0.mean())
+        # The compiler's statistics over bodies and dofs (``sum / n``: cheaper than ``mean``).
+        model.stat.meanmass = float(model.body_mass[1:].sum()) / (model.nbody - 1)
+        model.stat.meaninertia = float(model.dof_M0.sum()) / model.nv
