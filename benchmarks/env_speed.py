@@ -3,7 +3,8 @@
     python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--envs HopperXi-v0 AntXi-v0 ...]
 
 Per env, stepped with the same pre-drawn random actions in interleaved rounds, in alternating
-order (medians over rounds; ratios are Xi / reference):
+order (medians over rounds; ratios are Xi / reference). Times are the CPU time of this process,
+so that the other users of a shared machine do not count:
 
 - ``xi`` vs ``ref``: the Xi env at default physics vs its reference (Gymnasium's v5 env, or
   classic Pendulum-v1);
@@ -31,12 +32,12 @@ import mvc_envs
 
 def steps_per_second(env: gym.Env, actions: np.ndarray) -> float:
     env.reset(seed=0)
-    start = time.perf_counter()
+    start = time.process_time()
     for a in actions:
         _, _, term, trunc, _ = env.step(a)
         if term or trunc:
             env.reset()
-    return len(actions) / (time.perf_counter() - start)
+    return len(actions) / (time.process_time() - start)
 
 
 def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
@@ -64,10 +65,10 @@ def perturbed_id(base: str) -> str | None:
 
 
 def build_seconds(env_id: str) -> float:
-    start = time.perf_counter()
+    start = time.process_time()
     env = gym.make(env_id)
     env.reset(seed=0)
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     env.close()
     return elapsed
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from numbers import Real
 from typing import Any
 
 import gymnasium as gym
@@ -107,7 +108,8 @@ class Schedule:
         if self.kind not in SCHEDULES:
             raise ValueError(f"unknown schedule {self.kind!r}; valid: {', '.join(SCHEDULES)}")
         values = (self.start, self.min, self.max, self.std)
-        if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in values):
+        if not all(isinstance(v, Real) and not isinstance(v, bool) and math.isfinite(v)
+                   for v in values):
             raise ValueError(f"schedule start, min, max and std must be finite numbers, got {values}")
         if not self.min <= self.start <= self.max:
             raise ValueError(f"schedule needs min <= start <= max, got {self.min}, {self.start}, {self.max}")
