@@ -20,9 +20,10 @@ MUJOCO_PAIRS = [
     ("HumanoidStandupXi-v0", "HumanoidStandup-v5"),
     ("PusherXi-v0", "Pusher-v5"),
 ]
-# Steps per pair: enough for at least one episode end (a termination, or the time limit).
-STEPS = {"HalfCheetahXi-v0": 1200, "SwimmerXi-v0": 1100, "HumanoidStandupXi-v0": 1050,
-         "PusherXi-v0": 250}
+# Steps per pair; the first four run past their time limit, the others reset halfway through
+# if no episode has ended by then (the Swimmer and HumanoidStandup never terminate).
+STEPS = {"ReacherXi-v0": 1200, "InvertedPendulumXi-v0": 1200, "InvertedDoublePendulumXi-v0": 1200,
+         "HalfCheetahXi-v0": 1200}
 
 
 @pytest.mark.parametrize(("xi_id", "ref_id"), MUJOCO_PAIRS)
@@ -36,13 +37,14 @@ def test_default_env_reproduces_v5_exactly(xi_id, ref_id):
     ref_obs, _ = ref.reset(seed=7)
     np.testing.assert_array_equal(obs, ref_obs)
     resets = 0
-    for t in range(STEPS.get(xi_id, 300)):
+    steps = STEPS.get(xi_id, 300)
+    for t in range(steps):
         a = actions.uniform(env.action_space.low, env.action_space.high).astype(np.float32)
         o, r, term, trunc, _ = env.step(a)
         ro, rr, rterm, rtrunc, _ = ref.step(a)
         np.testing.assert_array_equal(o, ro)
         assert (r, term, trunc) == (rr, rterm, rtrunc)
-        if term or trunc:
+        if term or trunc or (t == steps // 2 and not resets):
             resets += 1
             o, _ = env.reset(seed=t)
             ro, _ = ref.reset(seed=t)
