@@ -16,6 +16,9 @@ so that the other users of a shared machine do not count:
 
 Construction is ``gym.make`` + ``reset``, median of ``--rounds * 3`` builds, at default and at
 the perturbed physics, against the reference's ``gym.make``.
+
+``ref/ref`` is the control: a second instance of the reference, stepped the same way, against
+the first. Its distance from 1 is the measurement's noise on this machine.
 """
 
 from __future__ import annotations
@@ -87,6 +90,7 @@ def main() -> None:
         if perturbed:
             ids["xi-harder"] = perturbed
         envs = {k: gym.make(v) for k, v in ids.items()}
+        envs["ref2"] = gym.make(ids["ref"])  # the control: the reference against itself
         if perturbed:
             envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
         space = envs["ref"].action_space
@@ -110,7 +114,7 @@ def main() -> None:
     header = (
         f"{'env':<30}{'reference':<26}{'ref steps/s':>12}{'xi':>10}{'ratio':>7}{'ref@harder':>11}"
         f"{'harder':>10}{'ratio':>7}"
-        f"{'ref ms':>8}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}"
+        f"{'ref ms':>8}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}{'ref/ref':>9}"
     )
     print(header)
     for base, ref, s, b in rows:
@@ -123,7 +127,9 @@ def main() -> None:
         line += f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}"
         if "xi-harder" in b:
             line += f"{b['xi-harder']:>10.2f}{b['xi-harder'] / b['ref']:>7.2f}"
-        print(line)
+        else:
+            line += f"{'-':>10}{'-':>7}"
+        print(line + f"{s['ref2'] / s['ref']:>9.3f}")
 
 
 if __name__ == "__main__":

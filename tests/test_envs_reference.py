@@ -126,3 +126,12 @@ def test_docstring_documents_every_parameter(env_id):
         assert f"| `{param}`" in cls.__doc__, param
     for param in cls.physics.refused:
         assert f"``{param}``" in cls.__doc__ and "refused" in cls.__doc__, param
+
+
+@pytest.mark.parametrize(("xi_id", "ref_id"), MUJOCO_PAIRS)
+def test_step_is_the_v5_code(xi_id, ref_id):
+    # No per-step code of ours: the step is v5's own function (the Reacher and the double
+    # pendulum change their reset or their model for length edits, never the step).
+    cls, ref_cls = type(gym.make(xi_id).unwrapped), type(gym.make(ref_id).unwrapped)
+    assert cls.step is ref_cls.step
+    assert cls._get_obs is ref_cls._get_obs
