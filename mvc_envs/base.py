@@ -92,6 +92,7 @@ class XiEnv:
 
     def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
         self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
+        self._xi_stale = ()
         self.xi_version += 1
         self._xi_checked = self._check(request)
         self.adapt_task(model)
@@ -108,6 +109,12 @@ class XiEnv:
     @property
     def xi(self) -> dict[str, Any]:
         """The full, resolved physics parameters this env simulates (JSON-serialisable)."""
+        stale = getattr(self, "_xi_stale", ())
+        if stale:  # live edits since the last read: read those parameters back from the model
+            facts = model_facts(self.fullpath, self.physics)
+            self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
+                                    params=stale, volumes=self._volumes))
+            self._xi_stale = ()
         return _copy(self._xi)
 
     @property
@@ -150,19 +157,18 @@ class XiEnv:
         if not can_edit_live(self._xi_checked, checked):
             self.set_xi(request)
             return False
+        facts = model_facts(self.fullpath, self.physics)
         if getattr(self, "_scratch_model", None) is not self.model:
             self._scratch_model = self.model
             self._scratch = mujoco.MjData(self.model)  # mj_setConst's workspace, made once
-            facts = model_facts(self.fullpath, self.physics)
             self._volumes = {b: body_volume(self.model, b) for b in facts.names["density"]}
-        facts = model_facts(self.fullpath, self.physics)
         edit_live(self.model, self._scratch, self.physics, facts, checked)
-        # Read back only what a live edit can change (a mass changes the density too).
-        changed = tuple(p for p in self.physics.params if p in checked and p in LIVE_PARAMS)
+        # ``xi`` reads back, when next asked, what a live edit can change (a mass changes the
+        # density too): a change within an episode does not pay for a read nobody makes.
+        changed = {p for p in checked if p in LIVE_PARAMS}
         if "mass" in changed and "density" in self.physics.params:
-            changed += ("density",)
-        self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
-                                params=changed, volumes=self._volumes))
+            changed.add("density")
+        self._xi_stale = tuple(changed | set(getattr(self, "_xi_stale", ())))
         self._xi_checked = checked
         self.xi_version += 1
         self._remember(request)
