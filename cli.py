@@ -32,13 +32,22 @@ def fail(message: str) -> NoReturn:
 # --- environments -----------------------------------------------------------------------------
 
 
-def _summary(value: object) -> str:
-    """A resolved parameter value in a few words: one number if all entries agree."""
+def _summary(value: object, default: object = None) -> str:
+    """A resolved parameter value in a few words: one number if all entries agree, the range of
+    a mapping of more than three entries, and (with ``default``) only the entries that differ.
+    `mvc envs --json` lists every element."""
     if isinstance(value, dict):
+        if isinstance(default, dict):
+            value = {k: v for k, v in value.items() if default.get(k) != v} or value
         values = set(value.values())
         if len(values) == 1:
-            each = "" if len(value) == 1 else "each of "
-            return f"{_num(next(iter(values)))} ({each}{', '.join(value)})"
+            n = len(value)
+            each = "" if n == 1 else f" (each of {n})" if n > 3 else f" (each of {', '.join(value)})"
+            return f"{_num(next(iter(values)))}{each}" if n > 1 else (
+                f"{next(iter(value))} {_num(next(iter(values)))}")
+        if len(value) > 3 and all(isinstance(v, (int, float)) for v in values):
+            total = sum(value.values())
+            return f"{_num(min(values))} to {_num(max(values))} ({len(value)} entries, total {_num(total)})"
         return ", ".join(f"{k} {_num(v)}" for k, v in value.items())
     if isinstance(value, list):
         return "[" + ", ".join(_num(v) for v in value) + "]"
@@ -84,17 +93,20 @@ def envs(
         ], indent=2))
         return
     for info in infos:
-        title = f"[bold]{info.env_id}[/]  (reproduces {info.reference_id} at default physics)"
-        table = Table(title=title, title_justify="left", show_lines=False)
+        if info.env_id == info.base_id and not info.kwargs:
+            what = f"reproduces {info.reference_id} at default physics"
+        else:
+            what = f"{info.base_id} with {_kwargs(info.kwargs)}"
+        table = Table(title=f"[bold]{info.env_id}[/]  ({what})", title_justify="left")
         for col in ("parameter", "scalar form", "unit", "default"):
-            table.add_column(col)
+            table.add_column(col, overflow="fold")
         changed = info.kwargs != {}
         if changed:
-            table.add_column("this env", style="bold yellow")
+            table.add_column("this env", style="bold yellow", overflow="fold")
         for p in info.parameters:
             row = [p.name, p.scalar, p.unit, _summary(p.default)]
             if changed:
-                row.append(_summary(p.value) if p.value != p.default else "=")
+                row.append(_summary(p.value, p.default) if p.value != p.default else "=")
             table.add_row(*row)
         console.print(table)
         if not env_id:
@@ -117,16 +129,17 @@ def suite(
     except ValueError as exc:
         fail(str(exc))
     title = f"suite [bold]{data.name}[/]: {data.description}"
-    table = Table(title=title, title_justify="left", show_lines=True)
-    targets = list(dict.fromkeys(v for t in data.tasks.values() for v in t.targets))
-    table.add_column("env")
-    table.add_column("source")
-    for v in targets:
-        table.add_column(v)
+    table = Table(title=title, title_justify="left")
+    # One row per (env, target), so that env ids stay whole and the physics wrap at 80 columns.
+    table.add_column("env", min_width=min(30, max(len(t) for t in data.tasks)), overflow="fold")
+    table.add_column("target")
+    table.add_column("physics", overflow="fold")
     for task in data.tasks.values():
-        cells = [_kwargs(task.source) or "defaults"]
-        cells += [_kwargs(task.targets[v]) if v in task.targets else "-" for v in targets]
-        table.add_row(task.env_id, *cells)
+        rows = [("source", _kwargs(task.source) or "defaults"),
+                *((v, _kwargs(xi)) for v, xi in task.targets.items())]
+        for i, (target, physics) in enumerate(rows):
+            table.add_row(task.env_id if i == 0 else "", target, physics,
+                          end_section=i == len(rows) - 1)
     console.print(table)
 
 
@@ -230,40 +243,54 @@ def _load_model(path: Path, env: Any, device: str) -> Any:
 
 
 def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
-                         eval_episodes: int, label: str) -> None:
-    """Run model.learn to `steps` phase steps under a rich progress bar."""
-    import time
-
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+                         eval_episodes: int, label: str, logdir: Path | None = None) -> None:
+    """Run model.learn to `steps` phase steps under a live progress display; with `logdir`,
+    every new episode and evaluation also goes to TensorBoard there."""
+    from mvc_bench.progress import LiveProgress
+    from mvc_bench.tblog import ScalarLog, log_metrics
 
     remaining = steps - model.agent.steps
     if remaining <= 0:
         console.print(f"{label}: already at {model.agent.steps} of {steps} steps; nothing to do")
         return
-    columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-               TextColumn("{task.fields[sps]} steps/s"), TimeRemainingColumn(),
-               TextColumn("return last {task.fields[last]} mean {task.fields[mean]}"),
-               TextColumn("eval {task.fields[eval]}")]
-    start, done0 = time.perf_counter(), model.agent.steps
+    done0 = model.agent.steps
     console.print(f"{label}: steps {done0} -> {steps}; Ctrl-C finishes the episode and saves",
                   highlight=False)
 
     def fmt(x: float | None) -> str:
         return "-" if x is None else f"{x:.1f}"
 
-    with Progress(*columns, console=console, transient=False) as progress:
-        task = progress.add_task(label, total=steps, completed=done0, sps="-", last="-",
-                                 mean="-", eval="-")
+    logged = len(model.metrics)
+    with LiveProgress(console) as live, ScalarLog(logdir) as log:
+        task = live.add(label, total=steps, done=done0)
 
         def callback(info: Any) -> None:
+            nonlocal logged
+            if len(model.metrics) > logged:
+                log_metrics(log, model.metrics[logged:])
+                logged = len(model.metrics)
             if info.step % 10 == 0 or info.step == info.target:
-                rate = (info.step - done0) / max(time.perf_counter() - start, 1e-9)
-                progress.update(task, completed=info.step, sps=f"{rate:.0f}",
-                                last=fmt(info.last_return), mean=fmt(info.mean_return),
-                                eval=fmt(info.last_eval))
+                live.update(task, done=info.step, note=(
+                    f"return last {fmt(info.last_return)} mean {fmt(info.mean_return)}, "
+                    f"eval {fmt(info.last_eval)}"))
 
         model.learn(remaining, callback=callback, reset_num_timesteps=False,
                     eval_env=eval_env, eval_every=eval_every, eval_episodes=eval_episodes)
+        log_metrics(log, model.metrics[logged:])  # the evaluation after the last step
+
+
+def _print_command(command: str) -> None:
+    """A command to paste, on one line of its own on stderr, never wrapped to the terminal."""
+    err_console.print(f"  {command}", highlight=False, soft_wrap=True, markup=False)
+
+
+def _resume_command(name: str) -> str:
+    """This command line as typed, with --resume added (once)."""
+    import shlex
+    import sys
+
+    args = sys.argv[2:]
+    return shlex.join(["mvc", name, *args, *([] if "--resume" in args else ["--resume"])])
 
 
 def _finish(model: Any, out: Path, resume_command: str) -> None:
@@ -273,7 +300,8 @@ def _finish(model: Any, out: Path, resume_command: str) -> None:
     model.save(out)
     if model.interrupted:
         err_console.print(f"[yellow]interrupted[/] at step {model.agent.steps}; checkpoint saved "
-                          f"in {out}. Resume with:\n  {resume_command}", highlight=False)
+                          f"in {out}. Resume with:", highlight=False)
+        _print_command(resume_command)
         raise typer.Exit(code=130)
     evals = [r for r in model.metrics if r["kind"] == "eval" and r["phase"] == model.agent.phase]
     last = f"; last evaluation {evals[-1]['eval_mean']:.1f}" if evals else ""
@@ -293,9 +321,10 @@ def train(
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(help="Evaluate every N steps (0: only at the end).")] = 5000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
-    save_buffer: Annotated[bool, typer.Option(help="Also save the replay buffer.")] = False,
-    resume: Annotated[bool, typer.Option(help="Continue the run saved in --out.")] = False,
-    overwrite: Annotated[bool, typer.Option(help="Replace a run already in --out.")] = False,
+    save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
+    resume: Annotated[bool, typer.Option("--resume", help="Continue the run saved in --out.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Replace a run already in --out.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
@@ -322,9 +351,9 @@ def train(
         except ValueError as exc:
             fail(str(exc))
     model.save_replay = model.save_replay or save_buffer
-    cmd = f"mvc train {' '.join(__import__('sys').argv[2:])}"
-    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes, f"train {env.spec.id}")
-    _finish(model, out, cmd if "--resume" in cmd else cmd + " --resume")
+    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes, f"train {env.spec.id}",
+                         logdir=out / "tensorboard")
+    _finish(model, out, _resume_command("train"))
 
 
 @app.command()
@@ -341,9 +370,11 @@ def transfer(
     eval_every: Annotated[int, typer.Option(
         help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only).")] = 1000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
-    save_buffer: Annotated[bool, typer.Option(help="Also save the replay buffer.")] = False,
-    resume: Annotated[bool, typer.Option(help="Continue the transfer run saved in --out.")] = False,
-    overwrite: Annotated[bool, typer.Option(help="Replace a run already in --out.")] = False,
+    save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
+    resume: Annotated[bool, typer.Option(
+        "--resume", help="Continue the transfer run saved in --out.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Replace a run already in --out.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Fine-tune a checkpoint on a target env: empty replay buffer, fresh noise, k = transfer_k.
@@ -380,10 +411,9 @@ def transfer(
         # A fresh run: the source's episodes stay in its own checkpoint.
         model.run.metrics, model.run.episodes = [], 0
     model.save_replay = model.save_replay or save_buffer
-    cmd = f"mvc transfer {' '.join(__import__('sys').argv[2:])}"
     _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes,
-                         f"transfer {env.spec.id}")
-    _finish(model, out, cmd if "--resume" in cmd else cmd + " --resume")
+                         f"transfer {env.spec.id}", logdir=out / "tensorboard")
+    _finish(model, out, _resume_command("transfer"))
 
 
 @app.command("eval")
@@ -476,7 +506,7 @@ def demo(
     episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 5,
     out: Annotated[Path | None, typer.Option(
         help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
-    overwrite: Annotated[bool, typer.Option(help="Replace runs already in --out.")] = False,
+    overwrite: Annotated[bool, typer.Option("--overwrite", help="Replace runs already in --out.")] = False,
     config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum-short",
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
@@ -517,13 +547,15 @@ def demo(
 @app.command()
 def bench(
     agent: Annotated[list[str], typer.Option(
-        "--agent", help="Repeatable: mvc, sb3:TD3, sb3-contrib:TRPO, mypkg.agents:make_agent.")],
-    out: Annotated[Path, typer.Option("--out", help="Results directory (resumed if it exists).")],
+        "--agent", metavar="SPEC",
+        help="Repeatable: mvc, sb3:TD3, sb3-contrib:TRPO, mypkg.agents:make_agent.")],
+    out: Annotated[Path, typer.Option("--out", metavar="DIR",
+                                      help="Results directory (resumed if it exists).")],
     suite: Annotated[str, typer.Option(help="Suite name or suite YAML file.")] = "table2",
     env: Annotated[list[str] | None, typer.Option(
-        "--env", help="Repeatable env id of the suite (default: all).")] = None,
+        "--env", metavar="ENV_ID", help="Repeatable env id of the suite (default: all).")] = None,
     variant: Annotated[list[str] | None, typer.Option(
-        "--variant", help="Repeatable target of the task (default: all).")] = None,
+        "--variant", metavar="NAME", help="Repeatable target of the task (default: all).")] = None,
     seeds: Annotated[int, typer.Option(help="Number of seeds: 0 .. seeds-1.")] = 3,
     source_steps: Annotated[int, typer.Option(help="Training steps on the source.")] = 20_000,
     target_steps: Annotated[int, typer.Option(help="Fine-tuning steps per target.")] = 20_000,
@@ -535,6 +567,7 @@ def bench(
     source_from: Annotated[Path | None, typer.Option(
         help="Results directory whose source checkpoints to start from.")] = None,
     keep_replay_buffer: Annotated[bool, typer.Option(
+        "--keep-replay-buffer",
         help="Carry the source replay buffer to the targets.")] = False,
     backend: Annotated[str, typer.Option(help="local or ray.")] = "local",
     ray_address: Annotated[str | None, typer.Option(
@@ -571,26 +604,66 @@ def bench(
     except ValueError as exc:
         fail(str(exc))
 
-    def done(outcome: Any) -> None:
-        rec = outcome.record
-        console.print(
-            f"{rec['env_id']} {rec['agent']['spec']} seed {rec['seed']}: source "
-            f"{rec['source_score']:.1f}; "
-            + "; ".join(f"{p} final {m['final_return']:.1f}"
-                        for p, m in rec["phases"].items() if p != "source")
-            + f"  (computed: {', '.join(outcome.computed) or 'nothing'})",
-            highlight=False,
-            soft_wrap=True,
-        )
+    import shlex
+    import sys
 
-    try:
-        results = run_bench(runs, out, backend=backend, ray_address=ray_address, on_run_done=done)
-    except (ValueError, RuntimeError) as exc:
-        fail(str(exc))
+    from mvc_bench.progress import LiveProgress
+    from mvc_bench.store import finished_phases
+
+    total = sum(config.source_steps + config.target_steps * len(run.variants) for run in runs)
+    with LiveProgress(console) as live:
+        overall = live.add(f"bench {out}: {len(runs)} runs", total=total)
+        current: dict[str, int] = {}
+        finished: list[int] = [0]  # steps of the phases done, this call or before
+
+        def progress(event: Any) -> None:
+            label = (f"{event.env_id} · {event.agent} · seed {event.seed} · {event.phase} "
+                     f"({event.phase_index + 1}/{event.phases})")
+            if event.status in ("finished", "reused"):
+                if "id" in current:
+                    live.remove(current.pop("id"))
+                finished[0] += event.total
+                if event.status == "reused":
+                    live.update(overall, skip=event.total)
+                else:
+                    live.update(overall, done=finished[0])
+                return
+            if "id" not in current:
+                current["id"] = live.add(label, total=max(event.total, 1), done=event.done)
+            live.update(current["id"], done=event.done, note=event.status)
+            live.update(overall, done=finished[0] + event.done)
+
+        def done(outcome: Any) -> None:
+            rec = outcome.record
+            order = ["source", *sorted(set(rec["phases"]) - {"source"})]
+            scores = ", ".join(f"{p} {rec['phases'][p]['final_return']:.1f}" for p in order)
+            console.print(f"done: {rec['env_id']} · {rec['agent']['spec']} · seed {rec['seed']}: "
+                          f"final {scores} (computed: {', '.join(outcome.computed) or 'nothing'})",
+                          highlight=False)
+            if backend == "ray":  # no per-phase progress from the workers
+                steps = sum(m["steps"] for m in rec["phases"].values())
+                finished[0] += steps
+                live.update(overall, done=finished[0])
+
+        try:
+            results = run_bench(runs, out, backend=backend, ray_address=ray_address,
+                                on_run_done=done, on_progress=progress)
+        except (ValueError, RuntimeError) as exc:
+            fail(str(exc))
+        except KeyboardInterrupt:
+            interrupted = True
+        else:
+            interrupted = False
+    if interrupted:
+        err_console.print(
+            f"[yellow]interrupted[/]: the {finished_phases(out)} finished phases in {out} are "
+            "kept (a finished phase is never run again); the phase that was running starts over. "
+            "Resume with:", highlight=False)
+        _print_command(shlex.join(["mvc", "bench", *sys.argv[2:]]))
+        raise typer.Exit(code=130)
     console.print(
         f"{len(results.records)} runs in {out}: {len(results.computed)} phases computed, "
         f"{len(results.reused)} reused",
-        soft_wrap=True,
     )
 
 

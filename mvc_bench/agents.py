@@ -17,6 +17,8 @@ from __future__ import annotations
 import importlib
 import inspect
 import math
+import os
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -99,6 +101,25 @@ def _mvc_class() -> type:
         ) from exc
 
 
+def import_from_working_directory(name: str) -> Any:
+    """Import module ``name`` as ``python -m`` would find it: from sys.path, and from the working
+    directory even when the ``mvc`` console script left it off sys.path."""
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as exc:
+        top = name.split(".")[0]
+        cwd = os.getcwd()
+        if exc.name != top or any(p in ("", ".", cwd) for p in sys.path):
+            raise
+    sys.path.insert(0, cwd)
+    importlib.invalidate_caches()
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        sys.path.remove(cwd)
+        raise
+
+
 def parse_agent_spec(text: str, kwargs: dict[str, Any] | None = None) -> AgentSpec:
     """Parse and resolve an agent spec; ``ValueError`` with the valid forms if it names nothing."""
     text = text.strip()
@@ -121,9 +142,12 @@ def parse_agent_spec(text: str, kwargs: dict[str, Any] | None = None) -> AgentSp
         spec.factory = getattr(module, name)
         return spec
     try:
-        module = importlib.import_module(prefix)
+        module = import_from_working_directory(prefix)
     except ImportError as exc:
-        raise ValueError(f"unknown agent spec {text!r}: cannot import module {prefix!r} ({exc})") from None
+        raise ValueError(
+            f"unknown agent spec {text!r}: cannot import module {prefix!r} ({exc}); looked in "
+            f"the working directory {os.getcwd()} and on sys.path (add its folder to PYTHONPATH)"
+        ) from None
     factory = getattr(module, name, None)
     if callable(factory):
         spec.factory = factory

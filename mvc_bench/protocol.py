@@ -34,6 +34,8 @@ from mvc_bench.agents import (
 )
 
 SOURCE = "source"
+TENSORBOARD = "tensorboard"
+"""Each phase's evaluations as TensorBoard scalars go to ``<phase dir>/tensorboard``."""
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,29 @@ class RunSpec:
     seeds: list[int]
     suite: str | None = None
     source_from: Path | None = None
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where one run stands, for a live display: after each evaluation and each learning chunk."""
+
+    env_id: str
+    agent: str
+    seed: int
+    phase: str
+    phase_index: int
+    """0 for the source, then 1, 2, ... for the targets."""
+    phases: int
+    """How many phases the run has."""
+    done: int
+    """Env steps of this phase done so far."""
+    total: int
+    """Env steps of this phase in all."""
+    status: str
+    """'learning', 'evaluating', 'finished' or 'reused'."""
+
+
+ProgressCallback = Callable[[Progress], None]
 
 
 @dataclass
@@ -162,9 +187,13 @@ def _learn(agent: Agent, steps: int, first: bool) -> None:
         agent.learn(steps, reset_num_timesteps=first)
     else:
         agent.learn(steps)
+    if getattr(agent, "interrupted", False) is True:
+        # MVC catches Ctrl-C itself and returns early: a short chunk must not count as whole.
+        raise KeyboardInterrupt
 
 
-def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpec
+def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpec,
+           report: Callable[[int, str], None] | None = None, logdir: Path | None = None
            ) -> tuple[list[dict[str, Any]], dict[str, float]]:
     """Learn ``steps`` steps on the agent's env, evaluating on a fresh env of ``variant``
     (the shared protocol, seeded with the run's seed: the same episodes at every point)."""
@@ -173,7 +202,12 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
     curve: list[dict[str, Any]] = []
     learn_s = eval_s = 0.0
     done = 0
+    from mvc_bench.tblog import ScalarLog
+
+    report = report or (lambda done, status: None)
+    log = ScalarLog(logdir, fresh=True)  # a phase that runs again starts its log again
     while True:
+        report(done, "evaluating")
         tic = time.perf_counter()
         returns = evaluate(agent, eval_env, cfg.eval_episodes, run.seed)
         eval_s += time.perf_counter() - tic
@@ -182,14 +216,17 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
         if hasattr(agent, "num_timesteps"):
             point["agent_steps"] = int(agent.num_timesteps)
         curve.append(point)
+        log.add("eval/mean_return", point["mean"], done)
         if done >= steps:
             break
         chunk = min(cfg.eval_every, steps - done)
+        report(done, "learning")
         tic = time.perf_counter()
         _learn(agent, chunk, first=done == 0)
         learn_s += time.perf_counter() - tic
         done += chunk
     eval_env.close()
+    log.close()
     return curve, {"learn_time_s": learn_s, "eval_time_s": eval_s}
 
 
@@ -216,14 +253,26 @@ def _phase_record(run: RunSpec, phase: str, pdir: Path, env: gym.Env,
     }
 
 
-def execute_run(run: RunSpec, directory: Path, backend: str = "local") -> RunOutcome:
-    """Run (or finish) one (env, agent, seed) run in ``directory``; finished phases are reused."""
+def execute_run(run: RunSpec, directory: Path, backend: str = "local",
+                on_progress: ProgressCallback | None = None) -> RunOutcome:
+    """Run (or finish) one (env, agent, seed) run in ``directory``; finished phases are reused.
+    ``on_progress`` hears where the run stands after every evaluation and learning chunk."""
     directory = Path(directory)
     outcome = RunOutcome(record={})
     phases: dict[str, dict[str, Any]] = {}
     started = time.time()
-    for phase in [SOURCE, *run.variants]:
+    names = [SOURCE, *run.variants]
+    for index, phase in enumerate(names):
         pdir = directory / phase
+        total = (0 if run.source_from is not None else run.config.source_steps) if phase == SOURCE \
+            else run.config.target_steps
+
+        def report(done: int, status: str, phase: str = phase, index: int = index,
+                   total: int = total) -> None:
+            if on_progress is not None:
+                on_progress(Progress(run.task.env_id, run.agent.text, run.seed, phase, index,
+                                     len(names), done, total, status))
+
         if store.phase_done(pdir):
             metrics = store.read_json(pdir / "metrics.json")
             if metrics["agent"] != run.agent.to_record():
@@ -233,11 +282,13 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local") -> RunOut
                 )
             phases[phase] = metrics
             outcome.reused.append(phase)
+            report(total, "reused")
             continue
         pdir.mkdir(parents=True, exist_ok=True)
         tic = time.perf_counter()
-        metrics = (_source_phase(run, pdir) if phase == SOURCE
-                   else _target_phase(run, phase, directory / SOURCE, pdir))
+        metrics = (_source_phase(run, pdir, report) if phase == SOURCE
+                   else _target_phase(run, phase, directory / SOURCE, pdir, report))
+        report(total, "finished")
         metrics["timing"].update(wall_time_s=time.perf_counter() - tic, backend=backend,
                                  host=platform.node())
         store.write_json(pdir / "metrics.json", metrics)
@@ -267,7 +318,8 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local") -> RunOut
     return outcome
 
 
-def _source_phase(run: RunSpec, pdir: Path) -> dict[str, Any]:
+def _source_phase(run: RunSpec, pdir: Path, report: Callable[[int, str], None] | None = None
+                  ) -> dict[str, Any]:
     cfg = run.config
     _seed_everything(run.seed, cfg.torch_threads)
     env = run.task.make(None)
@@ -280,7 +332,7 @@ def _source_phase(run: RunSpec, pdir: Path) -> dict[str, Any]:
     else:
         agent = make_agent(run.agent, env, run.seed)
         steps, extra = cfg.source_steps, {}
-    curve, timing = _phase(agent, run.task, None, steps, run)
+    curve, timing = _phase(agent, run.task, None, steps, run, report, pdir / TENSORBOARD)
     agent.save(str(ckpt))
     if cfg.keep_replay_buffer and hasattr(agent, "save_replay_buffer"):
         agent.save_replay_buffer(str(pdir / store.REPLAY_BUFFER))
@@ -288,7 +340,8 @@ def _source_phase(run: RunSpec, pdir: Path) -> dict[str, Any]:
     return _phase_record(run, SOURCE, pdir, env, curve, steps, timing, **extra)
 
 
-def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path) -> dict[str, Any]:
+def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path,
+                  report: Callable[[int, str], None] | None = None) -> dict[str, Any]:
     cfg = run.config
     _seed_everything(run.seed, cfg.torch_threads)
     env = run.task.make(variant)
@@ -297,7 +350,8 @@ def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path) -> d
     buffer = source_dir / store.REPLAY_BUFFER
     choices = prepare_transfer(agent, run.agent, env, run.seed,
                                str(buffer) if cfg.keep_replay_buffer and buffer.is_file() else None)
-    curve, timing = _phase(agent, run.task, variant, cfg.target_steps, run)
+    curve, timing = _phase(agent, run.task, variant, cfg.target_steps, run, report,
+                           pdir / TENSORBOARD)
     agent.save(str(pdir / store.CHECKPOINT))
     env.close()
     return _phase_record(run, variant, pdir, env, curve, cfg.target_steps, timing,
@@ -394,8 +448,12 @@ def import_source_checkpoints(runs: list[RunSpec], out: Path) -> None:
 
 def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
               ray_address: str | None = None,
-              on_run_done: Callable[[RunOutcome], None] | None = None) -> BenchResults:
-    """Execute ``runs`` into ``out`` with the local or the Ray backend; resume what is there."""
+              on_run_done: Callable[[RunOutcome], None] | None = None,
+              on_progress: ProgressCallback | None = None) -> BenchResults:
+    """Execute ``runs`` into ``out`` with the local or the Ray backend; resume what is there.
+
+    ``on_progress`` hears every phase's progress on the local backend; the Ray backend reports
+    whole runs through ``on_run_done`` only."""
     out = Path(out)
     if runs:
         _check_source_checkpoints(runs)
@@ -405,7 +463,7 @@ def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
         outcomes = []
         for run in runs:
             directory = store.run_dir(out, run.task.env_id, run.agent.slug, run.seed)
-            outcomes.append(execute_run(run, directory))
+            outcomes.append(execute_run(run, directory, on_progress=on_progress))
             if on_run_done is not None:
                 on_run_done(outcomes[-1])
     elif backend == "ray":

@@ -133,6 +133,11 @@ def check_bench_settings(out: Path, settings: dict[str, Any]) -> None:
     write_json(path, {"schema_version": SCHEMA_VERSION, **settings})
 
 
+def finished_phases(out: Path) -> int:
+    """How many finished phases ``out`` holds."""
+    return sum(1 for _ in Path(out).glob("*/*/seed_*/*/metrics.json"))
+
+
 def load_records(out: Path) -> list[dict[str, Any]]:
     """All finished run records under ``out``, sorted by env, agent and seed."""
     out = Path(out)

@@ -93,9 +93,20 @@ def test_predict_takes_single_and_batched_observations_and_sb3_evaluate_policy_r
     assert single.shape == (1,) and state is None
     batch, _ = model.predict(np.zeros((4, 3), dtype=np.float32))
     assert batch.shape == (4, 1) and np.all(np.abs(batch) <= 2.0)
-    venv = make_vec_env("PendulumXi-v0", n_envs=2, env_kwargs={"max_episode_steps": 20})
-    mean, std = evaluate_policy(model, venv, n_eval_episodes=2)
-    assert -20 * 16.3 <= mean <= 0.0 and np.isfinite(std)
+    # SB3's evaluate_policy runs MVC as it runs its own models: the returns are those of
+    # stepping the same seeded envs by hand with batched predict.
+    state = model._predict_generator.get_state()
+    venv = make_vec_env("PendulumXi-v0", n_envs=2, env_kwargs={"max_episode_steps": 20}, seed=5)
+    returns, lengths = evaluate_policy(model, venv, n_eval_episodes=2, return_episode_rewards=True)
+    model._predict_generator.set_state(state)
+    by_hand = make_vec_env("PendulumXi-v0", n_envs=2, env_kwargs={"max_episode_steps": 20}, seed=5)
+    obs, totals = by_hand.reset(), np.zeros(2)
+    for _ in range(20):
+        obs, rewards, _, _ = by_hand.step(model.predict(obs, deterministic=True)[0])
+        totals += rewards
+    assert lengths == [20, 20]
+    np.testing.assert_allclose(returns, totals, rtol=1e-6)
+    assert len(set(np.round(returns, 3))) == 2  # two different episodes, both pinned
 
 
 def test_learn_records_episodes_and_evaluations_including_step_zero():

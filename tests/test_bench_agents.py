@@ -181,3 +181,31 @@ def test_tiny_agent_has_the_duck_type_and_round_trips(tmp_path: Path):
     env.reset(seed=5)
     assert evaluate_policy(agent, env, n_eval_episodes=2, warn=False)[0] == again
     assert np.isfinite(mean)
+
+
+def test_a_factory_in_the_working_directory_is_found_as_python_m_would(tmp_path: Path):
+    """The `mvc` console script puts its own folder first on sys.path, not the working directory."""
+    import os
+    import subprocess
+    import sys
+
+    (tmp_path / "my_cwd_agents.py").write_text(
+        "from test_bench_agents import make_tiny_agent\n\n\n"
+        "def make(env, seed, **kwargs):\n    return make_tiny_agent(env, seed)\n")
+    script = Path(sys.executable).parent / "mvc"
+    if not script.exists():
+        pytest.skip("the mvc console script is not installed")
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parent), "COLUMNS": "200"}
+    args = [str(script), "bench", "--agent", "my_cwd_agents:make", "--env", "PendulumXi-v0",
+            "--variant", "hard", "--seeds", "1", "--source-steps", "50", "--target-steps", "50",
+            "--eval-every", "50", "--eval-episodes", "1", "--out", "results"]
+    result = subprocess.run(args, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "results" / "PendulumXi-v0" / "my_cwd_agents-make" / "seed_0" / "hard" /
+            "metrics.json").is_file()
+    # Not found anywhere: the error says where it looked.
+    args[3] = "no_such_cwd_module:make"
+    result = subprocess.run(args, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2
+    said = " ".join(result.stderr.split())
+    assert f"looked in the working directory {tmp_path} and on sys.path" in said

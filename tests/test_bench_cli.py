@@ -55,7 +55,8 @@ def results_dir(tmp_path_factory) -> Path:
     result = runner.invoke(app, ["bench", "--agent", TINY, "--seeds", "2", *SMALL_RUN,
                                  "--out", str(out)])
     assert result.exit_code == 0, result.output
-    assert "2 runs in" in result.output and "6 phases computed, 0 reused" in result.output
+    text = " ".join(result.output.split())
+    assert "2 runs in" in text and "6 phases computed, 0 reused" in text
     return out
 
 
@@ -129,7 +130,8 @@ def test_agent_config_may_name_other_agents_but_not_misspelt_ones(tmp_path: Path
     result = runner.invoke(app, ["bench", *SMALL_RUN, "--agent", TINY, "--agent-config", str(config),
                                  "--out", str(out), "--variant", "hard", "--seeds", "1"])
     assert result.exit_code == 0, result.output
-    assert "1 runs in" in result.output and "2 phases computed, 0 reused" in result.output
+    text = " ".join(result.output.split())
+    assert "1 runs in" in text and "2 phases computed, 0 reused" in text
 
 
 MVC_TINY = ("{transition_hidden: [16], reward_hidden: [16], termination_hidden: [16], "
@@ -205,3 +207,72 @@ def test_eval_takes_any_bench_checkpoint_by_its_recorded_agent_spec(results_dir:
     result = runner.invoke(app, ["eval", str(alone), "--agent", TINY, "--env", "PendulumXi-Hard-v0",
                                  "--episodes", "1", "--seed", "1", "--json"])
     assert json.loads(result.output)["returns"] == curve[-1]["returns"]
+
+
+def test_bench_shows_progress_and_fits_80_columns(tmp_path: Path):
+    import re
+
+    out = tmp_path / "results"
+    result = runner.invoke(app, ["bench", "--agent", TINY, "--seeds", "1", *SMALL_RUN,
+                                 "--variant", "hard", "--out", str(out)], env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert max(len(line) for line in lines) <= 80 and "…" not in result.output
+    # The whole bench's bar at its end: steps done of all, rate and ETA, not cut.
+    assert any(re.search(r" 200/200 [\d,.]+ steps/s ETA 0:00:00$", line) for line in lines), lines
+    text = " ".join(result.output.split())
+    assert f"done: PendulumXi-v0 · {TINY} · seed 0: final source" in text
+    assert "(computed: source, hard)" in text
+
+
+def test_progress_lines_keep_counts_rate_and_eta_at_80_columns():
+    from rich.console import Console
+
+    from mvc_bench.progress import LiveProgress
+
+    console = Console(width=80, record=True, file=open("/dev/null", "w"))  # noqa: SIM115
+    live = LiveProgress(console)
+    task = live.add("InvertedDoublePendulumXi-v0 · myagents:make_fast_agent_variant · seed 2 · "
+                    "harder (3/3)", total=20000, done=0)
+    live.tasks[task].started -= 10.0  # 12000 steps in 10 s
+    live.update(task, done=12000, note="learning")
+    console.print(live._render())
+    lines = console.export_text().splitlines()
+    assert max(len(line) for line in lines) <= 80
+    assert lines[-1].endswith(" 12000/20000 1,200 steps/s ETA 0:00:07")
+    assert "myagents:make_fast_agent_variant" in " ".join(lines)
+
+
+def test_ctrl_c_says_what_was_kept_and_the_command_that_resumes(tmp_path: Path, monkeypatch):
+    import sys
+
+    import test_bench_agents
+
+    out = tmp_path / "results"
+    args = ["bench", "--agent", TINY, "--seeds", "1", *SMALL_RUN, "--variant", "hard",
+            "--out", str(out)]
+    monkeypatch.setattr(sys, "argv", ["mvc", *args])
+    monkeypatch.setitem(test_bench_agents.INTERRUPT, "learn_calls", 0)
+    monkeypatch.setitem(test_bench_agents.INTERRUPT, "stop_at", 3)  # the first chunk on "hard"
+    result = runner.invoke(app, args, env={"COLUMNS": "80"})
+    assert result.exit_code == 130, result.output
+    assert "Traceback" not in result.stderr
+    said = " ".join(result.stderr.split())
+    assert f"the 1 finished phases in {out} are kept" in said
+    assert "the phase that was running starts over. Resume with:" in said
+    command = "  mvc bench " + " ".join(args[1:])
+    assert command in result.stderr.splitlines()  # one line to paste, whatever the width
+    monkeypatch.setitem(test_bench_agents.INTERRUPT, "stop_at", None)
+    resumed = runner.invoke(app, args)
+    assert resumed.exit_code == 0 and "1 phases computed, 1 reused" in " ".join(resumed.output.split())
+
+
+def test_bench_writes_each_phases_evaluations_to_tensorboard(results_dir: Path):
+    pytest.importorskip("tensorboard")
+    from test_cli_agent import _scalars
+
+    run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / "seed_0"
+    for phase in ("source", "hard", "harder"):
+        curve = store.read_json(run / phase / "metrics.json")["curve"]
+        assert _scalars(run / phase / "tensorboard") == {
+            "eval/mean_return": [(p["step"], pytest.approx(p["mean"])) for p in curve]}

@@ -8,18 +8,21 @@ import pytest
 
 import mvc_envs
 from mvc_bench import store
-from mvc_bench.agents import parse_agent_spec
-from mvc_bench.protocol import ProtocolConfig, plan_runs, run_bench
+from mvc_bench.agents import load_agent, parse_agent_spec
+from mvc_bench.protocol import ProtocolConfig, evaluate, plan_runs, run_bench
 
 ray = pytest.importorskip("ray")
 
 
 def _files(out: Path) -> dict[str, object]:
-    """Every file under ``out``: JSON without timing, checkpoints by name only."""
+    """Every file under ``out``: JSON without timing, checkpoints by name only, TensorBoard event
+    files (named by host, time and process) by their folder."""
     found = {}
     for path in sorted(out.rglob("*")):
         if path.is_file():
             rel = str(path.relative_to(out))
+            if path.parent.name == "tensorboard":
+                rel = str(path.parent.relative_to(out) / "events")
             found[rel] = store.strip_timing(store.read_json(path)) if path.suffix == ".json" else None
     return found
 
@@ -40,6 +43,19 @@ def test_ray_and_local_backends_write_identical_results(tmp_path: Path):
     assert sorted(local_files) == sorted(ray_files)
     assert "PendulumXi-v0/sb3-TD3/seed_1/hard/model.zip" in ray_files
     assert local_files == ray_files
-    record = store.read_json(tmp_path / "ray" / "PendulumXi-v0" / "sb3-TD3" / "seed_1" / "results.json")
+    run_dir = tmp_path / "ray" / "PendulumXi-v0" / "sb3-TD3" / "seed_1"
+    record = store.read_json(run_dir / "results.json")
     assert record["timing"]["backend"] == "ray"
-    assert record["phases"]["hard"]["curve"][-1]["mean"] != record["phases"]["hard"]["curve"][0]["mean"]
+    assert {"PendulumXi-v0/sb3-TD3/seed_1/source/tensorboard/events",
+            "PendulumXi-v0/sb3-TD3/seed_1/hard/tensorboard/events"} <= set(ray_files)
+    # The worker trained what the schedule says and shipped the checkpoint it evaluated: its
+    # last point is that checkpoint, evaluated here by the shared protocol.
+    source, hard = record["phases"]["source"], record["phases"]["hard"]
+    assert [p["step"] for p in source["curve"]] == [0, 50, 100]
+    assert [p["agent_steps"] for p in source["curve"]] == [0, 50, 100]
+    assert [p["step"] for p in hard["curve"]] == [0, 50]
+    assert hard["transfer"]["learning_starts"] == {"source": 50, "target": 0}
+    env = task.make("hard")
+    agent = load_agent(spec, str(run_dir / "hard" / "model"), env, 1)
+    assert evaluate(agent, env, 1, 1) == hard["curve"][-1]["returns"]
+    assert hard["curve"][-1]["returns"] != hard["curve"][0]["returns"]  # it did fine-tune

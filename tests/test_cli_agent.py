@@ -62,6 +62,19 @@ def test_train_writes_a_checkpoint_with_metrics(source):
     assert kinds == ["eval:0", "episode:200", "eval:200", "eval:220"]
 
 
+def test_train_progress_keeps_steps_rate_and_eta_at_80_columns(tiny, tmp_path):
+    import re
+
+    result = runner.invoke(app, ["train", "PendulumXi-v0", "--steps", 30, "--config", str(tiny),
+                                 "--out", str(tmp_path / "run"), "--eval-every", 0,
+                                 "--eval-episodes", 1], env={**ENV, "COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert max(len(line) for line in lines) <= 80 and "…" not in result.output
+    assert any(re.search(r" 30/30 [\d,.]+ steps/s ETA 0:00:00$", line) for line in lines), lines
+    assert any(line.startswith("train PendulumXi-v0  return last") for line in lines), lines
+
+
 def test_transfer_to_a_variant_then_eval_as_json(source, tmp_path):
     out = tmp_path / "harder"
     result = mvc("transfer", source, "--variant", "harder", "--steps", 50, "--out", out,
@@ -108,15 +121,32 @@ def test_demo_prints_what_the_library_pipeline_measures(tmp_path, tiny):
         assert [c.strip() for c in row.split("│")[1:5]] == [name, env_id, str(steps), f"{value:.1f}"]
 
 
-def test_help_documents_every_option_with_its_default():
-    for command in ("train", "transfer", "eval", "demo"):
-        result = mvc(command, "--help")
-        assert result.exit_code == 0
-    text = mvc("train", "--help").output
-    for option in ("--xi", "--variant", "--steps", "--seed", "--config", "--out", "--device",
-                   "--eval-every", "--resume", "--overwrite", "--save-buffer"):
-        assert option in text
-    assert "default: 5000" in text
+def test_help_shows_every_option_with_its_whole_text_and_default_at_80_columns():
+    import re
+
+    import click
+    import typer.main
+
+    group = typer.main.get_command(app)
+    for name, command in group.commands.items():
+        raw = runner.invoke(app, [name, "--help"], env={**ENV, "COLUMNS": "80"}).output
+        assert max(len(line) for line in raw.splitlines()) <= 80, name
+        assert "…" not in raw, name  # nothing cut
+        text = _help(name)
+        for param in command.params:
+            if not isinstance(param, click.Option) or param.hidden:
+                continue
+            option = max(param.opts, key=len)
+            assert option in text, (name, option)
+            assert " ".join(param.help.split()) in text, (name, option)  # the whole help text
+            if param.default not in (None, False, []) and param.show_default is not False:
+                assert f"[default: {param.default}]" in text, (name, option, param.default)
+            # The help column is wide enough to read: its first line holds 28 characters or more.
+            line = next(line for line in raw.splitlines() if re.search(rf"\s{option}\s", line))
+            first = line.split(param.help.split()[0], 1)
+            assert len(first) == 2, (name, option, line)
+            shown = (param.help.split()[0] + first[1]).rstrip("│ ")
+            assert len(shown) >= min(28, len(param.help)), (name, option, line)
 
 
 def bad_inputs(source, tiny, tmp_path):
@@ -165,7 +195,7 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     out = tmp_path / "run"
     cmd = [sys.executable, "-m", "cli", "train", "PendulumXi-v0", "--steps", "100000",
            "--config", str(tiny), "--out", str(out), "--eval-every", "0", "--eval-episodes", "1"]
-    env = dict(os.environ, **ENV)
+    env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, cwd=Path(__file__).parents[1])
     assert "Ctrl-C" in proc.stdout.readline()  # the loop is about to start
@@ -173,7 +203,9 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130, stderr
-    assert "Resume with" in stderr and "--resume" in stderr
+    assert "Resume with:" in stderr
+    # The command to paste is one line, not wrapped at 80 columns into two broken ones.
+    assert "  mvc " + " ".join(["train", *cmd[4:], "--resume"]) in stderr.splitlines()
     manifest = read_manifest(out)
     steps = manifest["counters"]["steps"]
     assert manifest["has_replay"]  # needed to resume exactly
@@ -288,3 +320,24 @@ def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
 
     assert " ".join(_TARGET_RULE.split()) in _help("eval")
     assert "otherwise --variant and --xi apply to the env the run started from" in _help("transfer")
+
+
+def _scalars(logdir: Path) -> dict[str, list[tuple[int, float]]]:
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    events = EventAccumulator(str(logdir))
+    events.Reload()
+    return {tag: [(e.step, e.value) for e in events.Scalars(tag)] for tag in events.Tags()["scalars"]}
+
+
+def test_train_writes_tensorboard_scalars_of_its_metrics(source):
+    pytest.importorskip("tensorboard")
+    import csv
+
+    rows = list(csv.DictReader((source / "metrics.csv").open()))
+    scalars = _scalars(source / "tensorboard")
+    assert scalars["train/eval_mean_return"] == [
+        (int(r["step"]), pytest.approx(float(r["eval_mean"]))) for r in rows if r["kind"] == "eval"]
+    assert [s for s, _ in scalars["train/eval_mean_return"]] == [0, 200, 220]
+    assert scalars["train/episode_return"] == [
+        (int(r["step"]), pytest.approx(float(r["return"]))) for r in rows if r["kind"] == "episode"]

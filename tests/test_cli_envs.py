@@ -44,3 +44,37 @@ def test_bad_input_is_one_line_exit_2():
         assert result.exit_code == 2, (args, result.output)
         assert message in result.output
         assert "Traceback" not in result.output
+
+
+def _at_80(*args: str) -> str:
+    result = runner.invoke(app, list(args), env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    assert max(len(line) for line in result.output.splitlines()) <= 80
+    assert "…" not in result.output  # rich marks what it cuts with an ellipsis
+    return result.output
+
+
+def test_suite_fits_80_columns_with_every_env_id_whole():
+    lines = _at_80("suite", "table2").splitlines()
+    for env_id in ("PendulumXi-v0", "InvertedDoublePendulumXi-v0", "HalfCheetahXi-v0"):
+        assert any(f"│ {env_id} " in line for line in lines), env_id
+    row = next(i for i, line in enumerate(lines) if "ReacherXi-v0" in line)
+    assert "density.body1=2000, damping.joint1=2" in lines[row + 2]  # its harder row
+
+
+def test_envs_says_what_a_variant_is_and_keeps_mappings_short():
+    text = _at_80("envs", "HalfCheetahXi-Harder-v0")
+    title = " ".join(text.split("┏")[0].split())
+    assert title == ("HalfCheetahXi-Harder-v0 (HalfCheetahXi-v0 with gravity=-20, "
+                     "damping.bthigh=12, damping.bshin=9, damping.bfoot=6)")
+    assert "reproduces" not in text
+    assert len(text.splitlines()) <= 24  # 38 when each body had a line of its own
+    wide = runner.invoke(app, ["envs", "HalfCheetahXi-Harder-v0"], env={"COLUMNS": "200"}).output
+    rows = {line.split("│")[1].strip(): [c.strip() for c in line.split("│")[2:-1]]
+            for line in wide.splitlines() if line.startswith("│")}
+    # Seven body masses as their range and total; in "this env" only what the variant changes.
+    assert rows["mass"] == ["total mass of the cheetah", "kg",
+                            "0.884519 to 6.25021 (7 entries, total 14)", "="]
+    assert rows["damping"][2:] == ["1.5 to 6 (6 entries, total 22.5)", "bthigh 12, bshin 9, bfoot 6"]
+    assert rows["gravity"][2:] == ["-9.81", "-20"]
+    assert "(reproduces HalfCheetah-v5 at default physics)" in _at_80("envs", "HalfCheetahXi-v0")

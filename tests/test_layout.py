@@ -52,3 +52,17 @@ def test_run_settings_set_threads_and_flush_denormals():
     for bad in (0, -1, 1.5, True):
         with pytest.raises(ValueError, match="threads must be a positive integer"):
             apply_run_settings(bad)
+
+
+def test_ci_runs_the_readmes_test_command_which_lints_before_the_tests():
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    ci = [line for line in (root / ".ci" / "run").read_text().splitlines()
+          if line and not line.startswith("#")]
+    assert ci[-1] == "bash scripts/test.sh"
+    assert "bash scripts/test.sh" in (root / "README.md").read_text()
+    steps = [line for line in (root / "scripts" / "test.sh").read_text().splitlines()
+             if line.startswith((".venv/", "exec ", "bash "))]
+    assert steps == ["bash scripts/setup.sh", ".venv/bin/ruff check .",
+                     'exec .venv/bin/python -m pytest "$@"']
