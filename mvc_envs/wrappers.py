@@ -111,7 +111,8 @@ class XiObservation(gym.ObservationWrapper):
     ``keys`` picks dotted entries of the resolved xi (``"mass.rod"``, ``"gravity"``) or whole
     parameters (``"damping"``); by default every entry. At default physics the appended part is
     all ones. Values are read at every reset, so this composes with ``RandomizedXi`` (put it
-    outside).
+    outside). The appended columns follow the order of ``keys`` (a whole parameter in its
+    elements' order); ``columns`` names them, e.g. ``["mass.rod", "length.rod"]``.
     """
 
     def __init__(self, env: gym.Env, keys: Sequence[str] | None = None) -> None:
@@ -123,11 +124,14 @@ class XiObservation(gym.ObservationWrapper):
         if keys is None:
             self.keys = list(defaults)
         else:
-            self.keys = [k for k in defaults if any(k == key or k.startswith(f"{key}.") for key in keys)]
+            self.keys = list(dict.fromkeys(
+                k for key in keys for k in defaults if k == key or k.startswith(f"{key}.")))
             missing = [key for key in keys if not any(
                 k == key or k.startswith(f"{key}.") for k in defaults)]
             if missing:
                 raise ValueError(f"unknown xi keys {missing}; valid: {', '.join(defaults)}")
+        self.columns = list(self.keys)
+        """The names of the appended observation columns, in order."""
         self._defaults = np.array([defaults[k] for k in self.keys])
         # A zero default (e.g. the pendulum's damping) is shown as the raw value.
         self._defaults[self._defaults == 0] = 1.0

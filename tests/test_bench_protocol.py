@@ -120,3 +120,26 @@ def test_ppo_after_the_switch_has_its_exploration_reset(tmp_path: Path):
     prepare_transfer(model, spec, TASK.make("hard"), 1, None)
     assert torch.all(model.policy.log_std == 0.0)
     assert model.get_env().get_attr("xi")[0] == _xi("hard") != _xi(None)
+
+
+def test_an_agent_that_stopped_early_on_ctrl_c_stops_the_bench():
+    """MVC finishes its episode on Ctrl-C and returns from learn early, marking itself
+    interrupted: the bench must stop rather than count the short chunk as whole."""
+    from mvc_bench.protocol import _learn
+
+    class Stopped:
+        interrupted = False
+
+        def learn(self, total_timesteps, reset_num_timesteps=True):
+            self.interrupted = True
+
+    with pytest.raises(KeyboardInterrupt):
+        _learn(Stopped(), 10, first=True)
+
+    class Finished(Stopped):
+        def learn(self, total_timesteps, reset_num_timesteps=True):
+            self.steps = total_timesteps
+
+    agent = Finished()
+    _learn(agent, 10, first=True)
+    assert agent.steps == 10

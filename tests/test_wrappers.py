@@ -61,6 +61,11 @@ def test_xi_observation_is_ones_at_default_and_tracks_changes():
     assert obs[3] == 3.0 and rand.observation_space.contains(obs)
     with pytest.raises(ValueError, match="unknown xi keys"):
         XiObservation(gym.make("PendulumXi-v0"), keys=["density"])
+    # The columns follow the order asked for, and are named.
+    env = XiObservation(gym.make("PendulumXi-v0", mass=2.0, length=0.5), keys=["length", "mass"])
+    assert env.columns == ["length.rod", "mass.rod"]
+    obs, _ = env.reset(seed=0)
+    np.testing.assert_allclose(obs[3:], [0.5, 2.0])
 
 
 def test_make_vec_one_xi_per_sub_env():
