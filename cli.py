@@ -451,11 +451,12 @@ def eval_(
             phase_dir, metrics, start = phase
             manifest = {"env_id": metrics["env_id"], "source_env_id": start}
             spec = parse_agent_spec(agent or metrics["agent"]["spec"], metrics["agent"]["kwargs"])
+            model_path = phase_dir / store.CHECKPOINT
         elif agent not in (None, "mvc"):
             spec = parse_agent_spec(agent)
             if env is None:
                 fail(f"{checkpoint} has no bench record beside it: give its env with --env")
-            manifest, phase_dir = {"env_id": env}, checkpoint.parent
+            manifest, model_path = {"env_id": env}, checkpoint
         else:
             spec = None
     except ValueError as exc:
@@ -473,7 +474,7 @@ def eval_(
         model = _load_model(checkpoint, target, device)
     else:
         try:
-            model = load_agent(spec, str(phase_dir / store.CHECKPOINT), target, seed)
+            model = load_agent(spec, str(model_path), target, seed)
         except Exception as exc:  # a third-party load can fail in any way; say which file
             fail(f"cannot load {checkpoint} as {spec.text}: {' '.join(str(exc).split())}")
     returns = evaluate(model, target, episodes, seed)
