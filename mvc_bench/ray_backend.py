@@ -35,6 +35,21 @@ def _run_in_scratch(run: RunSpec, files: dict[str, bytes]) -> tuple[dict[str, by
         return store.pack_dir(directory), outcome
 
 
+def init_ray(address: str | None = None) -> Any:
+    """The `ray` module, initialised: joined to ``address``, or already running, or a local
+    instance with this machine's cores whose workers run at the driver's priority."""
+    ray = _import_ray()
+    if not ray.is_initialized():
+        if address is None:
+            # Ray's raylet starts workers at niceness 15 unless told otherwise; on a machine
+            # shared with anything else, a bench's runs then get a fraction of their cores.
+            os.environ.setdefault("RAY_worker_niceness", "0")
+            ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, log_to_driver=False)
+    return ray
+
+
 def run_with_ray(runs: list[RunSpec], out: Path, address: str | None = None,
                  on_run_done: Callable[[RunOutcome], None] | None = None) -> list[RunOutcome]:
     """Run every run as a Ray task and write results as each finishes (so a stop keeps them).
@@ -42,12 +57,7 @@ def run_with_ray(runs: list[RunSpec], out: Path, address: str | None = None,
     Joins the cluster at ``address`` (``auto`` or ``HOST:PORT``), or an already initialised Ray,
     or starts a local one with this machine's cores.
     """
-    ray = _import_ray()
-    if not ray.is_initialized():
-        if address is None:
-            ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
-        else:
-            ray.init(address=address, log_to_driver=False)
+    ray = init_ray(address)
     remote = ray.remote(num_cpus=1, max_retries=0)(_run_in_scratch)
     pending: dict[Any, int] = {}
     for index, run in enumerate(runs):

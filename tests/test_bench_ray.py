@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -10,6 +11,7 @@ import mvc_envs
 from mvc_bench import store
 from mvc_bench.agents import load_agent, parse_agent_spec
 from mvc_bench.protocol import ProtocolConfig, evaluate, plan_runs, run_bench
+from mvc_bench.ray_backend import init_ray
 
 ray = pytest.importorskip("ray")
 
@@ -33,11 +35,14 @@ def test_ray_and_local_backends_write_identical_results(tmp_path: Path):
     config = ProtocolConfig(source_steps=100, target_steps=50, eval_every=50, eval_episodes=1)
     runs = plan_runs([task], [spec], [1], config, variants=["hard"], suite="table2")
     local = run_bench(runs, tmp_path / "local")
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    init_ray()  # a local instance, as `mvc bench --backend ray` starts it
     try:
         remote = run_bench(runs, tmp_path / "ray", backend="ray")
+        # Its workers run at the driver's priority, not at Ray's default niceness of 15.
+        niceness = ray.get(ray.remote(lambda: os.nice(0)).remote())
     finally:
         ray.shutdown()
+    assert niceness == os.nice(0)
     assert len(remote.computed) == len(local.computed) == 2
     local_files, ray_files = _files(tmp_path / "local"), _files(tmp_path / "ray")
     assert sorted(local_files) == sorted(ray_files)
