@@ -43,11 +43,11 @@ invpend() {  # Table 3 and Fig. 3 on InvertedPendulumXi-v0: 6 agents x 3 seeds, 
         --target-steps 2000 --eval-every 1000 --eval-episodes 2 --out results/table3_invpend
 }
 
-cheetah() {  # the bigger task at a reduced budget: HalfCheetahXi-v0 -> Harder, 1 seed
+cheetah() {  # the bigger task at a reduced budget: HalfCheetahXi-v0 -> Harder, 3 seeds (Ray: 2 at once)
     # shellcheck disable=SC2046
     "$MVC" bench --env HalfCheetahXi-v0 --variant harder $(agents mvc sb3:TD3) \
-        --agent-config "$DATA/cheetah/agents.yaml" --seeds 1 --source-steps 20000 \
-        --target-steps 5000 --eval-every 5000 --eval-episodes 2 --out results/cheetah
+        --agent-config "$DATA/cheetah/agents.yaml" --seeds 3 --source-steps 20000 \
+        --target-steps 5000 --eval-every 5000 --eval-episodes 5 --backend ray --out results/cheetah
 }
 
 cheetah_full() {  # the paper's scale, for a bigger machine: RAY_ADDRESS=auto joins a cluster
