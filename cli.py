@@ -128,6 +128,24 @@ def suite(
         cells += [_kwargs(task.targets[v]) if v in task.targets else "-" for v in targets]
         table.add_row(task.env_id, *cells)
     console.print(table)
+    _print_changes(data)
+
+
+def _print_changes(data: Any) -> None:
+    """Each target's changes to the model, default -> target, as read back from both models."""
+    from mvc_envs.catalog import changes
+
+    console.print("What each target changes in the model (default -> target, read back from it):")
+    for task in data.tasks.values():
+        try:
+            source = changes(task.env_id, task.source)
+            lines = {v: changes(task.env_id, task.xi(v)) for v in task.targets}
+        except ValueError:  # a registered id that is not an mvc_envs env: its keywords say it all
+            continue
+        console.print(f"  [bold]{task.env_id}[/]", highlight=False)
+        for name, diff in {**({"source": source} if task.source else {}), **lines}.items():
+            text = ", ".join(f"{k} {_summary(a)} -> {_summary(b)}" for k, (a, b) in diff.items())
+            console.print(f"    {name}: {text or 'no change'}", highlight=False)
 
 
 def _kwargs(xi: dict) -> str:

@@ -6,17 +6,22 @@
     env = gym.make("PendulumXi-v0", mass=2, length=2)
     env = gym.make("HalfCheetahXi-v0", gravity=-20, damping={"bthigh": 12})
     env = gym.make("ReacherXi-Harder-v0")             # a Table 2 variant by id
+    env = gym.make("dmc/CheetahRunXi-Harder-v0")      # a dm_control suite task, dmc suite variant
     env.unwrapped.xi                                  # the resolved parameters actually applied
     mvc_envs.suites.load("table2")                    # the Hard / Harder suite as data
 
 Ids: PendulumXi-v0, ReacherXi-v0, InvertedPendulumXi-v0, InvertedDoublePendulumXi-v0,
-HalfCheetahXi-v0, each also as ``-Hard-v0`` and ``-Harder-v0``. This package does not import torch.
+HalfCheetahXi-v0, and the dm_control suite's dmc/PendulumSwingupXi-v0, dmc/CartpoleBalanceXi-v0,
+dmc/CartpoleSwingupXi-v0, dmc/AcrobotSwingupXi-v0, dmc/ReacherEasyXi-v0, dmc/ReacherHardXi-v0,
+dmc/CheetahRunXi-v0, dmc/WalkerWalkXi-v0, dmc/HopperHopXi-v0 (``mvc_envs.dmc``), each also as
+``-Hard-v0`` and ``-Harder-v0``. This package imports neither torch nor, until a ``dmc/`` id is
+made, dm_control.
 """
 
 from __future__ import annotations
 
 from mvc_envs import suites
-from mvc_envs.registration import ENVS, reference_id, register_envs
+from mvc_envs.registration import ENVS, VARIANT_SUITES, reference_id, register_envs
 from mvc_envs.wrappers import Choice, LogUniform, RandomizedXi, Uniform, XiObservation, make_vec
 from mvc_envs.xi import PARAMETERS, flatten_xi, parse_xi, unflatten_xi
 
@@ -41,9 +46,12 @@ __all__ = [
 ENV_IDS: list[str] = register_envs()
 
 
-def variant_id(env_id: str, variant: str, suite: str = "table2") -> str:
+def variant_id(env_id: str, variant: str, suite: str | None = None) -> str:
     """The registered id of a suite variant: ``("PendulumXi-v0", "harder") -> "PendulumXi-Harder-v0"``.
 
-    Raises ``ValueError`` naming the valid env ids or variants.
+    ``suite`` defaults to the shipped suite that registers the env's variants (``table2``, or
+    ``dmc`` for the dm_control ids). Raises ``ValueError`` naming the valid env ids or variants.
     """
+    if suite is None:
+        suite = next((s for s in VARIANT_SUITES if env_id in suites.load(s).tasks), VARIANT_SUITES[0])
     return suites.load(suite).task(env_id).variant_id(variant)

@@ -1,4 +1,4 @@
-"""``XiEnv``: the mixin that gives a MuJoCo env its physics parameters.
+"""``XiEnv``: the mixin that gives a MuJoCo env its physics parameters (``XiParameters``: what all share).
 
 The model edit stays apart from the task: a subclass of a Gymnasium MuJoCo env (or of
 ``MujocoEnv`` itself) adds this mixin first and declares its ``physics`` schema; reward,
@@ -37,46 +37,29 @@ def _accepted_keywords(cls: type) -> frozenset[str]:
     return frozenset(names)
 
 
-class XiEnv:
-    """Mixin for MuJoCo envs whose physics is set from the MJCF model at construction.
+class XiParameters:
+    """What every Xi env has, whatever simulates it: a schema, a request, a model built from them.
 
-    Physics keywords (``gravity``, ``mass``, ``length``, ``damping``, ``density``, ``friction``;
-    those the env's ``physics`` schema lists) are taken out of the constructor's keywords; all
-    other keywords go to the env this mixin extends, unchanged.
+    A subclass declares ``env_id`` and its ``physics`` schema and sets ``fullpath`` (its MJCF
+    file) before the first ``_compile``; ``build_model`` then edits and compiles the model, and
+    ``xi``, ``default_xi`` and ``xi_request`` report on it. ``XiEnv`` (Gymnasium's MuJoCo envs)
+    and ``mvc_envs.dmc.DmcXiEnv`` (the dm_control suite) are the two simulators built on it.
     """
 
     physics: ClassVar[PhysicsSchema]
     env_id: ClassVar[str]
+    fullpath: str
 
-    def fixed_keywords(self) -> dict[str, Any]:
-        """Constructor keywords of the class below that this env sets itself (none by default).
-
-        A user may not pass these, nor ``model_path`` and ``observation_space``, which the
-        Gymnasium v5 envs set themselves.
-        """
-        return {}
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
+    def _take_request(self, kwargs: dict[str, Any], valid: frozenset[str]) -> dict[str, Any]:
+        """Pop the physics keywords out of ``kwargs``; ``ValueError`` for any keyword not in ``valid``."""
         request = {k: kwargs.pop(k) for k in list(kwargs) if k in PARAMETERS}
-        fixed = self.fixed_keywords()
-        valid = _accepted_keywords(type(self)) - {"model_path", "observation_space", *fixed}
         for key in kwargs:
             if key not in valid:
                 raise ValueError(
                     f"unknown keyword {key!r} for {self.env_id}; physics parameters: "
                     f"{', '.join(self.physics.params)}; env keywords: {', '.join(sorted(valid))}"
                 )
-        self._xi_request = request
-        super().__init__(*args, **fixed, **kwargs)
-        # Record what this class received, physics included, so pickling and deepcopy rebuild it.
-        utils.EzPickle.__init__(self, *args, **kwargs, **request)
-
-    def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
-        model = self._compile(self._xi_request)
-        # As MujocoEnv does: grow the offscreen framebuffer to the render size, never shrink it.
-        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
-        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
-        return model, mujoco.MjData(model)
+        return request
 
     def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
         self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
@@ -96,6 +79,39 @@ class XiEnv:
     def xi_request(self) -> dict[str, Any]:
         """The physics keywords this env was built from (what the user asked for)."""
         return _copy(self._xi_request)
+
+
+class XiEnv(XiParameters):
+    """Mixin for MuJoCo envs whose physics is set from the MJCF model at construction.
+
+    Physics keywords (``gravity``, ``mass``, ``length``, ``damping``, ``density``, ``friction``;
+    those the env's ``physics`` schema lists) are taken out of the constructor's keywords; all
+    other keywords go to the env this mixin extends, unchanged.
+    """
+
+    def fixed_keywords(self) -> dict[str, Any]:
+        """Constructor keywords of the class below that this env sets itself (none by default).
+
+        A user may not pass these, nor ``model_path`` and ``observation_space``, which the
+        Gymnasium v5 envs set themselves.
+        """
+        return {}
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        fixed = self.fixed_keywords()
+        valid = _accepted_keywords(type(self)) - {"model_path", "observation_space", *fixed}
+        request = self._take_request(kwargs, valid)
+        self._xi_request = request
+        super().__init__(*args, **fixed, **kwargs)
+        # Record what this class received, physics included, so pickling and deepcopy rebuild it.
+        utils.EzPickle.__init__(self, *args, **kwargs, **request)
+
+    def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        model = self._compile(self._xi_request)
+        # As MujocoEnv does: grow the offscreen framebuffer to the render size, never shrink it.
+        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
+        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
+        return model, mujoco.MjData(model)
 
     def set_xi(self, request: dict[str, Any]) -> None:
         """Rebuild the model from a new request (all of it; unnamed parameters return to default).

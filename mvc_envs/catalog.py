@@ -8,7 +8,7 @@ from typing import Any
 import gymnasium as gym
 
 from mvc_envs.registration import ENVS, reference_id
-from mvc_envs.xi import PARAMETERS
+from mvc_envs.xi import PARAMETERS, flatten_xi
 
 
 @dataclass(frozen=True)
@@ -72,3 +72,15 @@ def describe(env_id: str, xi: dict[str, Any] | None = None) -> EnvInfo:
         return EnvInfo(env_id, base, reference_id(base), kwargs, params)
     finally:
         env.close()
+
+
+def changes(env_id: str, xi: dict[str, Any] | None = None) -> dict[str, tuple[Any, Any]]:
+    """What ``gym.make(env_id, **xi)`` changes in the model: dotted key -> (default, value).
+
+    Both sides are read back from compiled models, so this states what the simulator really runs
+    with (a longer link that keeps its density is heavier too, and says so).
+    """
+    info = describe(env_id, xi)
+    default = flatten_xi({p.name: p.default for p in info.parameters})
+    value = flatten_xi({p.name: p.value for p in info.parameters})
+    return {k: (default[k], v) for k, v in value.items() if v != default[k]}

@@ -108,9 +108,10 @@ def set_friction(spec: mujoco.MjSpec, friction: Mapping[str, float]) -> None:
 def set_length(spec: mujoco.MjSpec, lengths: Mapping[str, float], links: Mapping[str, str]) -> None:
     """Stretch link bodies to new lengths, moving what hangs off their far end along with it.
 
-    The link geom's ``fromto`` end moves along the link; child bodies and sites are shifted by the
-    same displacement so the model stays connected. Geom-derived inertia follows from the new
-    geometry; an explicit inertial is rescaled as a uniform rod (centre of mass x f, inertia x f^2).
+    The link geom's ``fromto`` end moves along the link; child bodies, sites and the body's geoms
+    centred on that end are shifted by the same displacement so the model stays connected.
+    Geom-derived inertia follows from the new geometry; an explicit inertial is rescaled as a
+    uniform rod (centre of mass x f, inertia x f^2).
     """
     for body_name, length in lengths.items():
         body = spec.body(body_name)
@@ -123,6 +124,10 @@ def set_length(spec: mujoco.MjSpec, lengths: Mapping[str, float], links: Mapping
             child.pos = np.asarray(child.pos) + shift
         for site in body.sites:
             site.pos = np.asarray(site.pos) + shift
+        for geom in body.geoms:
+            # A geom centred on the far end (the dm_control pendulum's bob) hangs off it too.
+            if geom.name != links[body_name] and np.allclose(geom.pos, end):
+                geom.pos = np.asarray(geom.pos) + shift
         if body.explicitinertial:
             body.ipos = np.asarray(body.ipos) * factor
             body.inertia = np.asarray(body.inertia) * factor**2

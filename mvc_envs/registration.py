@@ -1,4 +1,4 @@
-"""Register the Xi envs and their ``table2`` variants with Gymnasium."""
+"""Register the Xi envs and their suite variants (``table2``, ``dmc``) with Gymnasium."""
 
 from __future__ import annotations
 
@@ -18,6 +18,27 @@ ENVS: dict[str, tuple[str, str]] = {
     "HalfCheetahXi-v0": ("mvc_envs.mujoco_envs:HalfCheetahXiEnv", "HalfCheetah-v5"),
 }
 
+# The dm_control suite (mvc_envs/dmc.py, which imports dm_control only when one of them is made):
+# Xi id -> (entry point, the Shimmy id of the suite task it reproduces at default physics).
+DMC_ENVS: dict[str, tuple[str, str]] = {
+    f"dmc/{cls}Xi-v0": (f"mvc_envs.dmc:{cls}XiEnv", f"dm_control/{domain}-{task}-v0")
+    for cls, domain, task in [
+        ("PendulumSwingup", "pendulum", "swingup"),
+        ("CartpoleBalance", "cartpole", "balance"),
+        ("CartpoleSwingup", "cartpole", "swingup"),
+        ("AcrobotSwingup", "acrobot", "swingup"),
+        ("ReacherEasy", "reacher", "easy"),
+        ("ReacherHard", "reacher", "hard"),
+        ("CheetahRun", "cheetah", "run"),
+        ("WalkerWalk", "walker", "walk"),
+        ("HopperHop", "hopper", "hop"),
+    ]
+}
+ENVS.update(DMC_ENVS)
+
+VARIANT_SUITES = ("table2", "dmc")
+"""The shipped suites whose targets are registered as ``<Name>-<Variant>-v0`` ids."""
+
 
 def reference_id(env_id: str) -> str:
     """The Gymnasium env an Xi env reproduces at default parameters."""
@@ -29,22 +50,25 @@ def register_envs() -> list[str]:
     for env_id in ENVS:
         _register(env_id, env_id, {})
     ids = list(ENVS)
-    # Variants second: the suite file names its tasks by the (now registered) base ids.
-    for env_id, task in suites.load("table2").tasks.items():
-        for variant, xi in task.targets.items():
-            ids.append(_register(suites.variant_env_id(env_id, variant), env_id, xi))
+    # Variants second: the suite files name their tasks by the (now registered) base ids.
+    for suite in VARIANT_SUITES:
+        for env_id, task in suites.load(suite).tasks.items():
+            for variant, xi in task.targets.items():
+                ids.append(_register(suites.variant_env_id(env_id, variant), env_id, xi))
     return ids
 
 
 def _register(new_id: str, env_id: str, kwargs: dict) -> str:
     entry_point, reference = ENVS[env_id]
     if new_id not in gym.registry:
-        ref = gym.spec(reference)
+        # A dm_control task ends its episodes itself and has no reward threshold, as Shimmy
+        # registers it (whose ids exist only once shimmy, and so dm_control, is imported).
+        ref = None if env_id in DMC_ENVS else gym.spec(reference)
         gym.register(
             id=new_id,
             entry_point=entry_point,
-            max_episode_steps=ref.max_episode_steps,
-            reward_threshold=ref.reward_threshold,
+            max_episode_steps=ref and ref.max_episode_steps,
+            reward_threshold=ref and ref.reward_threshold,
             kwargs=dict(kwargs),
         )
     return new_id

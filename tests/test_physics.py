@@ -136,7 +136,8 @@ def test_set_xi_rebuilds_and_bad_request_leaves_env_unchanged():
 
 
 def test_ids_cover_every_env_and_variant():
-    assert len(mvc_envs.ENV_IDS) == 15
+    # Each base id with its Hard and Harder ids: 5 Gymnasium MuJoCo tasks, 9 dm_control tasks.
+    assert len(mvc_envs.ENV_IDS) == 3 * len(mvc_envs.ENVS) == 42
     assert mvc_envs.variant_id("HalfCheetahXi-v0", "harder") == "HalfCheetahXi-Harder-v0"
     with pytest.raises(ValueError, match="valid: hard, harder"):
         mvc_envs.variant_id("HalfCheetahXi-v0", "hardest")

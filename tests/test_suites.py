@@ -119,7 +119,7 @@ def test_malformed_suite_files_are_refused(tmp_path, text, message):
 
 
 def test_unknown_suite_name():
-    with pytest.raises(ValueError, match="unknown suite 'table9'; shipped suites: table2"):
+    with pytest.raises(ValueError, match="unknown suite 'table9'; shipped suites: dmc, .*table2"):
         suites.load("table9")
     with pytest.raises(ValueError, match="does not exist"):
         suites.load("/no/such/suite.yaml")

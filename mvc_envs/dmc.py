@@ -1,0 +1,490 @@
+"""The dm_control suite with settable physics: ``dmc/<Domain><Task>Xi-v0``.
+
+Each id is one task of ``dm_control.suite``: the domain's own ``Physics`` subclass and ``Task``,
+with the time limit and control time step its loader uses, on a model that
+``mvc_envs.physics.build_model`` builds from the suite's own MJCF file (the one mechanism of every
+Xi env: same keywords, same checks, same ``ValueError``s). With no physics keyword the model is
+the suite's model bit for bit, and the env is ``suite.load(domain, task)`` step for step.
+
+The Gymnasium side is Shimmy's ``DmControlCompatibilityV0``, as Farama's ``dm_control/...`` ids
+use it: its action space, seeding (``reset(seed=s)`` reseeds the task's ``RandomState`` exactly
+as ``task_kwargs={"random": s}`` does), step conversion (``terminated`` when the task ends with
+discount 0, ``truncated`` at the time limit) and rendering. On top of it this module flattens the
+observation ``Dict`` into one ``Box``, in dm_control's key order, so that an SB3 ``MlpPolicy``
+takes it; ``flatten_observation=False`` keeps the ``Dict``.
+
+This module imports dm_control and Shimmy (about a second, once); ``import mvc_envs`` does not
+import it: only making a ``dmc/`` id does.
+"""
+
+from __future__ import annotations
+
+import importlib
+import warnings
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, ClassVar
+
+import mujoco
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import EzPickle
+
+from mvc_envs.base import XiParameters
+from mvc_envs.xi import PARAMETERS, PhysicsSchema
+
+try:
+    with warnings.catch_warnings():
+        # Without a display, dm_control's probe of GLFW warns; offscreen rendering needs
+        # MUJOCO_GL=egl or osmesa anyway (see the README), so the warning tells nobody anything.
+        warnings.filterwarnings("ignore", message=".*DISPLAY environment variable is missing.*")
+        from dm_control import suite
+        from dm_control.mujoco import wrapper
+        from dm_control.rl import control
+        from shimmy.dm_control_compatibility import DmControlCompatibilityV0
+        from shimmy.utils.dm_env import dm_env_step2gym_step
+except ImportError as exc:
+    raise ImportError(
+        f"the dmc/ ids need dm-control and shimmy, dependencies of mvc-transfer that are not "
+        f"importable here ({exc}); install them with: pip install 'dm-control>=1.0.20' 'shimmy>=2.0.1'"
+    ) from exc
+
+SUITE_DIR = Path(suite.__file__).parent
+
+TASK_KEYWORDS = ("random", "time_limit")
+"""``task_kwargs`` a suite task takes, as in ``suite.load(domain, task, task_kwargs=...)``."""
+ENVIRONMENT_KEYWORDS = ("control_timestep", "n_sub_steps", "flat_observation", "legacy_step")
+"""``environment_kwargs`` of ``control.Environment``, as in ``suite.load(..., environment_kwargs=...)``."""
+
+
+@dataclass(frozen=True)
+class SuiteTask:
+    """One task of ``dm_control.suite`` as its loader function builds it.
+
+    These mirror the loader functions (``cartpole.swingup`` builds ``Balance(swing_up=True,
+    sparse=False)`` with a 10 s limit, ...); the tests hold every id to ``suite.load`` step for step.
+    """
+
+    domain: str
+    name: str
+    task_class: str
+    """Class of the domain module that is the task."""
+    time_limit: float
+    """Episode length, s (the loader's default ``time_limit``)."""
+    task_arguments: dict[str, Any] = field(default_factory=dict)
+    """Keywords the loader passes to the task class, besides ``random``."""
+    control_timestep: float | None = None
+    """Seconds per env step where the loader sets one; else one physics step per env step."""
+
+    @property
+    def model_path(self) -> str:
+        """The domain's MJCF file, which ``get_model_and_assets`` reads (its includes resolve beside it)."""
+        return str(SUITE_DIR / f"{self.domain}.xml")
+
+
+class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
+    """A dm_control suite task with settable physics, as a Gymnasium env (one subclass per id).
+
+    ## Keywords
+    | Keyword               | Default | Meaning                                                      |
+    |-----------------------|---------|--------------------------------------------------------------|
+    | physics keywords      | -       | those of the domain (its class docstring; ``mvc envs``)      |
+    | `flatten_observation` | True    | one ``Box``: the observation's entries raveled and concatenated in dm_control's key order; False: Shimmy's ``Dict`` (keys in dm_control's order) |
+    | `task_kwargs`         | None    | as ``suite.load``'s: ``random`` (seed of the task's ``RandomState``), ``time_limit`` (s) |
+    | `environment_kwargs`  | None    | as ``suite.load``'s: ``control_timestep``, ``n_sub_steps``, ``flat_observation``, ``legacy_step`` |
+    | `visualize_reward`    | False   | as ``suite.load``'s: colour the bodies by the reward         |
+    | `render_mode`         | None    | ``"rgb_array"``, ``"depth_array"``, ``"multi_camera"`` or ``"human"`` (Shimmy's) |
+    | `render_kwargs`       | None    | ``width``, ``height``, ``camera_id`` of ``physics.render``   |
+
+    ## Spaces, rewards, episode end
+    The task's own: actions in [-1, 1] (float64), rewards in [0, 1]; an episode ends at the time
+    limit (``truncated``; 1000 steps for every task here) or, where the task ends it, with discount
+    0 (``terminated``). The discount is in ``info["timestep.discount"]``. ``gym.make`` adds no
+    ``TimeLimit``: the task keeps time itself, as with Shimmy's ids.
+
+    With ``flatten_observation`` the observation is a float64 ``Box(-inf, inf)``; its layout, key
+    by key, is ``observation_keys`` (with each key's shape in ``observation_shapes``).
+    """
+
+    suite_task: ClassVar[SuiteTask]
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["human", "rgb_array", "depth_array", "multi_camera"],
+        "render_fps": 100,
+    }
+
+    def __init__(
+        self,
+        flatten_observation: bool = True,
+        task_kwargs: dict[str, Any] | None = None,
+        environment_kwargs: dict[str, Any] | None = None,
+        visualize_reward: bool = False,
+        render_mode: str | None = None,
+        render_kwargs: dict[str, Any] | None = None,
+        **physics: Any,
+    ) -> None:
+        valid = frozenset({"flatten_observation", "task_kwargs", "environment_kwargs",
+                           "visualize_reward", "render_mode", "render_kwargs"})
+        request = self._take_request(physics, valid)
+        task_kwargs, environment_kwargs = dict(task_kwargs or {}), dict(environment_kwargs or {})
+        _check_keys("task_kwargs", task_kwargs, TASK_KEYWORDS, self.env_id)
+        _check_keys("environment_kwargs", environment_kwargs, ENVIRONMENT_KEYWORDS, self.env_id)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode {render_mode!r} for {self.env_id}; valid: None, "
+                             f"{', '.join(self.metadata['render_modes'])}")
+        self.fullpath = self.suite_task.model_path
+        self._xi_request = request
+        self._environment_kwargs = environment_kwargs
+        self._time_limit = task_kwargs.get("time_limit", self.suite_task.time_limit)
+        model = self._compile(request)
+        task = self._make_task(task_kwargs.get("random"))
+        if visualize_reward:
+            task.visualize_reward = True
+        self.metadata = dict(self.metadata)  # Shimmy writes render_fps into it: keep that per env
+        DmControlCompatibilityV0.__init__(self, self._environment(model, task), render_mode, render_kwargs)
+        self.metadata["render_fps"] = round(1.0 / self._env.control_timestep())
+        self.flatten_observation = bool(flatten_observation)
+        spec = self._env.observation_spec()
+        self.observation_keys: tuple[str, ...] = tuple(spec)
+        self.observation_shapes: dict[str, tuple[int, ...]] = {k: tuple(v.shape) for k, v in spec.items()}
+        if self.flatten_observation:
+            size = sum(int(np.prod(s)) for s in self.observation_shapes.values())
+            self.observation_space = spaces.Box(-np.inf, np.inf, (size,), np.float64)
+        else:
+            # Shimmy's Dict sorts its keys; keep dm_control's order, the order of each observation.
+            self.observation_space = spaces.Dict(
+                OrderedDict((k, self.observation_space[k]) for k in self.observation_keys))
+        # Record what this class received, physics included, so pickling and deepcopy rebuild it.
+        EzPickle.__init__(self, flatten_observation=flatten_observation, task_kwargs=task_kwargs,
+                          environment_kwargs=environment_kwargs, visualize_reward=visualize_reward,
+                          render_mode=render_mode, render_kwargs=render_kwargs, **request)
+
+    def _make_task(self, random: Any) -> Any:
+        domain = importlib.import_module(f"dm_control.suite.{self.suite_task.domain}")
+        task_class = getattr(domain, self.suite_task.task_class)
+        return task_class(**self.suite_task.task_arguments, random=random)
+
+    def _environment(self, model: mujoco.MjModel, task: Any) -> control.Environment:
+        """The loader's ``control.Environment`` around ``model``: its Physics class, limit, time step."""
+        domain = importlib.import_module(f"dm_control.suite.{self.suite_task.domain}")
+        physics = domain.Physics.from_model(wrapper.MjModel(model))
+        timestep = {} if self.suite_task.control_timestep is None else {
+            "control_timestep": self.suite_task.control_timestep}
+        return control.Environment(physics, task, time_limit=self._time_limit,
+                                   **{**timestep, **self._environment_kwargs})
+
+    @property
+    def dm_physics(self) -> Any:
+        """The dm_control ``Physics`` this env steps (``physics`` here is the schema, as on every Xi env)."""
+        return self._env.physics
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        """Start an episode; ``seed`` reseeds the task's ``RandomState`` (Shimmy's reset)."""
+        obs, info = super().reset(seed=seed, options=options)
+        return (_flatten(obs) if self.flatten_observation else obs), info
+
+    def step(self, action: np.ndarray) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        """One control step of the task, as Shimmy's step, with the observation flattened."""
+        if not self.flatten_observation:
+            return super().step(action)
+        timestep = self._env.step(action)
+        # Shimmy's conversion of all but the observation: its copy of the observation dict costs
+        # more than flattening it, and the Box is all that is returned.
+        _, reward, terminated, truncated, info = dm_env_step2gym_step(timestep._replace(observation=()))
+        if self.render_mode == "human":
+            self.viewer.render(self.render_mode)
+        return _flatten(timestep.observation), reward, terminated, truncated, info
+
+    def set_xi(self, request: dict[str, Any]) -> None:
+        """Rebuild the model from a new request (all of it; unnamed parameters return to default).
+
+        The task, and so its random state, is kept; call ``reset`` afterwards. A bad request raises
+        ``ValueError`` and leaves the env as it was.
+        """
+        model = self._compile(request)
+        old = self._env
+        self._env = self._environment(model, old.task)
+        old.physics.free()
+        self._xi_request = dict(request)
+        self._ezpickle_kwargs = {
+            **{k: v for k, v in self._ezpickle_kwargs.items() if k not in PARAMETERS},
+            **request,
+        }
+
+
+def _flatten(observation: dict[str, Any]) -> np.ndarray:
+    """The entries of a dm_control observation, each raveled, in its (dm_control's) key order."""
+    return np.concatenate(tuple(observation.values()), axis=None)
+
+
+def _check_keys(name: str, given: dict[str, Any], valid: tuple[str, ...], env_id: str) -> None:
+    unknown = sorted(set(given) - set(valid))
+    if unknown:
+        raise ValueError(f"unknown {name} {', '.join(map(repr, unknown))} for {env_id}; "
+                         f"valid: {', '.join(valid)}")
+
+
+# --- the domains: one schema each ----------------------------------------------------------------
+
+
+class PendulumXiEnv(DmcXiEnv):
+    """The dm_control pendulum with settable physics.
+
+    A pole on a hinge with a 1 kg bob at its end (the pole itself is massless); contacts are off.
+
+    | Parameter  | Scalar form means                      | Default | Mapping keys |
+    |------------|----------------------------------------|---------|--------------|
+    | `gravity`  | z-component of gravity, m/s^2          | -9.81   | - (or a 3-vector) |
+    | `mass`     | mass of the pole body (its bob), kg    | 1       | pole         |
+    | `length`   | length of the pole, hinge to bob, m    | 0.5     | pole         |
+    | `damping`  | damping of the hinge, N*m*s/rad        | 0.1     | hinge        |
+
+    A longer pole carries the bob to its new end. ``dmc`` suite: Hard doubles the mass (1 -> 2);
+    Harder also doubles the length (0.5 -> 1), as Table 2 does for Pendulum.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "length", "damping"),
+        mass_bodies=("pole",),
+        links={"pole": "pole"},
+        damping_joints=("hinge",),
+        scalar_doc={"mass": "mass of the pole body (its bob)", "length": "length of the pole, hinge to bob",
+                    "damping": "damping of the hinge"},
+    )
+
+
+class CartpoleXiEnv(DmcXiEnv):
+    """The dm_control cart-pole with settable physics.
+
+    A 1 kg cart on a rail with a 0.1 kg, 1 m pole on a hinge; contacts are off.
+
+    | Parameter  | Scalar form means                         | Default | Mapping keys       |
+    |------------|-------------------------------------------|---------|--------------------|
+    | `gravity`  | z-component of gravity, m/s^2             | -9.81   | - (or a 3-vector)  |
+    | `mass`     | mass of the pole, kg                      | 0.1     | cart, pole_1       |
+    | `length`   | length of the pole, m                     | 1       | pole_1             |
+    | `damping`  | damping of both joints (N*s/m for the slider) | slider 5e-4, hinge_1 2e-6 | slider, hinge_1 |
+
+    ``dmc`` suite: Hard sets gravity to -15; Harder sets gravity to -20 and damps the slider
+    (0.5 N*s/m) and the hinge (0.01 N*m*s/rad): the defaults are near zero, so doubling them, as
+    Table 2 does for InvertedPendulum, would change nothing.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "length", "damping"),
+        mass_bodies=("pole_1",),
+        links={"pole_1": "pole_1"},
+        damping_joints=("slider", "hinge_1"),
+        scalar_doc={"mass": "mass of the pole", "length": "length of the pole",
+                    "damping": "damping of both joints (slider, hinge_1)"},
+    )
+
+
+class AcrobotXiEnv(DmcXiEnv):
+    """The dm_control acrobot with settable physics.
+
+    Two 1 kg, 1 m arms; only the elbow is actuated; constraints are off.
+
+    | Parameter  | Scalar form means                       | Default | Mapping keys          |
+    |------------|-----------------------------------------|---------|-----------------------|
+    | `gravity`  | z-component of gravity, m/s^2           | -9.81   | - (or a 3-vector)     |
+    | `mass`     | total mass of the two arms, kg          | 2       | upper_arm, lower_arm  |
+    | `length`   | length of each arm, m                   | 1       | upper_arm, lower_arm  |
+    | `damping`  | damping of both joints, N*m*s/rad       | 0.05    | shoulder, elbow       |
+
+    A longer upper arm carries the lower one with it; the target stays at 4 m.
+    ``dmc`` suite: Hard sets gravity to -15; Harder sets gravity to -20 and doubles the damping of
+    both joints (0.05 -> 0.1), as Table 2 does for InvertedDoublePendulum.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "length", "damping"),
+        mass_bodies=("upper_arm", "lower_arm"),
+        links={"upper_arm": "upper_arm", "lower_arm": "lower_arm"},
+        damping_joints=("shoulder", "elbow"),
+        scalar_doc={"mass": "total mass of the two arms", "length": "length of each arm",
+                    "damping": "damping of both joints (shoulder, elbow)"},
+    )
+
+
+class ReacherXiEnv(DmcXiEnv):
+    """The dm_control two-link reacher with settable physics.
+
+    A planar arm (``arm`` 0.12 m, ``hand`` 0.1 m, a ``finger`` sphere); contacts are off.
+
+    | Parameter  | Scalar form means                          | Default | Mapping keys       |
+    |------------|--------------------------------------------|---------|--------------------|
+    | `gravity`  | z-component of gravity, m/s^2 (the arm is planar) | -9.81 | - (or a 3-vector) |
+    | `mass`     | total mass of the arm (arm, hand, finger), kg | 0.0817 | arm, hand, finger |
+    | `length`   | length of each link (arm, hand), m         | 0.12, 0.1 | arm, hand        |
+    | `damping`  | damping of both joints, N*m*s/rad          | 0.01    | shoulder, wrist    |
+    | `density`  | density of every geom, kg/m^3              | 1000    | arm, hand, finger  |
+
+    Stretching a link moves the next body along it (the finger keeps its 0.02 m offset).
+    ``dmc`` suite: Hard doubles the density of ``hand`` (1000 -> 2000); Harder also doubles the
+    damping of ``wrist`` (0.01 -> 0.02), as Table 2 does for Reacher's second link.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "length", "damping", "density"),
+        mass_bodies=("arm", "hand", "finger"),
+        links={"arm": "arm", "hand": "hand"},
+        damping_joints=("shoulder", "wrist"),
+        scalar_doc={"gravity": "z-component of gravity (the arm is planar)",
+                    "mass": "total mass of the arm (arm, hand, finger)",
+                    "length": "length of each link (arm, hand)", "damping": "damping of both joints"},
+    )
+
+
+class CheetahXiEnv(DmcXiEnv):
+    """The dm_control cheetah with settable physics.
+
+    | Parameter  | Scalar form means                                | Default | Mapping keys       |
+    |------------|--------------------------------------------------|---------|--------------------|
+    | `gravity`  | z-component of gravity, m/s^2                    | -9.81   | - (or a 3-vector)  |
+    | `mass`     | total mass of the cheetah, kg                    | 14      | torso, bthigh, bshin, bfoot, fthigh, fshin, ffoot |
+    | `damping`  | damping of the six leg joints, N*m*s/rad         | bthigh 6, bshin 4.5, bfoot 3, fthigh 4.5, fshin 3, ffoot 1.5 | the six joints |
+    | `density`  | density of every geom, kg/m^3                    | ~661    | the seven bodies   |
+    | `friction` | sliding friction of every geom (ground included) | 0.4 (ground 1) | any geom name |
+
+    As in ``HalfCheetahXi-v0``, the compiler rescales all masses to 14 kg (``settotalmass``); a
+    mass or density edit folds that rescaling into the densities first, so the edit holds.
+    ``dmc`` suite: Hard sets gravity to -15; Harder sets gravity to -20 and doubles the damping of
+    the back leg (bthigh 6 -> 12, bshin 4.5 -> 9, bfoot 3 -> 6), as Table 2 does for HalfCheetah.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density", "friction"),
+        mass_bodies=("torso", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"),
+        damping_joints=("bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"),
+        scalar_doc={"mass": "total mass of the cheetah", "damping": "damping of the six leg joints",
+                    "friction": "sliding friction of every geom (ground included)"},
+    )
+
+
+class WalkerXiEnv(DmcXiEnv):
+    """The dm_control planar walker with settable physics.
+
+    | Parameter  | Scalar form means                                | Default | Mapping keys       |
+    |------------|--------------------------------------------------|---------|--------------------|
+    | `gravity`  | z-component of gravity, m/s^2                    | -9.81   | - (or a 3-vector)  |
+    | `mass`     | total mass of the walker, kg                     | 28.54   | torso and each leg's thigh, leg, foot |
+    | `damping`  | damping of the six leg joints, N*m*s/rad         | 0.1     | right_hip, right_knee, right_ankle, left_hip, left_knee, left_ankle |
+    | `density`  | density of every geom, kg/m^3                    | 1000    | the seven bodies   |
+    | `friction` | sliding friction of every geom (floor included)  | 0.7     | any geom name      |
+
+    The root joints (rootz, rootx, rooty) are not among the damped joints. ``dmc`` suite: Hard sets
+    gravity to -15; Harder sets gravity to -20 and doubles the damping of the right leg's three
+    joints (0.1 -> 0.2), as Table 2 does for the cheetah's back leg.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density", "friction"),
+        mass_bodies=("torso", "right_thigh", "right_leg", "right_foot", "left_thigh", "left_leg",
+                     "left_foot"),
+        damping_joints=("right_hip", "right_knee", "right_ankle", "left_hip", "left_knee",
+                        "left_ankle"),
+        scalar_doc={"mass": "total mass of the walker", "damping": "damping of the six leg joints",
+                    "friction": "sliding friction of every geom (floor included)"},
+    )
+
+
+class HopperXiEnv(DmcXiEnv):
+    """The dm_control planar hopper with settable physics.
+
+    | Parameter  | Scalar form means                                | Default | Mapping keys       |
+    |------------|--------------------------------------------------|---------|--------------------|
+    | `gravity`  | z-component of gravity, m/s^2                    | -9.81   | - (or a 3-vector)  |
+    | `mass`     | total mass of the hopper, kg                     | 12.44   | torso, pelvis, thigh, calf, foot |
+    | `length`   | length of the thigh and of the calf, m           | 0.33, 0.32 | thigh, calf     |
+    | `damping`  | damping of the four leg joints, N*m*s/rad        | 0.05    | waist, hip, knee, ankle |
+    | `density`  | density of every geom, kg/m^3                    | 1000    | the five bodies    |
+    | `friction` | sliding friction of every geom (floor included)  | 1       | any geom name      |
+
+    A longer thigh or calf carries what hangs below it. The root joints are not damped.
+    ``dmc`` suite: Hard sets gravity to -15; Harder sets gravity to -20 and doubles the damping of
+    the four leg joints (0.05 -> 0.1).
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "length", "damping", "density", "friction"),
+        mass_bodies=("torso", "pelvis", "thigh", "calf", "foot"),
+        links={"thigh": "thigh", "calf": "calf"},
+        damping_joints=("waist", "hip", "knee", "ankle"),
+        scalar_doc={"mass": "total mass of the hopper", "length": "length of the thigh and of the calf",
+                    "damping": "damping of the four leg joints",
+                    "friction": "sliding friction of every geom (floor included)"},
+    )
+
+
+# --- the tasks: one id each ------------------------------------------------------------------------
+
+
+class PendulumSwingupXiEnv(PendulumXiEnv):
+    """``dmc/PendulumSwingupXi-v0``: ``suite.load("pendulum", "swingup")`` with settable physics."""
+
+    env_id = "dmc/PendulumSwingupXi-v0"
+    suite_task = SuiteTask("pendulum", "swingup", "SwingUp", time_limit=20)
+
+
+class CartpoleBalanceXiEnv(CartpoleXiEnv):
+    """``dmc/CartpoleBalanceXi-v0``: ``suite.load("cartpole", "balance")`` with settable physics."""
+
+    env_id = "dmc/CartpoleBalanceXi-v0"
+    suite_task = SuiteTask("cartpole", "balance", "Balance", time_limit=10,
+                           task_arguments={"swing_up": False, "sparse": False})
+
+
+class CartpoleSwingupXiEnv(CartpoleXiEnv):
+    """``dmc/CartpoleSwingupXi-v0``: ``suite.load("cartpole", "swingup")`` with settable physics."""
+
+    env_id = "dmc/CartpoleSwingupXi-v0"
+    suite_task = SuiteTask("cartpole", "swingup", "Balance", time_limit=10,
+                           task_arguments={"swing_up": True, "sparse": False})
+
+
+class AcrobotSwingupXiEnv(AcrobotXiEnv):
+    """``dmc/AcrobotSwingupXi-v0``: ``suite.load("acrobot", "swingup")`` with settable physics."""
+
+    env_id = "dmc/AcrobotSwingupXi-v0"
+    suite_task = SuiteTask("acrobot", "swingup", "Balance", time_limit=10,
+                           task_arguments={"sparse": False})
+
+
+class ReacherEasyXiEnv(ReacherXiEnv):
+    """``dmc/ReacherEasyXi-v0``: ``suite.load("reacher", "easy")`` with settable physics."""
+
+    env_id = "dmc/ReacherEasyXi-v0"
+    suite_task = SuiteTask("reacher", "easy", "Reacher", time_limit=20,
+                           task_arguments={"target_size": 0.05})
+
+
+class ReacherHardXiEnv(ReacherXiEnv):
+    """``dmc/ReacherHardXi-v0``: ``suite.load("reacher", "hard")`` with settable physics."""
+
+    env_id = "dmc/ReacherHardXi-v0"
+    suite_task = SuiteTask("reacher", "hard", "Reacher", time_limit=20,
+                           task_arguments={"target_size": 0.015})
+
+
+class CheetahRunXiEnv(CheetahXiEnv):
+    """``dmc/CheetahRunXi-v0``: ``suite.load("cheetah", "run")`` with settable physics."""
+
+    env_id = "dmc/CheetahRunXi-v0"
+    suite_task = SuiteTask("cheetah", "run", "Cheetah", time_limit=10)
+
+
+class WalkerWalkXiEnv(WalkerXiEnv):
+    """``dmc/WalkerWalkXi-v0``: ``suite.load("walker", "walk")`` with settable physics."""
+
+    env_id = "dmc/WalkerWalkXi-v0"
+    suite_task = SuiteTask("walker", "walk", "PlanarWalker", time_limit=25,
+                           task_arguments={"move_speed": 1}, control_timestep=0.025)
+
+
+class HopperHopXiEnv(HopperXiEnv):
+    """``dmc/HopperHopXi-v0``: ``suite.load("hopper", "hop")`` with settable physics."""
+
+    env_id = "dmc/HopperHopXi-v0"
+    suite_task = SuiteTask("hopper", "hop", "Hopper", time_limit=20,
+                           task_arguments={"hopping": True}, control_timestep=0.02)

@@ -1,0 +1,55 @@
+# The dm_control suite's tasks with Hard / Harder targets in the spirit of Table 2: Hard changes one
+# physical property a little, Harder changes it more and adds a second one. Where a task has a
+# counterpart in Table 2, the same change (pendulum: mass, then mass and length; reacher: the second
+# link's density, then also its joint's damping; cheetah: gravity, then gravity and the back leg's
+# damping); elsewhere gravity, then gravity and damping. Values are keyword arguments of gym.make
+# (absolute, SI units); each domain's class docstring in mvc_envs/dmc.py says what they mean.
+name: dmc
+description: dm_control suite tasks with Hard / Harder targets in the spirit of Table 2.
+tasks:
+  dmc/PendulumSwingupXi-v0:
+    source: {}
+    targets:
+      hard: {mass: 2.0}                     # the bob, 1 -> 2 kg
+      harder: {mass: 2.0, length: 1.0}      # and the pole, 0.5 -> 1 m
+  dmc/CartpoleBalanceXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      # The defaults (slider 5e-4, hinge 2e-6) are near zero: doubling them would change nothing.
+      harder: {gravity: -20.0, damping: {slider: 0.5, hinge_1: 0.01}}
+  dmc/CartpoleSwingupXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {slider: 0.5, hinge_1: 0.01}}
+  dmc/AcrobotSwingupXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: 0.1}                  # both joints, 0.05 -> 0.1
+  dmc/ReacherEasyXi-v0:
+    source: {}
+    targets:
+      hard: {density: {hand: 2000.0}}                         # the second link, 1000 -> 2000
+      harder: {density: {hand: 2000.0}, damping: {wrist: 0.02}}   # and its joint, 0.01 -> 0.02
+  dmc/ReacherHardXi-v0:
+    source: {}
+    targets:
+      hard: {density: {hand: 2000.0}}
+      harder: {density: {hand: 2000.0}, damping: {wrist: 0.02}}
+  dmc/CheetahRunXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {bthigh: 12.0, bshin: 9.0, bfoot: 6.0}}
+  dmc/WalkerWalkXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {right_hip: 0.2, right_knee: 0.2, right_ankle: 0.2}}
+  dmc/HopperHopXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: 0.1}                  # the four leg joints, 0.05 -> 0.1
