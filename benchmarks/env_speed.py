@@ -1,6 +1,6 @@
 """Steps/s and construction time of each Xi env beside its reference env, measured in one run.
 
-    python benchmarks/env_speed.py [--steps 5000] [--rounds 7]
+    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--family all|gym|dmc]
 
 Per env, stepped with the same pre-drawn random actions in interleaved rounds (medians over
 rounds; ratios are Xi / reference):
@@ -13,6 +13,17 @@ rounds; ratios are Xi / reference):
 
 Construction is ``gym.make`` + ``reset``, median of ``--rounds * 3`` builds, at default and at
 Harder physics, against the reference's ``gym.make``.
+
+The dm_control ids (``dmc/...``) get a table of their own, against ``suite.load`` and Shimmy's
+wrapper of it (``gym.make("dm_control/<domain>-<task>-v0")``), all stepped by the same actions:
+
+- ``xi`` (the id's default ``Box`` observation) vs ``shimmy`` (its ``Dict``): the issue's target;
+- ``xi`` vs ``shimmy+flat``: Shimmy's env under Gymnasium's ``FlattenObservation``, the same
+  ``Box`` an SB3 ``MlpPolicy`` needs;
+- ``xi-dict`` (``flatten_observation=False``) vs ``shimmy``: the same ``Dict``;
+- construction (no reset): ``gym.make`` of the id at default and at ``dmc`` Harder physics vs
+  ``suite.load(domain, task)``, after one warm-up build of each (dm_control's import, the cached
+  model facts).
 """
 
 from __future__ import annotations
@@ -25,6 +36,7 @@ import gymnasium as gym
 import numpy as np
 
 import mvc_envs
+from mvc_envs.registration import DMC_ENVS
 
 
 def steps_per_second(env: gym.Env, actions: np.ndarray) -> float:
@@ -64,10 +76,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--family", choices=("all", "gym", "dmc"), default="all",
+                        help="the Gymnasium MuJoCo ids, the dm_control ids, or both")
     args = parser.parse_args()
+    if args.family != "gym":
+        dmc_table(args.steps, args.rounds)
+        if args.family == "dmc":
+            return
+        print()
 
     rows = []
-    for base in mvc_envs.ENVS:
+    for base in [env_id for env_id in mvc_envs.ENVS if env_id not in DMC_ENVS]:
         ids = {"xi": base, "xi-harder": mvc_envs.variant_id(base, "harder"),
                "ref": mvc_envs.reference_id(base)}
         envs = {k: gym.make(v) for k, v in ids.items()}
@@ -100,6 +119,51 @@ def main() -> None:
             f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}{b['xi-harder']:>10.2f}"
             f"{b['xi-harder'] / b['ref']:>7.2f}"
         )
+
+
+def seconds(build) -> float:
+    start = time.perf_counter()
+    env = build()
+    elapsed = time.perf_counter() - start
+    env.close()
+    return elapsed
+
+
+def dmc_table(steps: int, rounds: int) -> None:
+    """The dm_control ids beside ``suite.load`` and Shimmy's env of it."""
+    import shimmy  # noqa: F401 - registers the dm_control/... ids
+    from dm_control import suite
+    from gymnasium.wrappers import FlattenObservation
+
+    header = (f"{'env':<28}{'shimmy':>9}{'+flat':>9}{'xi':>9}{'xi-dict':>9}{'xi/shimmy':>11}"
+              f"{'xi/+flat':>10}{'dict/shimmy':>12}{'load ms':>9}{'xi ms':>7}{'ratio':>7}"
+              f"{'harder ms':>10}{'ratio':>7}")
+    print(header)
+    for base, (_, shimmy_id) in DMC_ENVS.items():
+        domain, task = shimmy_id.removeprefix("dm_control/").removesuffix("-v0").split("-")
+        harder = mvc_envs.variant_id(base, "harder")
+        envs = {"shimmy": gym.make(shimmy_id), "+flat": FlattenObservation(gym.make(shimmy_id)),
+                "xi": gym.make(base), "xi-dict": gym.make(base, flatten_observation=False)}
+        builds = {"load": lambda d=domain, t=task: suite.load(d, t), "xi": lambda b=base: gym.make(b),
+                  "harder": lambda h=harder: gym.make(h)}
+        space = envs["xi"].action_space
+        actions = np.random.default_rng(0).uniform(space.low, space.high, size=(steps, *space.shape))
+        speeds: dict[str, list[float]] = {k: [] for k in envs}
+        times: dict[str, list[float]] = {k: [] for k in builds}
+        for build in builds.values():
+            seconds(build)  # warm-up
+        for _ in range(rounds):
+            for k, env in envs.items():
+                speeds[k].append(steps_per_second(env, actions))
+            for _ in range(3):
+                for k, build in builds.items():
+                    times[k].append(seconds(build))
+        s = {k: statistics.median(v) for k, v in speeds.items()}
+        b = {k: statistics.median(v) * 1e3 for k, v in times.items()}
+        print(f"{base:<28}{s['shimmy']:>9.0f}{s['+flat']:>9.0f}{s['xi']:>9.0f}{s['xi-dict']:>9.0f}"
+              f"{s['xi'] / s['shimmy']:>11.3f}{s['xi'] / s['+flat']:>10.3f}"
+              f"{s['xi-dict'] / s['shimmy']:>12.3f}{b['load']:>9.2f}{b['xi']:>7.2f}"
+              f"{b['xi'] / b['load']:>7.2f}{b['harder']:>10.2f}{b['harder'] / b['load']:>7.2f}")
 
 
 if __name__ == "__main__":

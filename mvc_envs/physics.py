@@ -201,8 +201,10 @@ def _mass_factors(
         return {b: d / facts.default_xi["density"][b] for b, d in targets.items()}
     masses = facts.default_masses
     stretched = _per_element(request.get("length", {}), tuple(schema.links))
-    if any(not spec.body(b).explicitinertial for b in stretched):
-        # Stretched links changed their geom-derived masses: read the current ones.
+    if any(not spec.body(b).explicitinertial and math.isnan(spec.geom(schema.links[b]).mass)
+           for b in stretched):
+        # Stretched links changed their geom-derived masses: read the current ones. (A link geom
+        # of explicit mass, as the dm_control pendulum's, keeps it: no second compile.)
         current = compile_spec(spec.copy())
         masses = {b: float(current.body(b).mass[0]) for b in masses}
     mass = request["mass"]
