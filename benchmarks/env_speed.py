@@ -31,6 +31,8 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from collections.abc import Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -63,13 +65,33 @@ def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
     return env
 
 
-def build_seconds(env_id: str) -> float:
+def build_seconds(build: Callable[[], Any]) -> float:
     start = time.perf_counter()
-    env = gym.make(env_id)
-    env.reset(seed=0)
+    env = build()
     elapsed = time.perf_counter() - start
     env.close()
     return elapsed
+
+
+def make_and_reset(env_id: str) -> gym.Env:
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    return env
+
+
+def measure(envs: dict[str, gym.Env], builds: dict[str, Callable[[], Any]], actions: np.ndarray,
+            rounds: int) -> tuple[dict[str, float], dict[str, float]]:
+    """Median steps/s of each env and median ms of each build, over interleaved rounds."""
+    speeds: dict[str, list[float]] = {k: [] for k in envs}
+    times: dict[str, list[float]] = {k: [] for k in builds}
+    for _ in range(rounds):
+        for k, env in envs.items():
+            speeds[k].append(steps_per_second(env, actions))
+        for _ in range(3):
+            for k, build in builds.items():
+                times[k].append(build_seconds(build))
+    return ({k: statistics.median(v) for k, v in speeds.items()},
+            {k: statistics.median(v) * 1e3 for k, v in times.items()})
 
 
 def main() -> None:
@@ -94,16 +116,8 @@ def main() -> None:
         space = envs["ref"].action_space
         rng = np.random.default_rng(0)
         actions = rng.uniform(space.low, space.high, size=(args.steps, *space.shape)).astype(np.float32)
-        speeds: dict[str, list[float]] = {k: [] for k in envs}
-        builds: dict[str, list[float]] = {k: [] for k in ids}
-        for _ in range(args.rounds):
-            for k, env in envs.items():
-                speeds[k].append(steps_per_second(env, actions))
-            for _ in range(3):
-                for k, env_id in ids.items():
-                    builds[k].append(build_seconds(env_id))
-        med = {k: statistics.median(v) for k, v in speeds.items()}
-        bmed = {k: statistics.median(v) * 1e3 for k, v in builds.items()}
+        builds = {k: (lambda i=env_id: make_and_reset(i)) for k, env_id in ids.items()}
+        med, bmed = measure(envs, builds, actions, args.rounds)
         rows.append((base, ids["ref"], med, bmed))
 
     header = (
@@ -119,14 +133,6 @@ def main() -> None:
             f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}{b['xi-harder']:>10.2f}"
             f"{b['xi-harder'] / b['ref']:>7.2f}"
         )
-
-
-def seconds(build) -> float:
-    start = time.perf_counter()
-    env = build()
-    elapsed = time.perf_counter() - start
-    env.close()
-    return elapsed
 
 
 def dmc_table(steps: int, rounds: int) -> None:
@@ -148,18 +154,9 @@ def dmc_table(steps: int, rounds: int) -> None:
                   "harder": lambda h=harder: gym.make(h)}
         space = envs["xi"].action_space
         actions = np.random.default_rng(0).uniform(space.low, space.high, size=(steps, *space.shape))
-        speeds: dict[str, list[float]] = {k: [] for k in envs}
-        times: dict[str, list[float]] = {k: [] for k in builds}
         for build in builds.values():
-            seconds(build)  # warm-up
-        for _ in range(rounds):
-            for k, env in envs.items():
-                speeds[k].append(steps_per_second(env, actions))
-            for _ in range(3):
-                for k, build in builds.items():
-                    times[k].append(seconds(build))
-        s = {k: statistics.median(v) for k, v in speeds.items()}
-        b = {k: statistics.median(v) * 1e3 for k, v in times.items()}
+            build_seconds(build)  # warm-up
+        s, b = measure(envs, builds, actions, rounds)
         print(f"{base:<28}{s['shimmy']:>9.0f}{s['+flat']:>9.0f}{s['xi']:>9.0f}{s['xi-dict']:>9.0f}"
               f"{s['xi'] / s['shimmy']:>11.3f}{s['xi'] / s['+flat']:>10.3f}"
               f"{s['xi-dict'] / s['shimmy']:>12.3f}{b['load']:>9.2f}{b['xi']:>7.2f}"
