@@ -20,6 +20,7 @@ import it: only making a ``dmc/`` id does.
 from __future__ import annotations
 
 import importlib
+import os
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass, field
@@ -194,6 +195,18 @@ class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
         if self.render_mode == "human":
             self.viewer.render(self.render_mode)
         return _flatten(timestep.observation), reward, terminated, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        """Shimmy's render (``physics.render`` with ``render_kwargs``), with a hint where GL is missing."""
+        try:
+            return super().render()
+        except mujoco.FatalError as exc:
+            if os.environ.get("MUJOCO_GL"):
+                raise
+            raise RuntimeError(
+                "dm_control found no OpenGL context to render with: without a display, set "
+                "MUJOCO_GL=egl (or osmesa) before dm_control is imported, that is before the first "
+                "dmc/ id is made") from exc
 
     def set_xi(self, request: dict[str, Any]) -> None:
         """Rebuild the model from a new request (all of it; unnamed parameters return to default).

@@ -217,6 +217,24 @@ def test_randomized_xi_observation_and_vector_envs():
     assert masses == [1.0, 2.0]
 
 
+def test_set_xi_rebuilds_keeps_the_task_and_a_bad_request_changes_nothing():
+    import pickle
+
+    env = gym.make("dmc/ReacherEasyXi-v0").unwrapped
+    task = env.task
+    env.set_xi({"damping": {"wrist": 0.05}})
+    assert env.task is task and env.dm_physics.named.model.dof_damping["wrist"] == 0.05
+    with pytest.raises(ValueError, match="unknown joint 'elbow' in damping"):
+        env.set_xi({"damping": {"elbow": 1.0}})
+    assert env.xi_request == {"damping": {"wrist": 0.05}} and env.xi["damping"]["wrist"] == 0.05
+    assert pickle.loads(pickle.dumps(env)).xi == env.xi
+    # Rebuilt and reseeded, it is the env made with that physics.
+    made = gym.make("dmc/ReacherEasyXi-v0", damping={"wrist": 0.05})
+    np.testing.assert_array_equal(env.reset(seed=9)[0], made.reset(seed=9)[0])
+    for action in np.random.default_rng(3).uniform(-1, 1, (100, 2)):
+        np.testing.assert_array_equal(env.step(action)[0], made.step(action)[0])
+
+
 def test_variants_are_registered_from_the_dmc_suite():
     dmc = mvc_envs.suites.load("dmc")
     assert list(dmc.tasks) == list(DMC_ENVS)
@@ -274,6 +292,23 @@ def test_rgb_array_equals_the_suite_render():
         pytest.skip(f"no offscreen OpenGL here (MUJOCO_GL=egl or osmesa): {proc.stdout}")
     # Gravity changes nothing before the first step: the same picture after the rebuild.
     assert proc.stdout.splitlines() == ["(48, 64, 3) uint8 True True", "True"]
+
+
+@pytest.mark.skipif(bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")),
+                    reason="with a display, rendering without MUJOCO_GL works")
+def test_rendering_headless_without_mujoco_gl_says_what_to_set():
+    proc = _run(
+        "import os, gymnasium as gym, mvc_envs\n"
+        "os.environ.pop('MUJOCO_GL', None)\n"
+        "env = gym.make('dmc/PendulumSwingupXi-v0', render_mode='rgb_array')\n"
+        "env.reset(seed=0)\n"
+        "try:\n"
+        "    env.render()\n"
+        "except RuntimeError as exc:\n"
+        "    print(exc)\n",
+        MUJOCO_GL="")
+    assert proc.returncode == 0, proc.stderr
+    assert "set MUJOCO_GL=egl (or osmesa) before dm_control is imported" in proc.stdout
 
 
 def test_mvc_bench_runs_sb3_and_mvc_on_a_dmc_id(tmp_path: Path):
