@@ -24,6 +24,10 @@ wrapper of it (``gym.make("dm_control/<domain>-<task>-v0")``), all stepped by th
 - construction (no reset): ``gym.make`` of the id at default and at ``dmc`` Harder physics vs
   ``suite.load(domain, task)``, after one warm-up build of each (dm_control's import, the cached
   model facts).
+
+This table is timed in process CPU time (``time.process_time``), not wall time, and each ratio is
+the median of the per-round ratios: on a shared machine the wall clock also counts the time the
+process waits for a core, which moved these rates by ±30 % between runs.
 """
 
 from __future__ import annotations
@@ -41,14 +45,15 @@ import mvc_envs
 from mvc_envs.registration import DMC_ENVS
 
 
-def steps_per_second(env: gym.Env, actions: np.ndarray) -> float:
+def steps_per_second(env: gym.Env, actions: np.ndarray, clock: Callable[[], float] = time.perf_counter
+                     ) -> float:
     env.reset(seed=0)
-    start = time.perf_counter()
+    start = clock()
     for a in actions:
         _, _, term, trunc, _ = env.step(a)
         if term or trunc:
             env.reset()
-    return len(actions) / (time.perf_counter() - start)
+    return len(actions) / (clock() - start)
 
 
 def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
@@ -65,10 +70,10 @@ def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
     return env
 
 
-def build_seconds(build: Callable[[], Any]) -> float:
-    start = time.perf_counter()
+def build_seconds(build: Callable[[], Any], clock: Callable[[], float] = time.perf_counter) -> float:
+    start = clock()
     env = build()
-    elapsed = time.perf_counter() - start
+    elapsed = clock() - start
     env.close()
     return elapsed
 
@@ -80,18 +85,22 @@ def make_and_reset(env_id: str) -> gym.Env:
 
 
 def measure(envs: dict[str, gym.Env], builds: dict[str, Callable[[], Any]], actions: np.ndarray,
-            rounds: int) -> tuple[dict[str, float], dict[str, float]]:
-    """Median steps/s of each env and median ms of each build, over interleaved rounds."""
+            rounds: int, clock: Callable[[], float] = time.perf_counter
+            ) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+    """Steps/s of each env and ms of each build (the median of 3) in each of ``rounds`` rounds, in
+    which every env and every build takes its turn, so that a change of load hits all alike."""
     speeds: dict[str, list[float]] = {k: [] for k in envs}
     times: dict[str, list[float]] = {k: [] for k in builds}
     for _ in range(rounds):
         for k, env in envs.items():
-            speeds[k].append(steps_per_second(env, actions))
+            speeds[k].append(steps_per_second(env, actions, clock))
+        builds_ms: dict[str, list[float]] = {k: [] for k in builds}
         for _ in range(3):
             for k, build in builds.items():
-                times[k].append(build_seconds(build))
-    return ({k: statistics.median(v) for k, v in speeds.items()},
-            {k: statistics.median(v) * 1e3 for k, v in times.items()})
+                builds_ms[k].append(build_seconds(build, clock) * 1e3)
+        for k, v in builds_ms.items():
+            times[k].append(statistics.median(v))
+    return speeds, times
 
 
 def main() -> None:
@@ -117,7 +126,9 @@ def main() -> None:
         rng = np.random.default_rng(0)
         actions = rng.uniform(space.low, space.high, size=(args.steps, *space.shape)).astype(np.float32)
         builds = {k: (lambda i=env_id: make_and_reset(i)) for k, env_id in ids.items()}
-        med, bmed = measure(envs, builds, actions, args.rounds)
+        speeds, times = measure(envs, builds, actions, args.rounds)
+        med = {k: statistics.median(v) for k, v in speeds.items()}
+        bmed = {k: statistics.median(v) for k, v in times.items()}
         rows.append((base, ids["ref"], med, bmed))
 
     header = (
@@ -136,15 +147,16 @@ def main() -> None:
 
 
 def dmc_table(steps: int, rounds: int) -> None:
-    """The dm_control ids beside ``suite.load`` and Shimmy's env of it."""
+    """The dm_control ids beside ``suite.load`` and Shimmy's env of it, in CPU time."""
     import shimmy  # noqa: F401 - registers the dm_control/... ids
     from dm_control import suite
     from gymnasium.wrappers import FlattenObservation
 
-    header = (f"{'env':<28}{'shimmy':>9}{'+flat':>9}{'xi':>9}{'xi-dict':>9}{'xi/shimmy':>11}"
-              f"{'xi/+flat':>10}{'dict/shimmy':>12}{'load ms':>9}{'xi ms':>7}{'ratio':>7}"
-              f"{'harder ms':>10}{'ratio':>7}")
-    print(header)
+    pairs = {"xi/shimmy": ("xi", "shimmy"), "xi/+flat": ("xi", "+flat"),
+             "dict/shimmy": ("xi-dict", "shimmy")}
+    print(f"{'env':<28}{'shimmy':>8}{'+flat':>8}{'xi':>8}{'xi-dict':>8}"
+          + "".join(f"{name:>12}" for name in pairs)
+          + f"{'load ms':>9}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}")
     for base, (_, shimmy_id) in DMC_ENVS.items():
         domain, task = shimmy_id.removeprefix("dm_control/").removesuffix("-v0").split("-")
         harder = mvc_envs.variant_id(base, "harder")
@@ -156,11 +168,18 @@ def dmc_table(steps: int, rounds: int) -> None:
         actions = np.random.default_rng(0).uniform(space.low, space.high, size=(steps, *space.shape))
         for build in builds.values():
             build_seconds(build)  # warm-up
-        s, b = measure(envs, builds, actions, rounds)
-        print(f"{base:<28}{s['shimmy']:>9.0f}{s['+flat']:>9.0f}{s['xi']:>9.0f}{s['xi-dict']:>9.0f}"
-              f"{s['xi'] / s['shimmy']:>11.3f}{s['xi'] / s['+flat']:>10.3f}"
-              f"{s['xi-dict'] / s['shimmy']:>12.3f}{b['load']:>9.2f}{b['xi']:>7.2f}"
-              f"{b['xi'] / b['load']:>7.2f}{b['harder']:>10.2f}{b['harder'] / b['load']:>7.2f}")
+        speeds, times = measure(envs, builds, actions, rounds, clock=time.process_time)
+        s = {k: statistics.median(v) for k, v in speeds.items()}
+        b = {k: statistics.median(v) for k, v in times.items()}
+
+        def paired(a: str, c: str, values: dict[str, list[float]]) -> float:
+            # The median of the per-round ratios: both sides of a ratio ran in the same round.
+            return statistics.median(x / y for x, y in zip(values[a], values[c], strict=True))
+
+        print(f"{base:<28}{s['shimmy']:>8.0f}{s['+flat']:>8.0f}{s['xi']:>8.0f}{s['xi-dict']:>8.0f}"
+              + "".join(f"{paired(a, c, speeds):>12.3f}" for a, c in pairs.values())
+              + f"{b['load']:>9.1f}{b['xi']:>7.1f}{paired('xi', 'load', times):>7.2f}"
+              f"{b['harder']:>10.1f}{paired('harder', 'load', times):>7.2f}")
 
 
 if __name__ == "__main__":
