@@ -1,6 +1,6 @@
 """Steps/s and construction time of each Xi env beside its reference env, measured in one run.
 
-    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--family all|gym|dmc]
+    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--family all|gym|dmc] [--only TEXT]
 
 Per env, stepped with the same pre-drawn random actions in interleaved rounds (medians over
 rounds; ratios are Xi / reference):
@@ -109,15 +109,16 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--family", choices=("all", "gym", "dmc"), default="all",
                         help="the Gymnasium MuJoCo ids, the dm_control ids, or both")
+    parser.add_argument("--only", default="", help="only the ids that contain this text")
     args = parser.parse_args()
     if args.family != "gym":
-        dmc_table(args.steps, args.rounds)
+        dmc_table(args.steps, args.rounds, args.only)
         if args.family == "dmc":
             return
         print()
 
     rows = []
-    for base in [env_id for env_id in mvc_envs.ENVS if env_id not in DMC_ENVS]:
+    for base in [env_id for env_id in mvc_envs.ENVS if env_id not in DMC_ENVS and args.only in env_id]:
         ids = {"xi": base, "xi-harder": mvc_envs.variant_id(base, "harder"),
                "ref": mvc_envs.reference_id(base)}
         envs = {k: gym.make(v) for k, v in ids.items()}
@@ -146,7 +147,7 @@ def main() -> None:
         )
 
 
-def dmc_table(steps: int, rounds: int) -> None:
+def dmc_table(steps: int, rounds: int, only: str = "") -> None:
     """The dm_control ids beside ``suite.load`` and Shimmy's env of it, in CPU time."""
     import shimmy  # noqa: F401 - registers the dm_control/... ids
     from dm_control import suite
@@ -158,6 +159,8 @@ def dmc_table(steps: int, rounds: int) -> None:
           + "".join(f"{name:>12}" for name in pairs)
           + f"{'load ms':>9}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}")
     for base, (_, shimmy_id) in DMC_ENVS.items():
+        if only not in base:
+            continue
         domain, task = shimmy_id.removeprefix("dm_control/").removesuffix("-v0").split("-")
         harder = mvc_envs.variant_id(base, "harder")
         envs = {"shimmy": gym.make(shimmy_id), "+flat": FlattenObservation(gym.make(shimmy_id)),
