@@ -23,6 +23,7 @@ from gymnasium import spaces
 from mvc_agent.config import MVCConfig
 from mvc_agent.networks import MVCNetworks, soft_update
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
+from mvc_agent.normalisation import RunningMoments
 from mvc_agent.planner import Gate, Planner
 from mvc_agent.replay import ReplayBuffer
 
@@ -85,6 +86,8 @@ class MVCAgent:
             "value": adam(self.nets.value.parameters(), lr=config.value_lr),
         }
         self.replay = ReplayBuffer(self.obs_dim, self.act_dim, config.buffer_size)
+        self.moments = ({"obs": RunningMoments(self.obs_dim), "delta": RunningMoments(self.obs_dim),
+                         "reward": RunningMoments(1)} if config.normalise else {})
         self.noise = OrnsteinUhlenbeckNoise(
             self.act_dim, config.noise_sigma, config.noise_theta, config.noise_dt,
             config.noise_decay_steps, config.noise_final_scale,
@@ -97,6 +100,10 @@ class MVCAgent:
         """Env steps observed in the current phase (drives k, model training and the noise)."""
         self.total_steps = 0
         """Env steps observed over the agent's whole life, source and transfers."""
+        self.terminations_seen = 0
+        """True terminations observed over the agent's whole life. Eq. 10's gate under
+        `termination: auto` depends on it, not on the replay buffer, so a transferred agent keeps
+        planning with the gate its source policy was trained with."""
         self._low = torch.as_tensor(action_space.low, dtype=torch.float32)
         self._high = torch.as_tensor(action_space.high, dtype=torch.float32)
 
@@ -114,7 +121,7 @@ class MVCAgent:
     def gate(self) -> Gate | None:
         """Eq. 10's termination gate, or None where the env does not (or is not known to) end."""
         c = self.config
-        on = c.termination == "on" or (c.termination == "auto" and self.replay.terminations_seen > 0)
+        on = c.termination == "on" or (c.termination == "auto" and self.terminations_seen > 0)
         return Gate(c.termination_threshold, c.termination_temperature) if on else None
 
     def to_env_action(self, action: torch.Tensor) -> np.ndarray:
@@ -162,6 +169,11 @@ class MVCAgent:
         self.replay.add(obs_t, self.to_normalised(env_action), reward, next_t, terminated)
         self.steps += 1
         self.total_steps += 1
+        self.terminations_seen += int(terminated)
+        if self.moments:
+            self.moments["obs"].update(obs_t)
+            self.moments["delta"].update(next_t - obs_t)
+            self.moments["reward"].update(torch.tensor([float(reward)]))
         losses = {}
         c = self.config
         if c.value_td == "online":
@@ -175,6 +187,8 @@ class MVCAgent:
                      else self.replay.sample(c.value_batch_size, self.generator))
             losses["value"] = self.update_value(batch)
         if self.steps % c.model_train_every == 0:
+            if self.moments:
+                self.nets.set_normalisation(*(m.moments() for m in self.moments.values()))
             for _ in range(c.model_updates):
                 losses.update(self.update_model(self.replay.sample(c.model_batch_size, self.generator)))
         return losses
@@ -198,8 +212,8 @@ class MVCAgent:
         b = self._to_device(batch)
         obs, action = b["obs"], b["action"]
         losses = {
-            "transition": F.mse_loss(self.nets.transition(obs, action), b["next_obs"] - obs),
-            "reward": F.mse_loss(self.nets.reward(obs, action)[:, 0], b["reward"]),
+            "transition": self.nets.transition.regression_loss(obs, action, b["next_obs"] - obs),
+            "reward": self.nets.reward.regression_loss(obs, action, b["reward"][:, None]),
             "termination": F.binary_cross_entropy_with_logits(
                 self.nets.termination(obs, action)[:, 0], b["terminated"]
             ),
@@ -249,9 +263,10 @@ class MVCAgent:
             "networks": self.nets.state_dict(),
             "optimizers": {name: opt.state_dict() for name, opt in self.optimizers.items()},
             "noise": self.noise.state_dict(),
+            "moments": {name: m.state_dict() for name, m in self.moments.items()},
             "generator": self.generator.get_state(),
             "counters": {"phase": self.phase, "steps": self.steps, "total_steps": self.total_steps,
-                         "terminations_seen": self.replay.terminations_seen},
+                         "terminations_seen": self.terminations_seen},
         }
         if include_replay:
             state["replay"] = self.replay.state_dict()
@@ -263,15 +278,16 @@ class MVCAgent:
         for name, opt in self.optimizers.items():
             opt.load_state_dict(state["optimizers"][name])
         self.noise.load_state_dict(state["noise"])
+        for name, m in self.moments.items():
+            m.load_state_dict(state["moments"][name])
         self.generator.set_state(state["generator"])
         counters = state["counters"]
         if counters["phase"] not in PHASES:
             raise ValueError(f"unknown phase {counters['phase']!r} in the saved state")
         self.phase = counters["phase"]
         self.steps, self.total_steps = int(counters["steps"]), int(counters["total_steps"])
+        self.terminations_seen = int(counters["terminations_seen"])
         if "replay" in state:
             self.replay.load_state_dict(state["replay"])
         else:
             self.replay.clear()
-            # The gate depends on whether terminations were seen, not on the buffer's contents.
-            self.replay.terminations_seen = int(counters["terminations_seen"])
