@@ -1,10 +1,11 @@
 """Steps/s and construction time of each Xi env beside its reference env, measured in one run.
 
-    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--envs HopperXi-v0 AntXi-v0 ...]
+    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--family all|gym|dmc] [--only TEXT]
+                                   [--envs HopperXi-v0 dmc/CheetahRunXi-v0 ...]
 
 Per env, stepped with the same pre-drawn random actions in interleaved rounds, in alternating
-order (medians over rounds; ratios are Xi / reference). Times are the CPU time of this process,
-so that the other users of a shared machine do not count:
+order (medians over rounds; ratios are Xi / reference). Times are the CPU time of this process
+(``time.process_time``), so that the other users of a shared machine do not count:
 
 - ``xi`` vs ``ref``: the Xi env at default physics vs its reference (Gymnasium's v5 env, or
   classic Pendulum-v1);
@@ -19,6 +20,23 @@ the perturbed physics, against the reference's ``gym.make``.
 
 ``ref/ref`` is the control: a second instance of the reference, stepped the same way, against
 the first. Its distance from 1 is the measurement's noise on this machine.
+
+The dm_control ids (``dmc/...``) get a table of their own, against ``suite.load`` and Shimmy's
+wrapper of it (``gym.make("dm_control/<domain>-<task>-v0")``), all stepped by the same actions:
+
+- ``xi`` (the id's default ``Box`` observation) vs ``shimmy`` (its ``Dict``): the issue's target;
+- ``xi`` vs ``shimmy+flat``: Shimmy's env under Gymnasium's ``FlattenObservation``, the same
+  ``Box`` an SB3 ``MlpPolicy`` needs;
+- ``xi-dict`` (``flatten_observation=False``) vs ``shimmy``: the same ``Dict``;
+- construction (no reset): ``gym.make`` of the id at default and at ``dmc`` Harder physics vs
+  ``suite.load(domain, task)``, after one warm-up build of each (dm_control's import, the cached
+  model facts).
+
+Each ratio of this table is the median of the per-round ratios: on a shared machine the wall
+clock also counts the time the process waits for a core, which moved these rates by ±30 % between
+runs.
+
+``--envs`` names the ids to measure (default: all); ``--family`` and ``--only`` narrow them.
 """
 
 from __future__ import annotations
@@ -26,21 +44,25 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from collections.abc import Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 import mvc_envs
+from mvc_envs.registration import DMC_ENVS
 
 
-def steps_per_second(env: gym.Env, actions: np.ndarray) -> float:
+def steps_per_second(env: gym.Env, actions: np.ndarray, clock: Callable[[], float] = time.process_time
+                     ) -> float:
     env.reset(seed=0)
-    start = time.process_time()
+    start = clock()
     for a in actions:
         _, _, term, trunc, _ = env.step(a)
         if term or trunc:
             env.reset()
-    return len(actions) / (time.process_time() - start)
+    return len(actions) / (clock() - start)
 
 
 def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
@@ -67,13 +89,40 @@ def perturbed_id(base: str) -> str | None:
     return None
 
 
-def build_seconds(env_id: str) -> float:
-    start = time.process_time()
-    env = gym.make(env_id)
-    env.reset(seed=0)
-    elapsed = time.process_time() - start
+def build_seconds(build: Callable[[], Any], clock: Callable[[], float] = time.process_time) -> float:
+    start = clock()
+    env = build()
+    elapsed = clock() - start
     env.close()
     return elapsed
+
+
+def make_and_reset(env_id: str) -> gym.Env:
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    return env
+
+
+def measure(envs: dict[str, gym.Env], builds: dict[str, Callable[[], Any]], actions: np.ndarray,
+            rounds: int, clock: Callable[[], float] = time.process_time
+            ) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+    """Steps/s of each env and ms of each build (the median of 3) in each of ``rounds`` rounds, in
+    which every env and every build takes its turn, so that a change of load hits all alike."""
+    speeds: dict[str, list[float]] = {k: [] for k in envs}
+    times: dict[str, list[float]] = {k: [] for k in builds}
+    for r in range(rounds):
+        # Alternate the order from round to round, so a drift in the machine's load (2 shared
+        # cores) does not favour whichever env runs first.
+        order = list(envs.items()) if r % 2 == 0 else list(envs.items())[::-1]
+        for k, env in order:
+            speeds[k].append(steps_per_second(env, actions, clock))
+        builds_ms: dict[str, list[float]] = {k: [] for k in builds}
+        for _ in range(3):
+            for k, build in builds.items():
+                builds_ms[k].append(build_seconds(build, clock) * 1e3)
+        for k, v in builds_ms.items():
+            times[k].append(statistics.median(v))
+    return speeds, times
 
 
 def main() -> None:
@@ -81,10 +130,28 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--envs", nargs="*", default=list(mvc_envs.ENVS), help="Xi ids (default: all)")
+    parser.add_argument("--family", choices=("all", "gym", "dmc"), default="all",
+                        help="the Gymnasium MuJoCo ids, the dm_control ids, or both")
+    parser.add_argument("--only", default="", help="only the ids that contain this text")
     args = parser.parse_args()
+    unknown = [e for e in args.envs if e not in mvc_envs.ENVS]
+    if unknown:
+        parser.error(f"unknown Xi ids {', '.join(unknown)}; valid: {', '.join(mvc_envs.ENVS)}")
+    chosen = [e for e in args.envs if args.only in e]
+    gym_ids = [e for e in chosen if e not in DMC_ENVS] if args.family != "dmc" else []
+    dmc_ids = [e for e in chosen if e in DMC_ENVS] if args.family != "gym" else []
+    if dmc_ids:
+        dmc_table(dmc_ids, args.steps, args.rounds)
+        if gym_ids:
+            print()
+    if gym_ids:
+        gym_table(gym_ids, args.steps, args.rounds)
 
+
+def gym_table(env_ids: list[str], steps: int, rounds: int) -> None:
+    """The Gymnasium MuJoCo ids (and PendulumXi) beside their reference envs, in CPU time."""
     rows = []
-    for base in args.envs:
+    for base in env_ids:
         ids = {"xi": base, "ref": mvc_envs.reference_id(base)}
         perturbed = perturbed_id(base)
         if perturbed:
@@ -95,20 +162,11 @@ def main() -> None:
             envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
         space = envs["ref"].action_space
         rng = np.random.default_rng(0)
-        actions = rng.uniform(space.low, space.high, size=(args.steps, *space.shape)).astype(np.float32)
-        speeds: dict[str, list[float]] = {k: [] for k in envs}
-        builds: dict[str, list[float]] = {k: [] for k in ids}
-        for r in range(args.rounds):
-            # Alternate the order from round to round, so a drift in the machine's load (2 shared
-            # cores) does not favour whichever env runs first.
-            order = list(envs.items()) if r % 2 == 0 else list(envs.items())[::-1]
-            for k, env in order:
-                speeds[k].append(steps_per_second(env, actions))
-            for _ in range(3):
-                for k, env_id in ids.items():
-                    builds[k].append(build_seconds(env_id))
+        actions = rng.uniform(space.low, space.high, size=(steps, *space.shape)).astype(np.float32)
+        builds = {k: (lambda i=env_id: make_and_reset(i)) for k, env_id in ids.items()}
+        speeds, times = measure(envs, builds, actions, rounds)
         med = {k: statistics.median(v) for k, v in speeds.items()}
-        bmed = {k: statistics.median(v) * 1e3 for k, v in builds.items()}
+        bmed = {k: statistics.median(v) for k, v in times.items()}
         rows.append((base, ids["ref"], med, bmed))
 
     header = (
@@ -130,6 +188,43 @@ def main() -> None:
         else:
             line += f"{'-':>10}{'-':>7}"
         print(line + f"{s['ref2'] / s['ref']:>9.3f}")
+
+
+def dmc_table(env_ids: list[str], steps: int, rounds: int) -> None:
+    """The dm_control ids beside ``suite.load`` and Shimmy's env of it, in CPU time."""
+    import shimmy  # noqa: F401 - registers the dm_control/... ids
+    from dm_control import suite
+    from gymnasium.wrappers import FlattenObservation
+
+    pairs = {"xi/shimmy": ("xi", "shimmy"), "xi/+flat": ("xi", "+flat"),
+             "dict/shimmy": ("xi-dict", "shimmy")}
+    print(f"{'env':<28}{'shimmy':>8}{'+flat':>8}{'xi':>8}{'xi-dict':>8}"
+          + "".join(f"{name:>12}" for name in pairs)
+          + f"{'load ms':>9}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}")
+    for base in env_ids:
+        shimmy_id = DMC_ENVS[base][1]
+        domain, task = shimmy_id.removeprefix("dm_control/").removesuffix("-v0").split("-")
+        harder = mvc_envs.variant_id(base, "harder")
+        envs = {"shimmy": gym.make(shimmy_id), "+flat": FlattenObservation(gym.make(shimmy_id)),
+                "xi": gym.make(base), "xi-dict": gym.make(base, flatten_observation=False)}
+        builds = {"load": lambda d=domain, t=task: suite.load(d, t), "xi": lambda b=base: gym.make(b),
+                  "harder": lambda h=harder: gym.make(h)}
+        space = envs["xi"].action_space
+        actions = np.random.default_rng(0).uniform(space.low, space.high, size=(steps, *space.shape))
+        for build in builds.values():
+            build_seconds(build)  # warm-up
+        speeds, times = measure(envs, builds, actions, rounds)
+        s = {k: statistics.median(v) for k, v in speeds.items()}
+        b = {k: statistics.median(v) for k, v in times.items()}
+
+        def paired(a: str, c: str, values: dict[str, list[float]]) -> float:
+            # The median of the per-round ratios: both sides of a ratio ran in the same round.
+            return statistics.median(x / y for x, y in zip(values[a], values[c], strict=True))
+
+        print(f"{base:<28}{s['shimmy']:>8.0f}{s['+flat']:>8.0f}{s['xi']:>8.0f}{s['xi-dict']:>8.0f}"
+              + "".join(f"{paired(a, c, speeds):>12.3f}" for a, c in pairs.values())
+              + f"{b['load']:>9.1f}{b['xi']:>7.1f}{paired('xi', 'load', times):>7.2f}"
+              f"{b['harder']:>10.1f}{paired('harder', 'load', times):>7.2f}")
 
 
 if __name__ == "__main__":

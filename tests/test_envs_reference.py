@@ -121,7 +121,9 @@ def test_new_envs_take_v5_keywords(xi_id, ref_id, kwargs):
 
 @pytest.mark.parametrize("env_id", list(mvc_envs.ENVS))
 def test_docstring_documents_every_parameter(env_id):
-    cls = type(gym.make(env_id).unwrapped)
+    # The class that declares the schema documents it: the env's own class, or for a dm_control
+    # task its domain's (the tasks of a domain share its schema and its docstring).
+    cls = next(c for c in type(gym.make(env_id).unwrapped).__mro__ if "physics" in vars(c))
     for param in cls.physics.params:
         assert f"| `{param}`" in cls.__doc__, param
     for param in cls.physics.refused:

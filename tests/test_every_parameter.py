@@ -102,4 +102,11 @@ def test_refused_parameters():
         "InvertedDoublePendulumXi-v0": {"friction"},
         "SwimmerXi-v0": {"gravity", "friction"},
         "PusherXi-v0": {"friction"},
+        # dm_control: contacts (or, for the acrobot, all constraints) off; the reacher is planar.
+        "dmc/PendulumSwingupXi-v0": {"friction"},
+        "dmc/CartpoleBalanceXi-v0": {"friction"},
+        "dmc/CartpoleSwingupXi-v0": {"friction"},
+        "dmc/AcrobotSwingupXi-v0": {"friction"},
+        "dmc/ReacherEasyXi-v0": {"gravity", "friction"},
+        "dmc/ReacherHardXi-v0": {"gravity", "friction"},
     }
