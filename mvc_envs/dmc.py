@@ -433,71 +433,31 @@ class HopperXiEnv(DmcXiEnv):
 # --- the tasks: one id each ------------------------------------------------------------------------
 
 
-class PendulumSwingupXiEnv(PendulumXiEnv):
-    """``dmc/PendulumSwingupXi-v0``: ``suite.load("pendulum", "swingup")`` with settable physics."""
-
-    env_id = "dmc/PendulumSwingupXi-v0"
-    suite_task = SuiteTask("pendulum", "swingup", "SwingUp", time_limit=20)
-
-
-class CartpoleBalanceXiEnv(CartpoleXiEnv):
-    """``dmc/CartpoleBalanceXi-v0``: ``suite.load("cartpole", "balance")`` with settable physics."""
-
-    env_id = "dmc/CartpoleBalanceXi-v0"
-    suite_task = SuiteTask("cartpole", "balance", "Balance", time_limit=10,
-                           task_arguments={"swing_up": False, "sparse": False})
+def _task_env(domain_env: type[DmcXiEnv], env_id: str, suite_task: SuiteTask) -> type[DmcXiEnv]:
+    """The class of one id: its domain's class with the task's loader settings."""
+    name = env_id.removeprefix("dmc/").replace("-v0", "Env")
+    doc = (f"``{env_id}``: ``suite.load({suite_task.domain!r}, {suite_task.name!r})`` with settable "
+           f"physics (see ``{domain_env.__name__}``).")
+    return type(name, (domain_env,), {"__doc__": doc, "__module__": __name__, "env_id": env_id,
+                                       "suite_task": suite_task})
 
 
-class CartpoleSwingupXiEnv(CartpoleXiEnv):
-    """``dmc/CartpoleSwingupXi-v0``: ``suite.load("cartpole", "swingup")`` with settable physics."""
-
-    env_id = "dmc/CartpoleSwingupXi-v0"
-    suite_task = SuiteTask("cartpole", "swingup", "Balance", time_limit=10,
-                           task_arguments={"swing_up": True, "sparse": False})
-
-
-class AcrobotSwingupXiEnv(AcrobotXiEnv):
-    """``dmc/AcrobotSwingupXi-v0``: ``suite.load("acrobot", "swingup")`` with settable physics."""
-
-    env_id = "dmc/AcrobotSwingupXi-v0"
-    suite_task = SuiteTask("acrobot", "swingup", "Balance", time_limit=10,
-                           task_arguments={"sparse": False})
-
-
-class ReacherEasyXiEnv(ReacherXiEnv):
-    """``dmc/ReacherEasyXi-v0``: ``suite.load("reacher", "easy")`` with settable physics."""
-
-    env_id = "dmc/ReacherEasyXi-v0"
-    suite_task = SuiteTask("reacher", "easy", "Reacher", time_limit=20,
-                           task_arguments={"target_size": 0.05})
-
-
-class ReacherHardXiEnv(ReacherXiEnv):
-    """``dmc/ReacherHardXi-v0``: ``suite.load("reacher", "hard")`` with settable physics."""
-
-    env_id = "dmc/ReacherHardXi-v0"
-    suite_task = SuiteTask("reacher", "hard", "Reacher", time_limit=20,
-                           task_arguments={"target_size": 0.015})
-
-
-class CheetahRunXiEnv(CheetahXiEnv):
-    """``dmc/CheetahRunXi-v0``: ``suite.load("cheetah", "run")`` with settable physics."""
-
-    env_id = "dmc/CheetahRunXi-v0"
-    suite_task = SuiteTask("cheetah", "run", "Cheetah", time_limit=10)
-
-
-class WalkerWalkXiEnv(WalkerXiEnv):
-    """``dmc/WalkerWalkXi-v0``: ``suite.load("walker", "walk")`` with settable physics."""
-
-    env_id = "dmc/WalkerWalkXi-v0"
-    suite_task = SuiteTask("walker", "walk", "PlanarWalker", time_limit=25,
-                           task_arguments={"move_speed": 1}, control_timestep=0.025)
-
-
-class HopperHopXiEnv(HopperXiEnv):
-    """``dmc/HopperHopXi-v0``: ``suite.load("hopper", "hop")`` with settable physics."""
-
-    env_id = "dmc/HopperHopXi-v0"
-    suite_task = SuiteTask("hopper", "hop", "Hopper", time_limit=20,
-                           task_arguments={"hopping": True}, control_timestep=0.02)
+PendulumSwingupXiEnv = _task_env(PendulumXiEnv, "dmc/PendulumSwingupXi-v0",
+                                 SuiteTask("pendulum", "swingup", "SwingUp", time_limit=20))
+CartpoleBalanceXiEnv = _task_env(CartpoleXiEnv, "dmc/CartpoleBalanceXi-v0", SuiteTask(
+    "cartpole", "balance", "Balance", time_limit=10, task_arguments={"swing_up": False, "sparse": False}))
+CartpoleSwingupXiEnv = _task_env(CartpoleXiEnv, "dmc/CartpoleSwingupXi-v0", SuiteTask(
+    "cartpole", "swingup", "Balance", time_limit=10, task_arguments={"swing_up": True, "sparse": False}))
+AcrobotSwingupXiEnv = _task_env(AcrobotXiEnv, "dmc/AcrobotSwingupXi-v0", SuiteTask(
+    "acrobot", "swingup", "Balance", time_limit=10, task_arguments={"sparse": False}))
+ReacherEasyXiEnv = _task_env(ReacherXiEnv, "dmc/ReacherEasyXi-v0", SuiteTask(
+    "reacher", "easy", "Reacher", time_limit=20, task_arguments={"target_size": 0.05}))
+ReacherHardXiEnv = _task_env(ReacherXiEnv, "dmc/ReacherHardXi-v0", SuiteTask(
+    "reacher", "hard", "Reacher", time_limit=20, task_arguments={"target_size": 0.015}))
+CheetahRunXiEnv = _task_env(CheetahXiEnv, "dmc/CheetahRunXi-v0",
+                            SuiteTask("cheetah", "run", "Cheetah", time_limit=10))
+WalkerWalkXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerWalkXi-v0", SuiteTask(
+    "walker", "walk", "PlanarWalker", time_limit=25, task_arguments={"move_speed": 1},
+    control_timestep=0.025))
+HopperHopXiEnv = _task_env(HopperXiEnv, "dmc/HopperHopXi-v0", SuiteTask(
+    "hopper", "hop", "Hopper", time_limit=20, task_arguments={"hopping": True}, control_timestep=0.02))
