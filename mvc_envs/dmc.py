@@ -179,7 +179,8 @@ class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
         """The dm_control ``Physics`` this env steps (``physics`` here is the schema, as on every Xi env)."""
         return self._env.physics
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[Any, dict[str, Any]]:
         """Start an episode; ``seed`` reseeds the task's ``RandomState`` (Shimmy's reset)."""
         obs, info = super().reset(seed=seed, options=options)
         return (_flatten(obs) if self.flatten_observation else obs), info
