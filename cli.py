@@ -159,7 +159,7 @@ def _kwargs(xi: dict) -> str:
 
 _XI_HELP = ("Physics parameter NAME=VALUE or NAME.ELEMENT=VALUE, e.g. mass=2 or damping.bthigh=12 "
             "(repeatable).")
-_VARIANT_HELP = "Table 2 variant of the env: hard or harder."
+_VARIANT_HELP = "Variant of the env (of Table 2; of the dmc suite for dmc/ ids): hard or harder."
 _DEVICE_HELP = "Where the networks run: auto (CUDA if available), cpu or cuda."
 _THREADS_HELP = "CPU threads for torch (1 is fastest for these network sizes on a busy machine)."
 
