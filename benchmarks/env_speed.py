@@ -1,33 +1,39 @@
 """Steps/s and construction time of each Xi env beside its reference env, measured in one run.
 
-    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--family all|gym|dmc] [--only TEXT]
+    python benchmarks/env_speed.py [--steps 5000] [--rounds 7] [--envs HopperXi-v0 AntXi-v0 ...]
+                                   [--family all|gym|dmc]
 
-Per env, stepped with the same pre-drawn random actions in interleaved rounds (medians over
-rounds; ratios are Xi / reference):
+Per env, stepped with the same pre-drawn random actions in interleaved rounds, in alternating
+order (medians over rounds; ratios are Xi / reference). Times are the CPU time of this process,
+so that the other users of a shared machine do not count:
 
 - ``xi`` vs ``ref``: the Xi env at default physics vs its reference (Gymnasium's v5 env, or
   classic Pendulum-v1);
-- ``harder`` vs ``ref@harder``: the Xi env at Table 2 Harder physics vs the reference env class
+- ``harder`` vs ``ref@harder``: the Xi env at perturbed physics vs the reference env class
   running the very same compiled model (swapped in), so that both simulate the same physics and
   the ratio measures only the cost of the Xi env's code (classic Pendulum-v1 gets m, l, g set).
+  The perturbation is Table 2 Harder where the env has it, else the ``shift`` suite's
+  GravityDouble; the Swimmer and the Pusher have neither and get no such column.
 
 Construction is ``gym.make`` + ``reset``, median of ``--rounds * 3`` builds, at default and at
-Harder physics, against the reference's ``gym.make``.
+the perturbed physics, against the reference's ``gym.make``.
+
+``ref/ref`` is the control: a second instance of the reference, stepped the same way, against
+the first. Its distance from 1 is the measurement's noise on this machine.
 
 The dm_control ids (``dmc/...``) get a table of their own, against ``suite.load`` and Shimmy's
 wrapper of it (``gym.make("dm_control/<domain>-<task>-v0")``), all stepped by the same actions:
 
 - ``xi`` (the id's default ``Box`` observation) vs ``shimmy`` (its ``Dict``): the issue's target;
-- ``xi`` vs ``shimmy+flat``: Shimmy's env under Gymnasium's ``FlattenObservation``, the same
-  ``Box`` an SB3 ``MlpPolicy`` needs;
+- ``xi`` vs ``+flat``: Shimmy's env under Gymnasium's ``FlattenObservation``, the same ``Box``
+  an SB3 ``MlpPolicy`` needs;
 - ``xi-dict`` (``flatten_observation=False``) vs ``shimmy``: the same ``Dict``;
 - construction (no reset): ``gym.make`` of the id at default and at ``dmc`` Harder physics vs
   ``suite.load(domain, task)``, after one warm-up build of each (dm_control's import, the cached
-  model facts).
+  model facts), median of 3 builds per round.
 
-This table is timed in process CPU time (``time.process_time``), not wall time, and each ratio is
-the median of the per-round ratios: on a shared machine the wall clock also counts the time the
-process waits for a core, which moved these rates by ±30 % between runs.
+There each ratio is the median of the per-round ratios, both sides of a ratio having run in the
+same round.
 """
 
 from __future__ import annotations
@@ -45,15 +51,14 @@ import mvc_envs
 from mvc_envs.registration import DMC_ENVS
 
 
-def steps_per_second(env: gym.Env, actions: np.ndarray, clock: Callable[[], float] = time.perf_counter
-                     ) -> float:
+def steps_per_second(env: gym.Env, actions: np.ndarray) -> float:
     env.reset(seed=0)
-    start = clock()
+    start = time.process_time()
     for a in actions:
         _, _, term, trunc, _ = env.step(a)
         if term or trunc:
             env.reset()
-    return len(actions) / (clock() - start)
+    return len(actions) / (time.process_time() - start)
 
 
 def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
@@ -70,10 +75,20 @@ def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
     return env
 
 
-def build_seconds(build: Callable[[], Any], clock: Callable[[], float] = time.perf_counter) -> float:
-    start = clock()
+def perturbed_id(base: str) -> str | None:
+    """Table 2 Harder where the env has it, else the shift suite's GravityDouble, else none."""
+    for variant, suite in (("harder", "table2"), ("gravity_double", "shift")):
+        try:
+            return mvc_envs.variant_id(base, variant, suite=suite)
+        except ValueError:
+            continue
+    return None
+
+
+def build_seconds(build: Callable[[], Any]) -> float:
+    start = time.process_time()
     env = build()
-    elapsed = clock() - start
+    elapsed = time.process_time() - start
     env.close()
     return elapsed
 
@@ -85,20 +100,22 @@ def make_and_reset(env_id: str) -> gym.Env:
 
 
 def measure(envs: dict[str, gym.Env], builds: dict[str, Callable[[], Any]], actions: np.ndarray,
-            rounds: int, clock: Callable[[], float] = time.perf_counter
-            ) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
-    """Steps/s of each env and ms of each build (the median of 3) in each of ``rounds`` rounds, in
-    which every env and every build takes its turn, so that a change of load hits all alike."""
+            rounds: int) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+    """Steps/s of each env and ms of each build (the median of 3) in each round; every env and
+    every build takes its turn in every round."""
     speeds: dict[str, list[float]] = {k: [] for k in envs}
     times: dict[str, list[float]] = {k: [] for k in builds}
-    for _ in range(rounds):
-        for k, env in envs.items():
-            speeds[k].append(steps_per_second(env, actions, clock))
-        builds_ms: dict[str, list[float]] = {k: [] for k in builds}
+    for r in range(rounds):
+        # Alternate the order from round to round, so a drift in the machine's load (2 shared
+        # cores) does not favour whichever env runs first.
+        order = list(envs.items()) if r % 2 == 0 else list(envs.items())[::-1]
+        for k, env in order:
+            speeds[k].append(steps_per_second(env, actions))
+        round_ms: dict[str, list[float]] = {k: [] for k in builds}
         for _ in range(3):
             for k, build in builds.items():
-                builds_ms[k].append(build_seconds(build, clock) * 1e3)
-        for k, v in builds_ms.items():
+                round_ms[k].append(build_seconds(build) * 1e3)
+        for k, v in round_ms.items():
             times[k].append(statistics.median(v))
     return speeds, times
 
@@ -107,27 +124,35 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=5000)
     parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--envs", nargs="*", default=list(mvc_envs.ENVS), help="Xi ids (default: all)")
     parser.add_argument("--family", choices=("all", "gym", "dmc"), default="all",
-                        help="the Gymnasium MuJoCo ids, the dm_control ids, or both")
-    parser.add_argument("--only", default="", help="only the ids that contain this text")
+                        help="of those, the Gymnasium MuJoCo ids, the dm_control ids, or both")
     args = parser.parse_args()
-    if args.family != "gym":
-        dmc_table(args.steps, args.rounds, args.only)
-        if args.family == "dmc":
-            return
-        print()
+    dmc_ids = [e for e in args.envs if e in DMC_ENVS and args.family != "gym"]
+    if dmc_ids:
+        dmc_table(dmc_ids, args.steps, args.rounds)
+    gym_ids = [e for e in args.envs if e not in DMC_ENVS and args.family != "dmc"]
+    if gym_ids:
+        gym_table(gym_ids, args.steps, args.rounds)
 
+
+def gym_table(env_ids: list[str], steps: int, rounds: int) -> None:
+    """The Gymnasium MuJoCo ids (and the pendulum) beside their reference envs."""
     rows = []
-    for base in [env_id for env_id in mvc_envs.ENVS if env_id not in DMC_ENVS and args.only in env_id]:
-        ids = {"xi": base, "xi-harder": mvc_envs.variant_id(base, "harder"),
-               "ref": mvc_envs.reference_id(base)}
+    for base in env_ids:
+        ids = {"xi": base, "ref": mvc_envs.reference_id(base)}
+        perturbed = perturbed_id(base)
+        if perturbed:
+            ids["xi-harder"] = perturbed
         envs = {k: gym.make(v) for k, v in ids.items()}
-        envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
+        envs["ref2"] = gym.make(ids["ref"])  # the control: the reference against itself
+        if perturbed:
+            envs["ref@harder"] = same_physics_reference(ids["ref"], envs["xi-harder"])
         space = envs["ref"].action_space
         rng = np.random.default_rng(0)
-        actions = rng.uniform(space.low, space.high, size=(args.steps, *space.shape)).astype(np.float32)
+        actions = rng.uniform(space.low, space.high, size=(steps, *space.shape)).astype(np.float32)
         builds = {k: (lambda i=env_id: make_and_reset(i)) for k, env_id in ids.items()}
-        speeds, times = measure(envs, builds, actions, args.rounds)
+        speeds, times = measure(envs, builds, actions, rounds)
         med = {k: statistics.median(v) for k, v in speeds.items()}
         bmed = {k: statistics.median(v) for k, v in times.items()}
         rows.append((base, ids["ref"], med, bmed))
@@ -135,20 +160,26 @@ def main() -> None:
     header = (
         f"{'env':<30}{'reference':<26}{'ref steps/s':>12}{'xi':>10}{'ratio':>7}{'ref@harder':>11}"
         f"{'harder':>10}{'ratio':>7}"
-        f"{'ref ms':>8}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}"
+        f"{'ref ms':>8}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}{'ref/ref':>9}"
     )
     print(header)
     for base, ref, s, b in rows:
-        print(
-            f"{base:<30}{ref:<26}{s['ref']:>12.0f}{s['xi']:>10.0f}{s['xi'] / s['ref']:>7.3f}"
-            f"{s['ref@harder']:>11.0f}{s['xi-harder']:>10.0f}{s['xi-harder'] / s['ref@harder']:>7.3f}"
-            f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}{b['xi-harder']:>10.2f}"
-            f"{b['xi-harder'] / b['ref']:>7.2f}"
-        )
+        line = f"{base:<30}{ref:<26}{s['ref']:>12.0f}{s['xi']:>10.0f}{s['xi'] / s['ref']:>7.3f}"
+        if "xi-harder" in s:
+            line += (f"{s['ref@harder']:>11.0f}{s['xi-harder']:>10.0f}"
+                     f"{s['xi-harder'] / s['ref@harder']:>7.3f}")
+        else:
+            line += f"{'-':>11}{'-':>10}{'-':>7}"
+        line += f"{b['ref']:>8.2f}{b['xi']:>7.2f}{b['xi'] / b['ref']:>7.2f}"
+        if "xi-harder" in b:
+            line += f"{b['xi-harder']:>10.2f}{b['xi-harder'] / b['ref']:>7.2f}"
+        else:
+            line += f"{'-':>10}{'-':>7}"
+        print(line + f"{s['ref2'] / s['ref']:>9.3f}")
 
 
-def dmc_table(steps: int, rounds: int, only: str = "") -> None:
-    """The dm_control ids beside ``suite.load`` and Shimmy's env of it, in CPU time."""
+def dmc_table(env_ids: list[str], steps: int, rounds: int) -> None:
+    """The dm_control ids beside ``suite.load`` and Shimmy's env of it."""
     import shimmy  # noqa: F401 - registers the dm_control/... ids
     from dm_control import suite
     from gymnasium.wrappers import FlattenObservation
@@ -158,9 +189,8 @@ def dmc_table(steps: int, rounds: int, only: str = "") -> None:
     print(f"{'env':<28}{'shimmy':>8}{'+flat':>8}{'xi':>8}{'xi-dict':>8}"
           + "".join(f"{name:>12}" for name in pairs)
           + f"{'load ms':>9}{'xi ms':>7}{'ratio':>7}{'harder ms':>10}{'ratio':>7}")
-    for base, (_, shimmy_id) in DMC_ENVS.items():
-        if only not in base:
-            continue
+    for base in env_ids:
+        shimmy_id = DMC_ENVS[base][1]
         domain, task = shimmy_id.removeprefix("dm_control/").removesuffix("-v0").split("-")
         harder = mvc_envs.variant_id(base, "harder")
         envs = {"shimmy": gym.make(shimmy_id), "+flat": FlattenObservation(gym.make(shimmy_id)),
@@ -171,7 +201,7 @@ def dmc_table(steps: int, rounds: int, only: str = "") -> None:
         actions = np.random.default_rng(0).uniform(space.low, space.high, size=(steps, *space.shape))
         for build in builds.values():
             build_seconds(build)  # warm-up
-        speeds, times = measure(envs, builds, actions, rounds, clock=time.process_time)
+        speeds, times = measure(envs, builds, actions, rounds)
         s = {k: statistics.median(v) for k, v in speeds.items()}
         b = {k: statistics.median(v) for k, v in times.items()}
 
@@ -183,6 +213,7 @@ def dmc_table(steps: int, rounds: int, only: str = "") -> None:
               + "".join(f"{paired(a, c, speeds):>12.3f}" for a, c in pairs.values())
               + f"{b['load']:>9.1f}{b['xi']:>7.1f}{paired('xi', 'load', times):>7.2f}"
               f"{b['harder']:>10.1f}{paired('harder', 'load', times):>7.2f}")
+    print()
 
 
 if __name__ == "__main__":

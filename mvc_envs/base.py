@@ -1,11 +1,12 @@
-"""``XiEnv``: the mixin that gives a MuJoCo env its physics parameters (``XiParameters``: what all share).
+"""``XiEnv``: the mixin that gives a MuJoCo env its physics parameters (``XiParameters``: all share it).
 
 The model edit stays apart from the task: a subclass of a Gymnasium MuJoCo env (or of
 ``MujocoEnv`` itself) adds this mixin first and declares its ``physics`` schema; reward,
 termination and observation stay those of the env it extends. The mixin takes the physics
 keywords out of the constructor's arguments, builds the model through ``physics.build_model``
-in place of ``MujocoEnv._initialize_simulation``, and can rebuild it later (``set_xi``) for
-per-reset randomisation.
+in place of ``MujocoEnv._initialize_simulation``, and can rebuild it later (``set_xi``) or edit
+the live model in place (``update_xi``, for gravity, damping, friction and mass) for physics that
+changes between or within episodes.
 """
 
 from __future__ import annotations
@@ -18,8 +19,16 @@ import mujoco
 from gymnasium import utils
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
-from mvc_envs.physics import build_model, model_facts
-from mvc_envs.xi import PARAMETERS, PhysicsSchema
+from mvc_envs.physics import (
+    LIVE_PARAMS,
+    body_volume,
+    build_model,
+    can_edit_live,
+    edit_live,
+    model_facts,
+    read_xi,
+)
+from mvc_envs.xi import PARAMETERS, PhysicsSchema, normalize_request
 
 
 @functools.cache
@@ -42,8 +51,10 @@ class XiParameters:
 
     A subclass declares ``env_id`` and its ``physics`` schema and sets ``fullpath`` (its MJCF
     file) before the first ``_compile``; ``build_model`` then edits and compiles the model, and
-    ``xi``, ``default_xi`` and ``xi_request`` report on it. ``XiEnv`` (Gymnasium's MuJoCo envs)
-    and ``mvc_envs.dmc.DmcXiEnv`` (the dm_control suite) are the two simulators built on it.
+    ``xi``, ``default_xi`` and ``xi_request`` report on it; ``update_xi`` edits the live
+    ``model`` where it can. A subclass provides ``model`` (the ``MjModel`` it simulates) and
+    ``set_xi`` (its rebuild): ``XiEnv`` (Gymnasium's MuJoCo envs) and ``mvc_envs.dmc.DmcXiEnv``
+    (the dm_control suite) are the two simulators built on it.
     """
 
     physics: ClassVar[PhysicsSchema]
@@ -61,13 +72,34 @@ class XiParameters:
                 )
         return request
 
+    xi_version = 0
+    """Counts the changes of physics (builds and live edits), so a reader can tell it is stale."""
+
     def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
         self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
+        self._xi_stale = ()
+        self.xi_version += 1
+        self._xi_checked = self._check(request)
+        self.adapt_task(model)
         return model
+
+    def _check(self, request: dict[str, Any]) -> dict[str, Any]:
+        facts = model_facts(self.fullpath, self.physics)
+        return normalize_request(request, self.physics, facts.names, self.env_id)
+
+    def adapt_task(self, model: mujoco.MjModel) -> None:
+        """Let the task follow a newly built model (nothing by default; the Reacher scales its
+        target disc with the arm's reach)."""
 
     @property
     def xi(self) -> dict[str, Any]:
         """The full, resolved physics parameters this env simulates (JSON-serialisable)."""
+        stale = getattr(self, "_xi_stale", ())
+        if stale:  # live edits since the last read: read those parameters back from the model
+            facts = model_facts(self.fullpath, self.physics)
+            self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
+                                    params=stale, volumes=self._volumes))
+            self._xi_stale = ()
         return _copy(self._xi)
 
     @property
@@ -79,6 +111,44 @@ class XiParameters:
     def xi_request(self) -> dict[str, Any]:
         """The physics keywords this env was built from (what the user asked for)."""
         return _copy(self._xi_request)
+
+    def update_xi(self, request: dict[str, Any]) -> bool:
+        """Apply a new request, in place where it can be: return whether it was.
+
+        Where the request differs from the current one only in the values of gravity, damping,
+        friction or mass (same forms, same element names), the live model is edited in place
+        (``physics.edit_live``): no recompile, and the state is kept, so this also serves changes
+        within an episode. Otherwise the model is rebuilt as ``set_xi`` does (the state is reset;
+        call ``reset`` afterwards). A bad request raises ``ValueError`` and changes nothing.
+        """
+        checked = self._check(request)
+        if not can_edit_live(self._xi_checked, checked):
+            self.set_xi(request)
+            return False
+        facts = model_facts(self.fullpath, self.physics)
+        if getattr(self, "_scratch_model", None) is not self.model:
+            self._scratch_model = self.model
+            self._scratch = mujoco.MjData(self.model)  # mj_setConst's workspace, made once
+            self._volumes = {b: body_volume(self.model, b) for b in facts.names["density"]}
+        edit_live(self.model, self._scratch, self.physics, facts, checked)
+        # ``xi`` reads back, when next asked, what a live edit can change (a mass changes the
+        # density too): a change within an episode does not pay for a read nobody makes.
+        changed = {p for p in checked if p in LIVE_PARAMS}
+        if "mass" in changed and "density" in self.physics.params:
+            changed.add("density")
+        self._xi_stale = tuple(changed | set(getattr(self, "_xi_stale", ())))
+        self._xi_checked = checked
+        self.xi_version += 1
+        self._remember(request)
+        return True
+
+    def _remember(self, request: dict[str, Any]) -> None:
+        # The request is what pickling and deepcopy rebuild the env from.
+        self._xi_request = dict(request)
+        self._ezpickle_kwargs = {
+            **{k: v for k, v in self._ezpickle_kwargs.items() if k not in PARAMETERS},
+            **request,
+        }
 
 
 class XiEnv(XiParameters):
@@ -122,17 +192,13 @@ class XiEnv(XiParameters):
         model = self._compile(request)
         model.vis.global_.offwidth = self.model.vis.global_.offwidth
         model.vis.global_.offheight = self.model.vis.global_.offheight
-        self._xi_request = dict(request)
         self.model, self.data = model, mujoco.MjData(model)
         renderer = self.mujoco_renderer
         renderer.close()
         renderer.model, renderer.data, renderer._viewers, renderer.viewer = model, self.data, {}, None
         self.init_qpos = self.data.qpos.ravel().copy()
         self.init_qvel = self.data.qvel.ravel().copy()
-        self._ezpickle_kwargs = {
-            **{k: v for k, v in self._ezpickle_kwargs.items() if k not in PARAMETERS},
-            **request,
-        }
+        self._remember(request)
 
 
 def _copy(xi: dict[str, Any]) -> dict[str, Any]:

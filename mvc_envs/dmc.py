@@ -33,7 +33,7 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from mvc_envs.base import XiParameters
-from mvc_envs.xi import PARAMETERS, PhysicsSchema
+from mvc_envs.xi import PhysicsSchema
 
 try:
     with warnings.catch_warnings():
@@ -175,6 +175,11 @@ class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
                                    **{**timestep, **self._environment_kwargs})
 
     @property
+    def model(self) -> mujoco.MjModel:
+        """The ``MjModel`` the dm_control ``Physics`` simulates (``update_xi`` edits it live)."""
+        return self._env.physics.model.ptr
+
+    @property
     def dm_physics(self) -> Any:
         """The dm_control ``Physics`` this env steps (``physics`` here is the schema, as on every Xi env)."""
         return self._env.physics
@@ -219,11 +224,7 @@ class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
         old = self._env
         self._env = self._environment(model, old.task)
         old.physics.free()
-        self._xi_request = dict(request)
-        self._ezpickle_kwargs = {
-            **{k: v for k, v in self._ezpickle_kwargs.items() if k not in PARAMETERS},
-            **request,
-        }
+        self._remember(request)
 
 
 def _flatten(observation: dict[str, Any]) -> np.ndarray:

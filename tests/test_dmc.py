@@ -235,6 +235,26 @@ def test_set_xi_rebuilds_keeps_the_task_and_a_bad_request_changes_nothing():
         np.testing.assert_array_equal(env.step(action)[0], made.step(action)[0])
 
 
+def test_live_edits_within_an_episode_equal_dm_controls_own():
+    """``update_xi`` of gravity and damping edits the live model, as dm_control's users do."""
+    ref = suite.load("walker", "walk", task_kwargs={"random": 6})
+    # Built with the elements to change (at their defaults), so that changing them can be live.
+    env = gym.make("dmc/WalkerWalkXi-v0", gravity=-9.81, damping={"right_knee": 0.1}).unwrapped
+    timestep, _ = ref.reset(), env.reset(seed=6)
+    for i, action in enumerate(np.random.default_rng(4).uniform(-1, 1, (120, 6))):
+        if i == 60:
+            ref.physics.model.opt.gravity[2] = -15.0
+            ref.physics.named.model.dof_damping["right_knee"] = 0.3
+            assert env.update_xi({"gravity": -15.0, "damping": {"right_knee": 0.3}}) is True
+        timestep = ref.step(action)
+        obs, reward, *_ = env.step(action)
+        assert reward == timestep.reward
+    np.testing.assert_array_equal(obs, _flat(timestep.observation))
+    assert env.xi["gravity"] == -15.0 and env.xi["damping"]["right_knee"] == 0.3
+    assert env.update_xi({"gravity": -15.0, "density": 900.0}) is False  # density recompiles
+    assert env.xi["density"]["torso"] == pytest.approx(900.0)
+
+
 def test_variants_are_registered_from_the_dmc_suite():
     dmc = mvc_envs.suites.load("dmc")
     assert list(dmc.tasks) == list(DMC_ENVS)

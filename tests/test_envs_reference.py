@@ -12,7 +12,18 @@ MUJOCO_PAIRS = [
     ("InvertedPendulumXi-v0", "InvertedPendulum-v5"),
     ("InvertedDoublePendulumXi-v0", "InvertedDoublePendulum-v5"),
     ("HalfCheetahXi-v0", "HalfCheetah-v5"),
+    ("HopperXi-v0", "Hopper-v5"),
+    ("Walker2dXi-v0", "Walker2d-v5"),
+    ("AntXi-v0", "Ant-v5"),
+    ("SwimmerXi-v0", "Swimmer-v5"),
+    ("HumanoidXi-v0", "Humanoid-v5"),
+    ("HumanoidStandupXi-v0", "HumanoidStandup-v5"),
+    ("PusherXi-v0", "Pusher-v5"),
 ]
+# Steps per pair; the first four run past their time limit, the others reset halfway through
+# if no episode has ended by then (the Swimmer and HumanoidStandup never terminate).
+STEPS = {"ReacherXi-v0": 1200, "InvertedPendulumXi-v0": 1200, "InvertedDoublePendulumXi-v0": 1200,
+         "HalfCheetahXi-v0": 1200}
 
 
 @pytest.mark.parametrize(("xi_id", "ref_id"), MUJOCO_PAIRS)
@@ -26,13 +37,14 @@ def test_default_env_reproduces_v5_exactly(xi_id, ref_id):
     ref_obs, _ = ref.reset(seed=7)
     np.testing.assert_array_equal(obs, ref_obs)
     resets = 0
-    for t in range(1200):
+    steps = STEPS.get(xi_id, 300)
+    for t in range(steps):
         a = actions.uniform(env.action_space.low, env.action_space.high).astype(np.float32)
         o, r, term, trunc, _ = env.step(a)
         ro, rr, rterm, rtrunc, _ = ref.step(a)
         np.testing.assert_array_equal(o, ro)
         assert (r, term, trunc) == (rr, rterm, rtrunc)
-        if term or trunc:
+        if term or trunc or (t == steps // 2 and not resets):
             resets += 1
             o, _ = env.reset(seed=t)
             ro, _ = ref.reset(seed=t)
@@ -84,3 +96,42 @@ def test_perturbed_env_pickles_with_its_physics():
     clone = pickle.loads(pickle.dumps(env))
     assert clone.xi["gravity"] == -20.0 and clone.xi["damping"]["bthigh"] == 12.0
     assert clone.model.opt.gravity[2] == -20.0
+
+
+@pytest.mark.parametrize(("xi_id", "ref_id", "kwargs"), [
+    ("HopperXi-v0", "Hopper-v5", {"healthy_z_range": (1.0, 2.0), "forward_reward_weight": 2.0}),
+    ("Walker2dXi-v0", "Walker2d-v5", {"exclude_current_positions_from_observation": False}),
+    ("AntXi-v0", "Ant-v5", {"include_cfrc_ext_in_observation": False, "ctrl_cost_weight": 0.1}),
+    ("SwimmerXi-v0", "Swimmer-v5", {"forward_reward_weight": 0.5}),
+    ("HumanoidXi-v0", "Humanoid-v5", {"include_cinert_in_observation": False}),
+    ("HumanoidStandupXi-v0", "HumanoidStandup-v5", {"uph_cost_weight": 2.0}),
+    ("PusherXi-v0", "Pusher-v5", {"reward_near_weight": 1.0}),
+])
+def test_new_envs_take_v5_keywords(xi_id, ref_id, kwargs):
+    env, ref = gym.make(xi_id, **kwargs), gym.make(ref_id, **kwargs)
+    assert env.observation_space == ref.observation_space
+    np.testing.assert_array_equal(env.reset(seed=1)[0], ref.reset(seed=1)[0])
+    a = np.full(env.action_space.shape, 0.3, dtype=np.float32)
+    for _ in range(5):
+        o, r, *_ = env.step(a)
+        ro, rr, *_ = ref.step(a)
+    np.testing.assert_array_equal(o, ro)
+    assert r == rr
+
+
+@pytest.mark.parametrize("env_id", list(mvc_envs.ENVS))
+def test_docstring_documents_every_parameter(env_id):
+    cls = type(gym.make(env_id).unwrapped)
+    for param in cls.physics.params:
+        assert f"| `{param}`" in cls.__doc__, param
+    for param in cls.physics.refused:
+        assert f"``{param}``" in cls.__doc__ and "refused" in cls.__doc__, param
+
+
+@pytest.mark.parametrize(("xi_id", "ref_id"), MUJOCO_PAIRS)
+def test_step_is_the_v5_code(xi_id, ref_id):
+    # No per-step code of ours: the step is v5's own function (the Reacher and the double
+    # pendulum change their reset or their model for length edits, never the step).
+    cls, ref_cls = type(gym.make(xi_id).unwrapped), type(gym.make(ref_id).unwrapped)
+    assert cls.step is ref_cls.step
+    assert cls._get_obs is ref_cls._get_obs
