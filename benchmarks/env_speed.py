@@ -25,16 +25,15 @@ The dm_control ids (``dmc/...``) get a table of their own, against ``suite.load`
 wrapper of it (``gym.make("dm_control/<domain>-<task>-v0")``), all stepped by the same actions:
 
 - ``xi`` (the id's default ``Box`` observation) vs ``shimmy`` (its ``Dict``): the issue's target;
-- ``xi`` vs ``shimmy+flat``: Shimmy's env under Gymnasium's ``FlattenObservation``, the same
-  ``Box`` an SB3 ``MlpPolicy`` needs;
+- ``xi`` vs ``+flat``: Shimmy's env under Gymnasium's ``FlattenObservation``, the same ``Box``
+  an SB3 ``MlpPolicy`` needs;
 - ``xi-dict`` (``flatten_observation=False``) vs ``shimmy``: the same ``Dict``;
 - construction (no reset): ``gym.make`` of the id at default and at ``dmc`` Harder physics vs
   ``suite.load(domain, task)``, after one warm-up build of each (dm_control's import, the cached
-  model facts).
+  model facts), median of 3 builds per round.
 
-Each ratio of this table is the median of the per-round ratios: on a shared machine the wall
-clock also counts the time the process waits for a core, which moved these rates by ±30 % between
-runs.
+There each ratio is the median of the per-round ratios, both sides of a ratio having run in the
+same round.
 
 ``--envs`` names the ids to measure (default: all); ``--family`` and ``--only`` narrow them.
 """
@@ -54,15 +53,14 @@ import mvc_envs
 from mvc_envs.registration import DMC_ENVS
 
 
-def steps_per_second(env: gym.Env, actions: np.ndarray, clock: Callable[[], float] = time.process_time
-                     ) -> float:
+def steps_per_second(env: gym.Env, actions: np.ndarray) -> float:
     env.reset(seed=0)
-    start = clock()
+    start = time.process_time()
     for a in actions:
         _, _, term, trunc, _ = env.step(a)
         if term or trunc:
             env.reset()
-    return len(actions) / (clock() - start)
+    return len(actions) / (time.process_time() - start)
 
 
 def same_physics_reference(ref_id: str, xi_env: gym.Env) -> gym.Env:
@@ -89,10 +87,10 @@ def perturbed_id(base: str) -> str | None:
     return None
 
 
-def build_seconds(build: Callable[[], Any], clock: Callable[[], float] = time.process_time) -> float:
-    start = clock()
+def build_seconds(build: Callable[[], Any]) -> float:
+    start = time.process_time()
     env = build()
-    elapsed = clock() - start
+    elapsed = time.process_time() - start
     env.close()
     return elapsed
 
@@ -104,10 +102,9 @@ def make_and_reset(env_id: str) -> gym.Env:
 
 
 def measure(envs: dict[str, gym.Env], builds: dict[str, Callable[[], Any]], actions: np.ndarray,
-            rounds: int, clock: Callable[[], float] = time.process_time
-            ) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
-    """Steps/s of each env and ms of each build (the median of 3) in each of ``rounds`` rounds, in
-    which every env and every build takes its turn, so that a change of load hits all alike."""
+            rounds: int) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+    """Steps/s of each env and ms of each build (the median of 3) in each round; every env and
+    every build takes its turn in every round."""
     speeds: dict[str, list[float]] = {k: [] for k in envs}
     times: dict[str, list[float]] = {k: [] for k in builds}
     for r in range(rounds):
@@ -115,12 +112,12 @@ def measure(envs: dict[str, gym.Env], builds: dict[str, Callable[[], Any]], acti
         # cores) does not favour whichever env runs first.
         order = list(envs.items()) if r % 2 == 0 else list(envs.items())[::-1]
         for k, env in order:
-            speeds[k].append(steps_per_second(env, actions, clock))
-        builds_ms: dict[str, list[float]] = {k: [] for k in builds}
+            speeds[k].append(steps_per_second(env, actions))
+        round_ms: dict[str, list[float]] = {k: [] for k in builds}
         for _ in range(3):
             for k, build in builds.items():
-                builds_ms[k].append(build_seconds(build, clock) * 1e3)
-        for k, v in builds_ms.items():
+                round_ms[k].append(build_seconds(build) * 1e3)
+        for k, v in round_ms.items():
             times[k].append(statistics.median(v))
     return speeds, times
 
@@ -131,25 +128,23 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--envs", nargs="*", default=list(mvc_envs.ENVS), help="Xi ids (default: all)")
     parser.add_argument("--family", choices=("all", "gym", "dmc"), default="all",
-                        help="the Gymnasium MuJoCo ids, the dm_control ids, or both")
-    parser.add_argument("--only", default="", help="only the ids that contain this text")
+                        help="of those, the Gymnasium MuJoCo ids, the dm_control ids, or both")
+    parser.add_argument("--only", default="", help="of those, only the ids that contain this text")
     args = parser.parse_args()
     unknown = [e for e in args.envs if e not in mvc_envs.ENVS]
     if unknown:
         parser.error(f"unknown Xi ids {', '.join(unknown)}; valid: {', '.join(mvc_envs.ENVS)}")
     chosen = [e for e in args.envs if args.only in e]
-    gym_ids = [e for e in chosen if e not in DMC_ENVS] if args.family != "dmc" else []
-    dmc_ids = [e for e in chosen if e in DMC_ENVS] if args.family != "gym" else []
+    dmc_ids = [e for e in chosen if e in DMC_ENVS and args.family != "gym"]
     if dmc_ids:
         dmc_table(dmc_ids, args.steps, args.rounds)
-        if gym_ids:
-            print()
+    gym_ids = [e for e in chosen if e not in DMC_ENVS and args.family != "dmc"]
     if gym_ids:
         gym_table(gym_ids, args.steps, args.rounds)
 
 
 def gym_table(env_ids: list[str], steps: int, rounds: int) -> None:
-    """The Gymnasium MuJoCo ids (and PendulumXi) beside their reference envs, in CPU time."""
+    """The Gymnasium MuJoCo ids (and the pendulum) beside their reference envs."""
     rows = []
     for base in env_ids:
         ids = {"xi": base, "ref": mvc_envs.reference_id(base)}
@@ -191,7 +186,7 @@ def gym_table(env_ids: list[str], steps: int, rounds: int) -> None:
 
 
 def dmc_table(env_ids: list[str], steps: int, rounds: int) -> None:
-    """The dm_control ids beside ``suite.load`` and Shimmy's env of it, in CPU time."""
+    """The dm_control ids beside ``suite.load`` and Shimmy's env of it."""
     import shimmy  # noqa: F401 - registers the dm_control/... ids
     from dm_control import suite
     from gymnasium.wrappers import FlattenObservation
@@ -225,6 +220,7 @@ def dmc_table(env_ids: list[str], steps: int, rounds: int) -> None:
               + "".join(f"{paired(a, c, speeds):>12.3f}" for a, c in pairs.values())
               + f"{b['load']:>9.1f}{b['xi']:>7.1f}{paired('xi', 'load', times):>7.2f}"
               f"{b['harder']:>10.1f}{paired('harder', 'load', times):>7.2f}")
+    print()
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ This package imports neither torch nor, until a ``dmc/`` id is made, dm_control.
 from __future__ import annotations
 
 from mvc_envs import suites
-from mvc_envs.registration import ENVS, VARIANT_SUITES, reference_id, register_envs
+from mvc_envs.registration import ENVS, REGISTERED_SUITES, reference_id, register_envs
 from mvc_envs.wrappers import (
     Choice,
     LogUniform,
@@ -63,11 +63,13 @@ ENV_IDS: list[str] = register_envs()
 def variant_id(env_id: str, variant: str, suite: str | None = None) -> str:
     """The registered id of a suite variant: ``("PendulumXi-v0", "harder") -> "PendulumXi-Harder-v0"``.
 
-    ``suite`` defaults to the first shipped suite in ``VARIANT_SUITES`` that has the env
-    (``table2``, or ``dmc`` for the dm_control ids; ``shift`` for an env in neither): pass
-    ``suite="shift"`` for the shift variants. Raises ``ValueError`` naming the valid env ids or
-    variants.
+    ``suite`` defaults to the registered suite (``REGISTERED_SUITES``) that has this variant of
+    the env: ``table2``'s ``hard``, ``shift``'s ``gravity_half`` (of a Gymnasium or a ``dmc/``
+    id), ``dmc``'s ``hard`` of a ``dmc/`` id. Raises ``ValueError`` naming the valid env ids or
+    variants (of the first suite that has the env: ``table2``, else ``dmc``, else ``shift``).
     """
     if suite is None:
-        suite = next((s for s in VARIANT_SUITES if env_id in suites.load(s).tasks), VARIANT_SUITES[0])
+        having = [s for s in REGISTERED_SUITES if env_id in suites.load(s).tasks]
+        with_variant = [s for s in having if variant in suites.load(s).tasks[env_id].targets]
+        suite = (with_variant or having or list(REGISTERED_SUITES))[0]
     return suites.load(suite).task(env_id).variant_id(variant)

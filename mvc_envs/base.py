@@ -1,4 +1,4 @@
-"""``XiEnv``: the mixin that gives a MuJoCo env its physics parameters (``XiParameters``: what all share).
+"""``XiEnv``: the mixin that gives a MuJoCo env its physics parameters (``XiParameters``: all share it).
 
 The model edit stays apart from the task: a subclass of a Gymnasium MuJoCo env (or of
 ``MujocoEnv`` itself) adds this mixin first and declares its ``physics`` schema; reward,
@@ -51,9 +51,9 @@ class XiParameters:
 
     A subclass declares ``env_id`` and its ``physics`` schema and sets ``fullpath`` (its MJCF
     file) before the first ``_compile``; ``build_model`` then edits and compiles the model, and
-    ``xi``, ``default_xi`` and ``xi_request`` report on it; ``update_xi`` edits the live model in
-    place where it can, through the subclass's ``model`` (the compiled ``MjModel`` it steps) and
-    ``set_xi`` (its rebuild). ``XiEnv`` (Gymnasium's MuJoCo envs) and ``mvc_envs.dmc.DmcXiEnv``
+    ``xi``, ``default_xi`` and ``xi_request`` report on it; ``update_xi`` edits the live
+    ``model`` where it can. A subclass provides ``model`` (the ``MjModel`` it simulates) and
+    ``set_xi`` (its rebuild): ``XiEnv`` (Gymnasium's MuJoCo envs) and ``mvc_envs.dmc.DmcXiEnv``
     (the dm_control suite) are the two simulators built on it.
     """
 
@@ -118,8 +118,8 @@ class XiParameters:
         Where the request differs from the current one only in the values of gravity, damping,
         friction or mass (same forms, same element names), the live model is edited in place
         (``physics.edit_live``): no recompile, and the state is kept, so this also serves changes
-        within an episode. Otherwise the model is rebuilt as the env's ``set_xi`` does (call
-        ``reset`` afterwards). A bad request raises ``ValueError`` and changes nothing.
+        within an episode. Otherwise the model is rebuilt as ``set_xi`` does (the state is reset;
+        call ``reset`` afterwards). A bad request raises ``ValueError`` and changes nothing.
         """
         checked = self._check(request)
         if not can_edit_live(self._xi_checked, checked):
@@ -199,7 +199,6 @@ class XiEnv(XiParameters):
         self.init_qpos = self.data.qpos.ravel().copy()
         self.init_qvel = self.data.qvel.ravel().copy()
         self._remember(request)
-
 
 
 def _copy(xi: dict[str, Any]) -> dict[str, Any]:

@@ -356,10 +356,10 @@ def _mass_factors(
     spec: mujoco.MjSpec, schema: PhysicsSchema, facts: ModelFacts, request: Mapping[str, Any]
 ) -> list[tuple[mujoco.MjsBody, float]]:
     stretched = _per_element(request.get("length", {}), _length_links(schema))
-    if any(not spec.geom(schema.links[b]).parent.explicitinertial
-           and math.isnan(spec.geom(schema.links[b]).mass) for b in stretched):
-        # Stretched links changed their geom-derived masses: read the current ones. (A link geom
-        # of explicit mass, as the dm_control pendulum's, keeps it: no second compile.)
+    bodies = [spec.geom(schema.links[b]).parent for b in stretched]
+    if any(not body.explicitinertial and any(math.isnan(g.mass) for g in body.geoms) for body in bodies):
+        # Stretched links changed their geom-derived masses: read the current ones. (Geoms of
+        # explicit mass, as the dm_control pendulum's, keep theirs: no second compile.)
         masses = compile_spec(spec.copy()).body_mass
     else:
         masses = facts.body_masses

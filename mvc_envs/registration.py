@@ -1,4 +1,4 @@
-"""Register the Xi envs and the variants of the suites in ``VARIANT_SUITES`` with Gymnasium."""
+"""Register the Xi envs and the variants of the suites in ``REGISTERED_SUITES`` with Gymnasium."""
 
 from __future__ import annotations
 
@@ -43,9 +43,9 @@ DMC_ENVS: dict[str, tuple[str, str]] = {
 }
 ENVS.update(DMC_ENVS)
 
-VARIANT_SUITES = ("table2", "dmc", "shift")
-"""The shipped suites whose targets are registered as ids: ``<Name>-<Variant>-v0``
-(``ReacherXi-Harder-v0``, ``dmc/CheetahRunXi-Hard-v0``, ``HopperXi-GravityHalf-v0``)."""
+REGISTERED_SUITES = ("table2", "dmc", "shift")
+"""Suites whose targets are registered as ids: ``<Name>-<Variant>-v0`` (``ReacherXi-Harder-v0``,
+``dmc/CheetahRunXi-Hard-v0``, ``HopperXi-GravityHalf-v0``, ``dmc/HopperHopXi-FrictionHalf-v0``)."""
 
 
 def reference_id(env_id: str) -> str:
@@ -59,7 +59,7 @@ def register_envs() -> list[str]:
         _register(env_id, env_id, {})
     ids = list(ENVS)
     # Variants second: the suite files name their tasks by the (now registered) base ids.
-    for suite in VARIANT_SUITES:
+    for suite in REGISTERED_SUITES:
         for env_id, task in suites.load(suite).tasks.items():
             for variant, xi in task.targets.items():
                 ids.append(_register(suites.variant_env_id(env_id, variant), env_id, xi))

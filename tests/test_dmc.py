@@ -254,6 +254,24 @@ def test_schedules_edit_the_live_dm_control_model_within_an_episode():
     assert physics.named.model.body_mass["torso"] == pytest.approx(seen[-1]["mass.torso"], rel=1e-12)
     assert physics.named.model.geom_friction["floor", 0] == seen[-1]["friction.floor"]
     assert env.unwrapped.xi["mass"]["torso"] == pytest.approx(seen[-1]["mass.torso"], rel=1e-12)
+def test_live_edits_within_an_episode_equal_dm_controls_own():
+    """``update_xi`` of gravity and damping edits the live model, as dm_control's users do."""
+    ref = suite.load("walker", "walk", task_kwargs={"random": 6})
+    # Built with the elements to change (at their defaults), so that changing them can be live.
+    env = gym.make("dmc/WalkerWalkXi-v0", gravity=-9.81, damping={"right_knee": 0.1}).unwrapped
+    timestep, _ = ref.reset(), env.reset(seed=6)
+    for i, action in enumerate(np.random.default_rng(4).uniform(-1, 1, (120, 6))):
+        if i == 60:
+            ref.physics.model.opt.gravity[2] = -15.0
+            ref.physics.named.model.dof_damping["right_knee"] = 0.3
+            assert env.update_xi({"gravity": -15.0, "damping": {"right_knee": 0.3}}) is True
+        timestep = ref.step(action)
+        obs, reward, *_ = env.step(action)
+        assert reward == timestep.reward
+    np.testing.assert_array_equal(obs, _flat(timestep.observation))
+    assert env.xi["gravity"] == -15.0 and env.xi["damping"]["right_knee"] == 0.3
+    assert env.update_xi({"gravity": -15.0, "density": 900.0}) is False  # density recompiles
+    assert env.xi["density"]["torso"] == pytest.approx(900.0)
 
 
 def test_variants_are_registered_from_the_dmc_suite():
@@ -277,6 +295,8 @@ def test_mvc_suite_dmc_states_each_change_from_default_to_target():
     assert ("harder: gravity -9.81 -> -20, damping.bthigh 6 -> 12, damping.bshin 4.5 -> 9, "
             "damping.bfoot 3 -> 6") in result.output
     assert "hard: mass.hand 0.0356047 -> 0.0712094, density.hand 1000 -> 2000" in result.output
+    assert result.output.count("hard: ") == 9 and result.output.count("harder: ") == 9
+    assert "no change" not in result.output  # every target of the suite changes the model
 
 
 def test_mvc_envs_shows_a_dmc_id_with_its_reference():
