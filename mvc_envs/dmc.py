@@ -241,11 +241,17 @@ def _check_keys(name: str, given: dict[str, Any], valid: tuple[str, ...], env_id
 
 # --- the domains: one schema each ----------------------------------------------------------------
 
+NO_CONTACT = "the model disables contacts (<flag contact=\"disable\"/>), so friction never acts"
+NO_CONSTRAINT = ("the model disables all constraints, contacts among them (<flag constraint="
+                 "\"disable\"/>), so friction never acts")
+EXPLICIT_MASSES = "every geom's mass is given explicitly, so a density sets no mass"
+
 
 class PendulumXiEnv(DmcXiEnv):
     """The dm_control pendulum with settable physics.
 
-    A pole on a hinge with a 1 kg bob at its end (the pole itself is massless); contacts are off.
+    A pole on a hinge with a 1 kg bob at its end (the pole itself is massless). ``friction`` and
+    ``density`` are refused (``ValueError``): contacts are off, and every mass is explicit.
 
     | Parameter  | Scalar form means                      | Default | Mapping keys |
     |------------|----------------------------------------|---------|--------------|
@@ -260,6 +266,7 @@ class PendulumXiEnv(DmcXiEnv):
 
     physics = PhysicsSchema(
         params=("gravity", "mass", "length", "damping"),
+        refused={"friction": NO_CONTACT, "density": EXPLICIT_MASSES},
         mass_bodies=("pole",),
         links={"pole": "pole"},
         damping_joints=("hinge",),
@@ -271,7 +278,8 @@ class PendulumXiEnv(DmcXiEnv):
 class CartpoleXiEnv(DmcXiEnv):
     """The dm_control cart-pole with settable physics.
 
-    A 1 kg cart on a rail with a 0.1 kg, 1 m pole on a hinge; contacts are off.
+    A 1 kg cart on a rail with a 0.1 kg, 1 m pole on a hinge. ``friction`` and ``density`` are
+    refused (``ValueError``): contacts are off, and every mass is explicit.
 
     | Parameter  | Scalar form means                         | Default | Mapping keys       |
     |------------|-------------------------------------------|---------|--------------------|
@@ -287,6 +295,7 @@ class CartpoleXiEnv(DmcXiEnv):
 
     physics = PhysicsSchema(
         params=("gravity", "mass", "length", "damping"),
+        refused={"friction": NO_CONTACT, "density": EXPLICIT_MASSES},
         mass_bodies=("pole_1",),
         links={"pole_1": "pole_1"},
         damping_joints=("slider", "hinge_1"),
@@ -298,7 +307,8 @@ class CartpoleXiEnv(DmcXiEnv):
 class AcrobotXiEnv(DmcXiEnv):
     """The dm_control acrobot with settable physics.
 
-    Two 1 kg, 1 m arms; only the elbow is actuated; constraints are off.
+    Two 1 kg, 1 m arms; only the elbow is actuated. ``friction`` and ``density`` are refused
+    (``ValueError``): constraints, contacts among them, are off, and every mass is explicit.
 
     | Parameter  | Scalar form means                       | Default | Mapping keys          |
     |------------|-----------------------------------------|---------|-----------------------|
@@ -314,6 +324,7 @@ class AcrobotXiEnv(DmcXiEnv):
 
     physics = PhysicsSchema(
         params=("gravity", "mass", "length", "damping"),
+        refused={"friction": NO_CONSTRAINT, "density": EXPLICIT_MASSES},
         mass_bodies=("upper_arm", "lower_arm"),
         links={"upper_arm": "upper_arm", "lower_arm": "lower_arm"},
         damping_joints=("shoulder", "elbow"),
@@ -329,24 +340,26 @@ class ReacherXiEnv(DmcXiEnv):
 
     | Parameter  | Scalar form means                          | Default | Mapping keys       |
     |------------|--------------------------------------------|---------|--------------------|
-    | `gravity`  | z-component of gravity, m/s^2 (the arm is planar) | -9.81 | - (or a 3-vector) |
     | `mass`     | total mass of the arm (arm, hand, finger), kg | 0.0817 | arm, hand, finger |
     | `length`   | length of each link (arm, hand), m         | 0.12, 0.1 | arm, hand        |
     | `damping`  | damping of both joints, N*m*s/rad          | 0.01    | shoulder, wrist    |
     | `density`  | density of every geom, kg/m^3              | 1000    | arm, hand, finger  |
 
-    Stretching a link moves the next body along it (the finger keeps its 0.02 m offset).
+    ``gravity`` and ``friction`` are refused (``ValueError``): the arm moves in a horizontal plane
+    on vertical hinges, so gravity does no work on it, and contacts are off, so friction never
+    acts. Stretching a link moves the next body along it (the finger keeps its 0.02 m offset).
     ``dmc`` suite: Hard doubles the density of ``hand`` (1000 -> 2000); Harder also doubles the
     damping of ``wrist`` (0.01 -> 0.02), as Table 2 does for Reacher's second link.
     """
 
     physics = PhysicsSchema(
-        params=("gravity", "mass", "length", "damping", "density"),
+        params=("mass", "length", "damping", "density"),
+        refused={"gravity": "the arm moves in a horizontal plane on vertical hinges, so gravity does "
+                            "no work on it", "friction": NO_CONTACT},
         mass_bodies=("arm", "hand", "finger"),
         links={"arm": "arm", "hand": "hand"},
         damping_joints=("shoulder", "wrist"),
-        scalar_doc={"gravity": "z-component of gravity (the arm is planar)",
-                    "mass": "total mass of the arm (arm, hand, finger)",
+        scalar_doc={"mass": "total mass of the arm (arm, hand, finger)",
                     "length": "length of each link (arm, hand)", "damping": "damping of both joints"},
     )
 
@@ -439,7 +452,7 @@ def _task_env(domain_env: type[DmcXiEnv], env_id: str, suite_task: SuiteTask) ->
     """The class of one id: its domain's class with the task's loader settings."""
     name = env_id.removeprefix("dmc/").replace("-v0", "Env")
     doc = (f"``{env_id}``: ``suite.load({suite_task.domain!r}, {suite_task.name!r})`` with settable "
-           f"physics (see ``{domain_env.__name__}``).")
+           f"physics.\n\n    {domain_env.__doc__}")
     return type(name, (domain_env,), {"__doc__": doc, "__module__": __name__, "env_id": env_id,
                                        "suite_task": suite_task})
 

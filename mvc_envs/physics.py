@@ -71,7 +71,9 @@ def _mass_bodies(spec: mujoco.MjSpec, schema: PhysicsSchema) -> list[mujoco.MjsB
 def colliding_geoms(model: mujoco.MjModel) -> list[int]:
     """Geoms that friction can act on: those that can touch another geom (contype /
     conaffinity) in a contact with friction (the larger ``condim`` of the two is 3 or more)."""
-    if model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
+    # With contacts, or all constraints (contacts among them), disabled, nothing ever touches.
+    off = mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    if model.opt.disableflags & off:
         return []
     contype, conaffinity, body = model.geom_contype, model.geom_conaffinity, model.geom_bodyid
     condim = model.geom_condim

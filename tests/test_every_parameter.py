@@ -102,4 +102,10 @@ def test_refused_parameters():
         "InvertedDoublePendulumXi-v0": {"friction"},
         "SwimmerXi-v0": {"gravity", "friction"},
         "PusherXi-v0": {"friction"},
+        "dmc/PendulumSwingupXi-v0": {"friction", "density"},
+        "dmc/CartpoleBalanceXi-v0": {"friction", "density"},
+        "dmc/CartpoleSwingupXi-v0": {"friction", "density"},
+        "dmc/AcrobotSwingupXi-v0": {"friction", "density"},
+        "dmc/ReacherEasyXi-v0": {"gravity", "friction"},
+        "dmc/ReacherHardXi-v0": {"gravity", "friction"},
     }
