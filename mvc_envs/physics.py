@@ -70,8 +70,8 @@ def _mass_bodies(spec: mujoco.MjSpec, schema: PhysicsSchema) -> list[mujoco.MjsB
 
 def colliding_geoms(model: mujoco.MjModel) -> list[int]:
     """Geoms that friction can act on: those that can touch another geom (contype /
-    conaffinity) in a contact with friction (the larger ``condim`` of the two is 3 or more), in a
-    model that has contacts (neither contacts nor all constraints disabled)."""
+    conaffinity) in a contact with friction (the larger ``condim`` of the two is 3 or more)."""
+    # With contacts, or all constraints (contacts among them), disabled, nothing ever touches.
     off = mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
     if model.opt.disableflags & off:
         return []
