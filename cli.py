@@ -143,6 +143,24 @@ def suite(
             table.add_row(task.env_id if i == 0 else "", target, physics,
                           end_section=i == len(rows) - 1)
     console.print(table)
+    _print_changes(data)
+
+
+def _print_changes(data: Any) -> None:
+    """Each target's changes to the model, default -> target, as read back from both models."""
+    from mvc_envs.catalog import changes
+
+    console.print("What each target changes in the model (default -> target, read back from it):")
+    for task in data.tasks.values():
+        try:
+            source = changes(task.env_id, task.source)
+            lines = {v: changes(task.env_id, task.xi(v)) for v in task.targets}
+        except ValueError:  # a registered id that is not an mvc_envs env: its keywords say it all
+            continue
+        console.print(f"  [bold]{task.env_id}[/]", highlight=False)
+        for name, diff in {**({"source": source} if task.source else {}), **lines}.items():
+            text = ", ".join(f"{k} {_summary(a)} -> {_summary(b)}" for k, (a, b) in diff.items())
+            console.print(f"    {name}: {text or 'no change'}", highlight=False)
 
 
 def _kwargs(xi: dict) -> str:
@@ -156,7 +174,7 @@ def _kwargs(xi: dict) -> str:
 
 _XI_HELP = ("Physics parameter NAME=VALUE or NAME.ELEMENT=VALUE, e.g. mass=2 or damping.bthigh=12 "
             "(repeatable).")
-_VARIANT_HELP = "Table 2 variant of the env: hard or harder."
+_VARIANT_HELP = "Variant of the env (of Table 2; of the dmc suite for dmc/ ids): hard or harder."
 _DEVICE_HELP = "Where the networks run: auto (CUDA if available), cpu or cuda."
 _THREADS_HELP = "CPU threads for torch (1 is fastest for these network sizes on a busy machine)."
 

@@ -71,7 +71,9 @@ def _mass_bodies(spec: mujoco.MjSpec, schema: PhysicsSchema) -> list[mujoco.MjsB
 def colliding_geoms(model: mujoco.MjModel) -> list[int]:
     """Geoms that friction can act on: those that can touch another geom (contype /
     conaffinity) in a contact with friction (the larger ``condim`` of the two is 3 or more)."""
-    if model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
+    # With contacts, or all constraints (contacts among them), disabled, nothing ever touches.
+    off = mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    if model.opt.disableflags & off:
         return []
     contype, conaffinity, body = model.geom_contype, model.geom_conaffinity, model.geom_bodyid
     condim = model.geom_condim
@@ -182,8 +184,9 @@ def set_length(spec: mujoco.MjSpec, lengths: Mapping[str, float], links: Mapping
     the capsule's start where the body has none). Every child body, site and other geom of the
     body moves with the point of the link it sits at: a point at a fraction of the link stays at
     that fraction, one beyond an end moves with that end (the Reacher's fingertip keeps its 0.01 m
-    past the link), one behind the anchor stays. Geom-derived inertia follows from the new
-    geometry; an explicit inertial is rescaled as a uniform rod (centre of mass x f, inertia x f^2).
+    past the link; the dm_control pendulum's bob, centred on the far end, moves with it), one
+    behind the anchor stays. Geom-derived inertia follows from the new geometry; an explicit
+    inertial is rescaled as a uniform rod (centre of mass x f, inertia x f^2).
     """
     for link, length in lengths.items():
         geom = spec.geom(links[link])
@@ -353,8 +356,10 @@ def _mass_factors(
     spec: mujoco.MjSpec, schema: PhysicsSchema, facts: ModelFacts, request: Mapping[str, Any]
 ) -> list[tuple[mujoco.MjsBody, float]]:
     stretched = _per_element(request.get("length", {}), _length_links(schema))
-    if any(not spec.geom(schema.links[b]).parent.explicitinertial for b in stretched):
-        # Stretched links changed their geom-derived masses: read the current ones.
+    bodies = [spec.geom(schema.links[b]).parent for b in stretched]
+    if any(not body.explicitinertial and any(math.isnan(g.mass) for g in body.geoms) for body in bodies):
+        # Stretched links changed their geom-derived masses: read the current ones. (Geoms of
+        # explicit mass, as the dm_control pendulum's, keep theirs: no second compile.)
         masses = compile_spec(spec.copy()).body_mass
     else:
         masses = facts.body_masses

@@ -119,7 +119,7 @@ def test_malformed_suite_files_are_refused(tmp_path, text, message):
 
 
 def test_unknown_suite_name():
-    with pytest.raises(ValueError, match="unknown suite .table9.; shipped suites: shift, table2"):
+    with pytest.raises(ValueError, match="unknown suite .table9.; shipped suites: dmc, shift, table2"):
         suites.load("table9")
     with pytest.raises(ValueError, match="does not exist"):
         suites.load("/no/such/suite.yaml")
@@ -128,8 +128,9 @@ def test_unknown_suite_name():
 def test_shift_suite_halves_and_doubles_gravity_and_friction():
     shift = suites.load("shift")
     assert "shift" in suites.available()
-    # Every env where gravity or friction acts; the three where neither does are left out.
-    assert set(shift.tasks) == set(mvc_envs.ENVS) - {"ReacherXi-v0", "SwimmerXi-v0", "PusherXi-v0"}
+    # Every env where gravity or friction acts; the five where neither does are left out.
+    assert set(shift.tasks) == set(mvc_envs.ENVS) - {
+        "ReacherXi-v0", "SwimmerXi-v0", "PusherXi-v0", "dmc/ReacherEasyXi-v0", "dmc/ReacherHardXi-v0"}
     for env_id, task in shift.tasks.items():
         default = gym.make(env_id).unwrapped.default_xi
         for variant in task.targets:
@@ -147,3 +148,6 @@ def test_shift_suite_halves_and_doubles_gravity_and_friction():
                                               gym.make(env_id).unwrapped.model.geom_condim)
     assert mvc_envs.variant_id("HopperXi-v0", "gravity_half", suite="shift") == "HopperXi-GravityHalf-v0"
     assert gym.make("HopperXi-FrictionDouble-v0").unwrapped.xi["friction"]["foot_geom"] == 4.0
+    assert mvc_envs.variant_id("dmc/HopperHopXi-v0", "friction_half", suite="shift") == (
+        "dmc/HopperHopXi-FrictionHalf-v0")
+    assert gym.make("dmc/CheetahRunXi-FrictionHalf-v0").unwrapped.xi["friction"]["ground"] == 0.5

@@ -3,8 +3,10 @@
 # one number where every geom's default is the same, else every colliding geom by name.
 # Left out, because neither parameter can act there (the envs refuse them): ReacherXi-v0 and
 # SwimmerXi-v0 (planar in a horizontal plane, no contacts), PusherXi-v0 (no gravity by default,
-# frictionless contacts). Each target is registered as an id, like table2's:
-# HopperXi-GravityHalf-v0, HopperXi-FrictionDouble-v0, ...
+# frictionless contacts), and the dm_control reacher's dmc/ReacherEasyXi-v0 and
+# dmc/ReacherHardXi-v0 (horizontal plane, contacts off). The dm_control pendulum, cart-pole and
+# acrobot have contacts off: gravity only. Each target is registered as an id, like table2's:
+# HopperXi-GravityHalf-v0, HopperXi-FrictionDouble-v0, dmc/CheetahRunXi-GravityHalf-v0, ...
 name: shift
 description: Gravity and friction at 0.5x and 2x their defaults, for every env where they act.
 tasks:
@@ -59,6 +61,47 @@ tasks:
       friction_half: {friction: 0.5}
       friction_double: {friction: 2.0}
   HumanoidStandupXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
+  dmc/PendulumSwingupXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  dmc/CartpoleBalanceXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  dmc/CartpoleSwingupXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  dmc/AcrobotSwingupXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  dmc/CheetahRunXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {ground: 0.5, torso: 0.2, head: 0.2, bthigh: 0.2, bshin: 0.2, bfoot: 0.2, fthigh: 0.2, fshin: 0.2, ffoot: 0.2}}
+      friction_double: {friction: {ground: 2.0, torso: 0.8, head: 0.8, bthigh: 0.8, bshin: 0.8, bfoot: 0.8, fthigh: 0.8, fshin: 0.8, ffoot: 0.8}}
+  dmc/WalkerWalkXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.35}
+      friction_double: {friction: 1.4}
+  dmc/HopperHopXi-v0:
     source: {}
     targets:
       gravity_half: {gravity: -4.905}
