@@ -386,7 +386,9 @@ def read_xi(
     ``index`` is ``ModelFacts.index``. Gravity is reported as its z-component while x and y are
     the model's own, else as a vector. A body's density is its mass over the volume of its geoms
     (``volumes``, if given, holds them): what the model really holds, also where its geoms had
-    different densities or the compiler rescaled the masses.
+    different densities or the compiler rescaled the masses. Density and length are derived
+    (mass over volume, twice a half-size) and rounded to 12 significant digits, so a requested
+    0.6 reads back as 0.6 rather than with the derivation's last-bit noise.
     """
     xi: dict[str, Any] = {}
     for param in schema.params if params is None else params:
@@ -399,14 +401,20 @@ def read_xi(
         elif param == "density":
             vol = volumes or {b: body_volume(model, b) for b in ids}
             masses = model.body_mass[list(ids.values())].tolist()
-            xi[param] = {b: m / vol[b] for b, m in zip(ids, masses, strict=True)}
+            xi[param] = {b: _derived(m / vol[b]) for b, m in zip(ids, masses, strict=True)}
         elif param == "damping":
             xi[param] = dict(zip(ids, model.dof_damping[list(ids.values())].tolist(), strict=True))
         elif param == "friction":
             xi[param] = dict(zip(ids, model.geom_friction[list(ids.values()), 0].tolist(), strict=True))
         elif param == "length":
-            xi[param] = dict(zip(ids, (2.0 * model.geom_size[list(ids.values()), 1]).tolist(), strict=True))
+            lengths = (2.0 * model.geom_size[list(ids.values()), 1]).tolist()
+            xi[param] = {name: _derived(x) for name, x in zip(ids, lengths, strict=True)}
     return xi
+
+
+def _derived(x: float) -> float:
+    """A derived read-back value without its last-bit noise (12 significant digits)."""
+    return float(f"{x:.12g}")
 
 
 def body_volume(model: mujoco.MjModel, body: str) -> float:

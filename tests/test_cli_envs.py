@@ -24,7 +24,8 @@ def test_envs_shows_a_new_env_with_its_physics_table():
     result = runner.invoke(app, ["envs", "HumanoidXi-v0"], env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
     assert "reproduces Humanoid-v5" in result.output
-    assert "length of both shins" in result.output and "right_shin 0.3" in result.output
+    assert "length of both shins" in result.output
+    assert "0.277128 to 0.340147 (8 entries, total 2.38881)" in result.output  # compact mapping cell
 
 
 def test_envs_json_gives_resolved_and_default_xi():
