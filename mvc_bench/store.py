@@ -135,7 +135,7 @@ def check_bench_settings(out: Path, settings: dict[str, Any]) -> None:
 
 def finished_phases(out: Path) -> int:
     """How many finished phases ``out`` holds."""
-    return sum(1 for _ in Path(out).glob("*/*/seed_*/*/metrics.json"))
+    return sum(1 for _ in Path(out).glob("**/seed_*/*/metrics.json"))
 
 
 def load_records(out: Path) -> list[dict[str, Any]]:
@@ -143,7 +143,8 @@ def load_records(out: Path) -> list[dict[str, Any]]:
     out = Path(out)
     if not out.is_dir():
         raise ValueError(f"no results directory at {out}")
-    records = [read_json(p) for p in sorted(out.glob("*/*/seed_*/results.json"))]
+    # Any depth: a namespaced env id ("dmc/CheetahRunXi-v0") is one folder deeper.
+    records = [read_json(p) for p in sorted(out.glob("**/seed_*/results.json"))]
     records.sort(key=lambda r: (r["env_id"], r["agent"]["spec"], r["seed"]))
     return records
 

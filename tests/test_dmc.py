@@ -387,3 +387,11 @@ def test_mvc_bench_runs_sb3_and_mvc_on_a_dmc_id(tmp_path: Path):
             # The swing-up's reward is 0 or 1 per step: a return counts upright steps, at most 50.
             returns = [r for p in phase["curve"] for r in p["returns"]]
             assert len(returns) == 3 and all(r == int(r) and 0 <= r <= 50 for r in returns)
+    # Report and plot find runs of a namespaced id, one folder deeper than the others.
+    report = CliRunner().invoke(app, ["report", str(out)], env={"COLUMNS": "200"})
+    assert report.exit_code == 0, report.output
+    assert "dmc/PendulumSwingupXi-v0" in report.output
+    assert "sb3:TD3" in report.output and "mvc" in report.output
+    plot = CliRunner().invoke(app, ["plot", str(out)])
+    assert plot.exit_code == 0, plot.output
+    assert (out / "dmc" / "PendulumSwingupXi-v0.png").is_file()
