@@ -26,6 +26,7 @@ import yaml
 import mvc_envs  # noqa: F401  (registers the ids)
 from mvc_agent import MVC, MVCConfig, load_config
 from mvc_agent.loop import evaluate
+from mvc_envs.evaluation import side_by_side
 
 
 def config_with(name: str, overrides: list[str]) -> MVCConfig:
@@ -42,11 +43,11 @@ def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
     """The evaluation curve of one seed and its wall time."""
     start = time.perf_counter()
     model = MVC(gym.make(env_id), seed=seed, config=config)
-    eval_env = gym.make(env_id)
+    eval_envs = side_by_side(gym.make(env_id), episodes)
     curve = []
     while model.agent.steps < steps:
         model.learn(every, reset_num_timesteps=False)
-        curve.append(statistics.mean(evaluate(model.agent, eval_env, episodes, 0)))
+        curve.append(statistics.mean(evaluate(model.agent, eval_envs, episodes, 0)))
         print(f"  seed {seed} step {model.agent.steps}: {curve[-1]:.1f} "
               f"({time.perf_counter() - start:.0f} s)", flush=True)
     if save:

@@ -5,7 +5,11 @@ planner in fp32 and in bf16, and optionally `torch.compile` of the fast planner'
 faster path is only worth keeping if it chooses as well (see "Choice quality" below). The
 run also prints how much CPU time a hypervisor took meanwhile, which skews timings on a VM.
 
-    .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR] [--gemm]
+    .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR]
+        [--gemm] [--batch]
+
+`--batch` also prints the CPU time per state of one planner call on 1, 4, 10, 25 and 100 states
+(bf16 and fp32, 1 thread), as a ratio to one state per call.
 
 `--gemm` also prints the throughput of the planner's widest GEMM (M x 512 by 512 x 512) in fp32
 and bf16 for M = 50 ... 3200, the floor under any planner on this CPU.
@@ -52,6 +56,28 @@ def gemm_throughput(repeats: int) -> None:
             cells.append(f"{str(dtype).split('.')[1]} {seconds * 1e3:7.3f} ms "
                          f"{2 * m * 512 * 512 / seconds / 1e9:6.0f} GFLOP/s")
         print(f"  M = {m:4d}: " + "   ".join(cells))
+
+
+def batch_speed(repeats: int) -> None:
+    """CPU time per state of a plan on n states, n = 1 ... 100, against one state per call."""
+    torch.set_num_threads(1)
+    torch.manual_seed(0)
+    nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
+    print(f"states per planner call, {STARTS} starts x {K} Adam steps, 1 thread (CPU ms per state):")
+    for bf16 in (True, False):
+        planner, cells, one = Planner(nets, STARTS, 0.1, bf16), [], None
+        for n in (1, 4, 10, 25, 100):
+            obs, generator = torch.randn(n, OBS_DIM), torch.Generator().manual_seed(0)
+            planner.plan(obs, K, GAMMA, None, generator)
+            times = []
+            for _ in range(max(3, repeats // n)):
+                start = time.thread_time()
+                planner.plan(obs, K, GAMMA, None, generator)
+                times.append((time.thread_time() - start) * 1e3 / n)
+            per_state = statistics.median(times)
+            one = one or per_state
+            cells.append(f"{n}: {per_state:6.1f} ({per_state / one:.2f})")
+        print(f"  {'bf16' if bf16 else 'fp32'}  " + "   ".join(cells))
 
 
 def visited_states(path: str, n: int) -> tuple[MVCNetworks, torch.Tensor, str]:
@@ -140,10 +166,13 @@ def main() -> None:
     parser.add_argument("--compile", action="store_true", help="Also time torch.compile.")
     parser.add_argument("--checkpoint", help="Also compare choices on this run's networks.")
     parser.add_argument("--gemm", action="store_true", help="Also time the widest GEMM alone.")
+    parser.add_argument("--batch", action="store_true", help="Also time plans of many states.")
     args = parser.parse_args()
     torch.set_flush_denormal(True)
     if args.gemm:
         gemm_throughput(args.repeats)
+    if args.batch:
+        batch_speed(args.repeats)
     torch.manual_seed(0)
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
     variants = planners(nets, args.compile)

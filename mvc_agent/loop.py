@@ -22,6 +22,7 @@ second one stops after the current step.
 from __future__ import annotations
 
 import copy
+import hashlib
 import math
 import signal
 import threading
@@ -44,7 +45,7 @@ from mvc_agent.checkpoint import (
     space_to_dict,
 )
 from mvc_agent.config import MVCConfig
-from mvc_envs.evaluation import evaluate_policy
+from mvc_envs.evaluation import evaluate_policy, side_by_side
 
 TRAIN_STREAM, PLAN_STREAM = 0, 2  # stream 1 is mvc_envs.evaluation.EVAL_STREAM
 
@@ -88,22 +89,38 @@ def derived_seed(seed: int, stream: int, index: int) -> int:
     return int(np.random.SeedSequence([seed, stream, index]).generate_state(1)[0])
 
 
+def state_generators(key: int, obs: np.ndarray) -> list[torch.Generator]:
+    """One generator per row of `obs`, seeded from `key` and the row's float32 bytes."""
+    rows = np.ascontiguousarray(np.asarray(obs, dtype=np.float32).reshape(len(obs), -1))
+    salt = int(key).to_bytes(8, "little")
+    return [torch.Generator().manual_seed(int.from_bytes(
+        hashlib.blake2b(row.tobytes(), digest_size=8, key=salt).digest(), "little") >> 1)
+        for row in rows]
+
+
 def evaluation_policy(agent: MVCAgent, seed: int = 0) -> Callable[[np.ndarray], np.ndarray]:
     """The agent's deterministic policy (planner only, no noise) for an evaluation seeded with
     `seed`: observations (n, obs_dim) -> env actions (n, action_dim).
 
-    The planner's random starts come from a generator of its own, seeded from `seed`, so two
-    evaluations with the same seed choose the same actions and leave the agent's state untouched.
+    The planner's random starts at a state come from a generator seeded from `seed` and the
+    state itself (`state_generators`), so the action is a function of the observation alone:
+    the same in every episode and evaluation with that seed, whether the state is planned alone
+    or in a batch beside others (up to float rounding). The agent's state is left untouched.
     """
-    generator = torch.Generator().manual_seed(derived_seed(seed, PLAN_STREAM, 0))
-    return lambda obs: agent.to_env_action(agent.plan(obs, generator))
+    key = derived_seed(seed, PLAN_STREAM, 0)
+
+    def policy(obs: np.ndarray) -> np.ndarray:
+        return agent.to_env_action(agent.plan(obs, state_generators(key, obs)))
+
+    return policy
 
 
 def evaluate(
-    agent: MVCAgent, env: gym.Env, episodes: int = 10, seed: int = 0
+    agent: MVCAgent, env: gym.Env | list[gym.Env], episodes: int = 10, seed: int = 0
 ) -> list[float]:
     """Returns of `episodes` deterministic episodes by the shared protocol
-    (`mvc_envs.evaluation.evaluate_policy`: resets seeded from (`seed`, episode index))."""
+    (`mvc_envs.evaluation.evaluate_policy`: resets seeded from (`seed`, episode index)); with a
+    list of envs, that many episodes run side by side, one planner call per step for all."""
     return evaluate_policy(evaluation_policy(agent, seed), env, episodes, seed)
 
 
@@ -227,6 +244,7 @@ class MVC:
             if self.env.spec is None:
                 raise ValueError("eval_every needs eval_env for an env not made by gym.make")
             eval_env = gym.make(self.env.spec)
+        eval_envs = side_by_side(eval_env, eval_episodes) if eval_every > 0 else []
         self.run.env_id, self.run.xi = env_id_of(self.env), env_xi(self.env)
         agent = self.agent
         target = agent.steps + total_timesteps
@@ -237,7 +255,7 @@ class MVC:
         with _InterruptGuard() as guard:
             while agent.steps < target:
                 if eval_every > 0 and agent.steps % eval_every == 0 and agent.steps not in evaluated:
-                    self._evaluate(eval_env, eval_episodes)
+                    self._evaluate(eval_envs, eval_episodes)
                     evaluated.add(agent.steps)
                 if self._obs is None:
                     self._start_episode()
@@ -256,7 +274,7 @@ class MVC:
                     self.interrupted = True
                     break
         if eval_every > 0 and not self.interrupted and agent.steps not in evaluated:
-            self._evaluate(eval_env, eval_episodes)
+            self._evaluate(eval_envs, eval_episodes)
         return self
 
     def predict(
@@ -354,13 +372,13 @@ class MVC:
         self.run.episodes += 1
         self._obs = None
 
-    def _evaluate(self, env: gym.Env, episodes: int) -> None:
-        returns = evaluate(self.agent, env, episodes, self.seed)
+    def _evaluate(self, envs: list[gym.Env], episodes: int) -> None:
+        returns = evaluate(self.agent, envs, episodes, self.seed)
         self.metrics.append({
             "kind": "eval", "phase": self.agent.phase, "step": self.agent.steps,
             "total_step": self.agent.total_steps, "episode": self.run.episodes,
             "eval_mean": float(np.mean(returns)), "eval_std": float(np.std(returns)),
-            "env_id": env_id_of(env), "wall_time": round(time.time() - self._start_time, 3),
+            "env_id": env_id_of(envs[0]), "wall_time": round(time.time() - self._start_time, 3),
         })
 
     def _info(self, target: int) -> StepInfo:

@@ -22,7 +22,7 @@ Two implementations give the same result:
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import torch
@@ -52,10 +52,22 @@ def objective(
     return reward + torch.sigmoid((gate.threshold - done) / gate.temperature) * gamma * value
 
 
-def random_starts(
-    n: int, starts: int, act_dim: int, generator: torch.Generator | None
-) -> torch.Tensor:
-    """`starts` uniform actions in [-1, 1] for each of `n` states: shape (n, starts, act_dim)."""
+Generators = torch.Generator | Sequence[torch.Generator] | None
+"""Where a plan's random starts come from: one generator for the whole batch of states, or one
+per state, so that each state's starts (and so its action) do not depend on the others."""
+
+
+def random_starts(n: int, starts: int, act_dim: int, generator: Generators) -> torch.Tensor:
+    """`starts` uniform actions in [-1, 1] for each of `n` states: shape (n, starts, act_dim).
+
+    `generator` is one generator for all states, or a sequence of `n`, state i's starts drawn
+    from the i-th alone.
+    """
+    if isinstance(generator, Sequence):
+        if len(generator) != n:
+            raise ValueError(f"{len(generator)} generators for {n} states; give one per state")
+        draws = [torch.rand((starts, act_dim), generator=g) for g in generator]
+        return torch.stack(draws) * 2.0 - 1.0
     return torch.rand((n, starts, act_dim), generator=generator) * 2.0 - 1.0
 
 
@@ -73,7 +85,7 @@ def plan_reference(
     gate: Gate | None = None,
     starts: int = 200,
     lr: float = 0.1,
-    generator: torch.Generator | None = None,
+    generator: Generators = None,
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """Eager autograd planner: best action (n, act_dim) and its objective (n,) for obs (n, obs_dim)."""
     obs = obs[:, None, :]
@@ -122,6 +134,13 @@ LOW_PRECISION_MIN_WIDTH = 128
 this many units; narrower ones gain nothing from AMX and stay fp32."""
 
 RESCORE = 8
+"""With bf16 Adam steps, the starts are ranked in bf16 and the best `RESCORE` rescored in fp32."""
+
+CHUNK_ROWS = 2000
+"""Rows (states x starts) per chunk of a batched plan. At HalfCheetah's sizes, 1 thread, the time
+per state at k = 10 in bf16 was lowest at 4-10 states of 200 starts (0.48-0.59 of one state's
+time) and rose again at 25 and 100 states (0.90), where the activations outgrow the cache
+(`benchmarks/planner_speed.py --batch`)."""
 """With bf16 Adam steps, the starts are ranked in bf16 and the best `RESCORE` rescored in fp32."""
 
 
@@ -315,11 +334,29 @@ class Planner:
         k: int,
         gamma: float,
         gate: Gate | None = None,
-        generator: torch.Generator | None = None,
+        generator: Generators = None,
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """Best normalised action (n, act_dim) and its fp32 objective (n,) for obs (n, obs_dim)."""
+        """Best normalised action (n, act_dim) and its fp32 objective (n,) for obs (n, obs_dim).
+
+        The random starts of all states are drawn first (`random_starts`); the states are then
+        planned in chunks of `CHUNK_ROWS` rows (starts x states), the size where a CPU's GEMMs
+        are fastest: beyond it the activations leave the cache and the time per state grows.
+        """
         obs = obs.float()
-        n, starts = obs.shape[0], self.starts
+        action = random_starts(obs.shape[0], self.starts, self.nets.act_dim, generator)
+        action = action.to(obs.device)
+        per_chunk = max(1, CHUNK_ROWS // self.starts)
+        chunks = [self._plan_chunk(obs[i : i + per_chunk], action[i : i + per_chunk], k, gamma, gate)
+                  for i in range(0, obs.shape[0], per_chunk)]
+        if len(chunks) == 1:
+            return chunks[0]
+        return torch.cat([a for a, _ in chunks]), torch.cat([v for _, v in chunks])
+
+    def _plan_chunk(
+        self, obs: torch.Tensor, action: torch.Tensor, k: int, gamma: float, gate: Gate | None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """`plan` for states obs (n, obs_dim) from their random starts action (n, starts, act_dim)."""
+        n, starts = action.shape[:2]
         # With k = 0 there are no Adam steps, so no bf16 copies of the weights are needed.
         low = self.bf16 and k > 0
         weights32 = self._weights(False, gate is not None)
@@ -334,7 +371,6 @@ class Planner:
                 f.to(stack.layers[0][0].dtype).repeat_interleave(per, 1)
                 for f, stack in zip(firsts, stacks, strict=True)]
 
-        action = random_starts(n, starts, self.nets.act_dim, generator).to(obs.device)
         action = action.reshape(n * starts, -1)
         weights = self._weights(True, gate is not None) if low else weights32
 

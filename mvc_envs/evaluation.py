@@ -11,8 +11,9 @@ of `mvc bench` evaluate through `evaluate_policy`, so their curves can be compar
 The policy maps a batch of observations ``(n, *obs_shape)`` to a batch of actions. Given several
 envs, ``evaluate_policy`` runs that many episodes side by side, one policy call per step for all
 of them; each episode's start state depends on its index only, so a policy that acts on each row
-alone gives the same returns as the episodes run one after the other. numpy only: any agent of
-any framework can be evaluated this way.
+alone gives the same returns as the episodes run one after the other. `side_by_side(env, n)`
+makes the envs for that from one env. numpy only: any agent of any framework can be evaluated
+this way.
 """
 
 from __future__ import annotations
@@ -77,3 +78,28 @@ def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env], episodes: 
             else:
                 running[slot][1] = obs
     return returns
+
+
+def side_by_side(env: gym.Env, n: int) -> list[gym.Env]:
+    """`env` and up to ``n - 1`` more made from its spec, with the same physics, for
+    `evaluate_policy` to run ``n`` episodes at once.
+
+    Each copy is made afresh by ``gym.make(env.spec)`` (the same id, keywords and recordable
+    wrappers), so it starts from the env's construction state. Where that cannot reproduce
+    `env` (no spec, a wrapper Gymnasium cannot recreate, or physics edited after construction,
+    so that ``xi`` differs), the result is ``[env]`` and the episodes run one after the other.
+    """
+    envs = [env]
+    if n <= 1 or env.spec is None:
+        return envs
+    try:
+        envs += [gym.make(env.spec) for _ in range(n - 1)]
+    except (gym.error.Error, ValueError, TypeError):
+        return [env]
+    xi = getattr(env.unwrapped, "xi", None)
+    if any(getattr(e.unwrapped, "xi", None) != xi or type(e.unwrapped) is not type(env.unwrapped)
+           for e in envs[1:]):
+        for e in envs[1:]:
+            e.close()
+        return [env]
+    return envs

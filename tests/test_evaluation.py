@@ -3,6 +3,7 @@ same numbers from `mvc train`'s loop, `MVC.learn` and `mvc bench`."""
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import gymnasium as gym
@@ -13,7 +14,7 @@ import torch
 import mvc_envs
 from mvc_agent import MVC, MVCConfig
 from mvc_agent.loop import PLAN_STREAM, derived_seed, evaluate
-from mvc_envs.evaluation import EVAL_STREAM, episode_seed, evaluate_policy
+from mvc_envs.evaluation import EVAL_STREAM, episode_seed, evaluate_policy, side_by_side
 
 torch.set_num_threads(1)
 TINY = dict(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
@@ -65,19 +66,72 @@ def test_the_loop_evaluates_mvc_with_the_protocol_and_its_own_planner_seed():
     env = gym.make("PendulumXi-v0", max_episode_steps=30)
     model = MVC(env, seed=2, config=MVCConfig(**TINY))
     agent = model.agent
-    # The protocol written out: the shared resets, the planner starts from PLAN_STREAM.
-    generator = torch.Generator().manual_seed(derived_seed(4, PLAN_STREAM, 0))
+    # The protocol written out: the shared resets; each state's planner starts drawn from a
+    # generator keyed by PLAN_STREAM's seed and the state's float32 bytes.
+    key = derived_seed(4, PLAN_STREAM, 0).to_bytes(8, "little")
     expected = []
     for i in range(3):
         obs, _ = env.reset(seed=episode_seed(4, i))
         total, done = 0.0, False
         while not done:
-            action = agent.to_env_action(agent.plan(obs[None], generator)[0])
+            digest = hashlib.blake2b(obs.astype(np.float32).tobytes(), digest_size=8, key=key)
+            generator = torch.Generator().manual_seed(int.from_bytes(digest.digest(), "little") >> 1)
+            action = agent.to_env_action(agent.plan(obs[None], [generator])[0])
             obs, reward, terminated, truncated, _ = env.step(action)
             total, done = total + float(reward), terminated or truncated
         expected.append(total)
     assert evaluate(agent, env, 3, seed=4) == expected
     assert evaluate(agent, env, 3, seed=4) == expected  # the agent's state is untouched
+    assert evaluate(agent, env, 3, seed=5) != expected  # the seed picks the starts
+
+
+@pytest.mark.parametrize("env_id", ["PendulumXi-v0", "ReacherXi-v0"])
+def test_mvc_episodes_side_by_side_match_one_after_the_other(env_id):
+    make = lambda: gym.make(env_id, max_episode_steps=40)  # noqa: E731
+    model = MVC(make(), seed=0, config=MVCConfig(**TINY, planner_bf16=False))
+    model.learn(80)
+    sequential = evaluate(model.agent, make(), 5, seed=1)
+    batched = evaluate(model.agent, side_by_side(make(), 5), 5, seed=1)
+    np.testing.assert_allclose(batched, sequential, rtol=1e-5)
+    assert len(set(np.round(sequential, 3))) > 1
+
+
+def test_a_state_gets_the_same_action_alone_as_in_a_chunked_batch():
+    # 25 states of 200 starts span three chunks of CHUNK_ROWS; each row's action must be the one
+    # it gets planned alone from the same generator.
+    from mvc_agent.loop import state_generators
+    from mvc_agent.planner import CHUNK_ROWS
+
+    model = MVC(gym.make("HalfCheetahXi-v0"), seed=0,
+                config=MVCConfig(planner_bf16=False, transition_hidden=[64, 64],
+                                 reward_hidden=[64, 64], termination_hidden=[64, 64]))
+    agent = model.agent
+    obs = np.random.default_rng(0).normal(size=(25, 17)).astype(np.float32)
+    assert 25 * agent.config.planner_starts > 2 * CHUNK_ROWS
+    for k in (0, 2):
+        batch, value = agent.planner.plan(torch.as_tensor(obs), k, 0.99, None,
+                                          state_generators(7, obs))
+        for i in range(len(obs)):
+            alone, alone_value = agent.planner.plan(torch.as_tensor(obs[i : i + 1]), k, 0.99, None,
+                                                    state_generators(7, obs[i : i + 1]))
+            torch.testing.assert_close(batch[i], alone[0], rtol=1e-4, atol=1e-5)
+            torch.testing.assert_close(value[i], alone_value[0], rtol=1e-4, atol=1e-5)
+
+
+def test_side_by_side_copies_the_env_with_its_physics_or_keeps_it_alone():
+    env = gym.make("PendulumXi-v0", mass=2.0, length=1.5)
+    envs = side_by_side(env, 4)
+    assert len(envs) == 4 and envs[0] is env
+    assert all(e.unwrapped.xi == env.unwrapped.xi for e in envs)
+    assert len({id(e.unwrapped) for e in envs}) == 4
+    assert side_by_side(env, 1) == [env]
+    from mvc_envs.pendulum import PendulumXiEnv
+
+    hand_made = PendulumXiEnv()  # not made by gym.make: no spec to copy
+    assert side_by_side(hand_made, 3) == [hand_made]
+    edited = gym.make("HalfCheetahXi-v0")
+    edited.unwrapped.update_xi({"gravity": -12.0})  # physics changed after construction
+    assert side_by_side(edited, 3) == [edited]
 
 
 def test_bench_and_learn_evaluate_mvc_identically(tmp_path: Path):
