@@ -1,10 +1,16 @@
-"""Env steps per second of MVC training on PendulumXi-v0 at k = 0 and k = 10, beside SB3 TD3.
+"""Env steps per second of MVC training on PendulumXi-v0 at k = 0 and k = 10, beside SB3 TD3,
+with one env and with `--n-envs` envs side by side.
 
 All three run in this one process on the same env, one after another, so the ratio is fair
 even on a busy machine. MVC uses the `pendulum-short` preset (paper network sizes); TD3 uses
 the RL Zoo's Pendulum settings with learning starting at once.
 
-    .venv/bin/python benchmarks/train_speed.py [--steps 1000] [--threads 1]
+    .venv/bin/python benchmarks/train_speed.py [--steps 1000] [--threads 1] [--n-envs 1 8]
+
+With n_envs > 1 each round plans for every env in one planner call and then does one env
+step's updates (SB3's semantics), so the rate per env step rises for two reasons: fewer planner
+calls and fewer updates per env step. Learning per env step is measured apart
+(`benchmarks/learning_check.py --set n_envs=N`).
 """
 
 from __future__ import annotations
@@ -24,8 +30,8 @@ import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, load_config
 
 
-def mvc_rate(k: int, steps: int) -> float:
-    config = replace(load_config("pendulum-short"), k_initial=k, k_max=k)
+def mvc_rate(k: int, steps: int, n_envs: int = 1) -> float:
+    config = replace(load_config("pendulum-short"), k_initial=k, k_max=k, n_envs=n_envs)
     model = MVC(gym.make("PendulumXi-v0"), seed=0, config=config)
     model.learn(50)  # warm-up: first optimiser calls, weight casts
     start = time.perf_counter()
@@ -49,17 +55,18 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000)
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--n-envs", type=int, nargs="+", default=[1, 8])
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
     td3 = td3_rate(args.steps)
-    rows = [("MVC k=0", mvc_rate(0, args.steps)), ("MVC k=10", mvc_rate(10, args.steps)),
-            ("SB3 TD3", td3)]
+    rows = [(f"MVC k={k} n_envs={n}", mvc_rate(k, args.steps, n))
+            for n in args.n_envs for k in (0, 10)] + [("SB3 TD3", td3)]
     print(f"training speed on PendulumXi-v0, {args.steps} steps each, {args.threads} thread(s), "
           f"load average {os.getloadavg()[0]:.1f}")
-    print(f"{'agent':10s} {'steps/s':>9s} {'vs TD3':>8s}")
+    print(f"{'agent':20s} {'steps/s':>9s} {'vs TD3':>8s}")
     for name, rate in rows:
-        print(f"{name:10s} {rate:9.1f} {rate / td3:8.2f}")
+        print(f"{name:20s} {rate:9.1f} {rate / td3:8.2f}")
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ from mvc_agent.replay import ReplayBuffer
 
 PHASES = ("train", "transfer")
 RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_bf16", "value_td",
-             "value_batch_size", "value_updates_per_step", "tau")
+             "value_batch_size", "value_updates_per_step", "tau", "n_envs")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
 
@@ -88,10 +88,8 @@ class MVCAgent:
         self.replay = ReplayBuffer(self.obs_dim, self.act_dim, config.buffer_size)
         self.moments = ({"obs": RunningMoments(self.obs_dim), "delta": RunningMoments(self.obs_dim),
                          "reward": RunningMoments(1)} if config.normalise else {})
-        self.noise = OrnsteinUhlenbeckNoise(
-            self.act_dim, config.noise_sigma, config.noise_theta, config.noise_dt,
-            config.noise_decay_steps, config.noise_final_scale,
-        )
+        self.noises = [self._new_noise() for _ in range(config.n_envs)]
+        """One OU process per env stepped side by side (`config.n_envs`)."""
         self.planner = Planner(self.nets, config.planner_starts, config.planner_lr, config.planner_bf16)
         # One CPU generator drives every random choice, so a checkpoint captures it exactly.
         self.generator = torch.Generator().manual_seed(seed)
@@ -106,6 +104,16 @@ class MVCAgent:
         planning with the gate its source policy was trained with."""
         self._low = torch.as_tensor(action_space.low, dtype=torch.float32)
         self._high = torch.as_tensor(action_space.high, dtype=torch.float32)
+
+    @property
+    def noise(self) -> OrnsteinUhlenbeckNoise:
+        """The OU process of the first env (the only one when `n_envs` is 1)."""
+        return self.noises[0]
+
+    def _new_noise(self) -> OrnsteinUhlenbeckNoise:
+        c = self.config
+        return OrnsteinUhlenbeckNoise(self.act_dim, c.noise_sigma, c.noise_theta, c.noise_dt,
+                                      c.noise_decay_steps, c.noise_final_scale)
 
     # --- acting -------------------------------------------------------------------------------
 
@@ -148,13 +156,25 @@ class MVCAgent:
 
     def act(self, obs: np.ndarray, explore: bool = True) -> np.ndarray:
         """The env action for one observation: planned, plus OU noise when exploring."""
+        return self.act_many(np.asarray(obs)[None], explore)[0]
+
+    def act_many(self, obs: np.ndarray, explore: bool = True) -> np.ndarray:
+        """Env actions for the observations (n, obs_dim) of n envs side by side, in one planner
+        call; exploring, row i takes the noise of OU process i. The first `random_steps` env
+        steps of training from scratch are uniform instead (whole rounds of n)."""
+        n = len(obs)
+        if explore and n > len(self.noises):
+            raise ValueError(f"{n} observations but {len(self.noises)} noise processes; the "
+                             f"config has n_envs = {self.config.n_envs}")
         if explore and self.phase == "train" and self.steps < self.config.random_steps:
-            action = torch.rand(self.act_dim, generator=self.generator) * 2.0 - 1.0
-            self.noise.skip()
+            action = torch.rand((n, self.act_dim), generator=self.generator) * 2.0 - 1.0
+            for noise in self.noises[:n]:
+                noise.skip()
         else:
-            action = self.plan(np.asarray(obs)[None])[0].cpu()
+            action = self.plan(obs).cpu()
             if explore:
-                action = (action + self.noise.sample(self.generator)).clamp(-1.0, 1.0)
+                noise = torch.stack([p.sample(self.generator) for p in self.noises[:n]])
+                action = (action + noise).clamp(-1.0, 1.0)
         return self.to_env_action(action)
 
     # --- learning -----------------------------------------------------------------------------
@@ -164,29 +184,46 @@ class MVCAgent:
         terminated: bool,
     ) -> dict[str, float]:
         """Store a transition and run the updates Algorithm 1 does after it; returns the losses."""
+        return self.observe_many(np.asarray(obs)[None], np.asarray(env_action)[None],
+                                 np.array([reward]), np.asarray(next_obs)[None],
+                                 np.array([terminated]))
+
+    def observe_many(
+        self, obs: np.ndarray, env_action: np.ndarray, reward: np.ndarray, next_obs: np.ndarray,
+        terminated: np.ndarray,
+    ) -> dict[str, float]:
+        """Store the transitions of one round of n envs (rows, in env order) and run one env
+        step's updates after them, as Stable-Baselines3 does per round of a VecEnv:
+        `value_updates_per_step` value updates, and a round of model training where the round
+        crossed a multiple of `model_train_every` env steps. Returns the losses."""
+        c = self.config
         obs_t = torch.as_tensor(np.asarray(obs), dtype=torch.float32)
         next_t = torch.as_tensor(np.asarray(next_obs), dtype=torch.float32)
-        self.replay.add(obs_t, self.to_normalised(env_action), reward, next_t, terminated)
-        self.steps += 1
-        self.total_steps += 1
-        self.terminations_seen += int(terminated)
-        if self.moments:
-            self.moments["obs"].update(obs_t)
-            self.moments["delta"].update(next_t - obs_t)
-            self.moments["reward"].update(torch.tensor([float(reward)]))
+        actions = self.to_normalised(env_action)
+        before = self.steps
+        for i in range(len(obs_t)):
+            r, done = float(reward[i]), bool(terminated[i])
+            self.replay.add(obs_t[i], actions[i], r, next_t[i], done)
+            self.terminations_seen += int(done)
+            if self.moments:
+                self.moments["obs"].update(obs_t[i])
+                self.moments["delta"].update(next_t[i] - obs_t[i])
+                self.moments["reward"].update(torch.tensor([r]))
+        self.steps += len(obs_t)
+        self.total_steps += len(obs_t)
         losses = {}
-        c = self.config
         if c.value_td == "online":
-            # Eq. 5 on the current transition: one batch, on the device once, for every update.
+            # Eq. 5 on the current transitions: one batch, on the device once, for every update.
             online = self._to_device({
-                "obs": obs_t[None], "reward": torch.tensor([float(reward)]),
-                "next_obs": next_t[None], "terminated": torch.tensor([float(terminated)]),
+                "obs": obs_t, "reward": torch.as_tensor(np.asarray(reward), dtype=torch.float32),
+                "next_obs": next_t,
+                "terminated": torch.as_tensor(np.asarray(terminated), dtype=torch.float32),
             })
         for _ in range(c.value_updates_per_step):
             batch = (online if c.value_td == "online"
                      else self.replay.sample(c.value_batch_size, self.generator))
             losses["value"] = self.update_value(batch)
-        if self.steps % c.model_train_every == 0:
+        if self.steps // c.model_train_every > before // c.model_train_every:
             if self.moments:
                 self.nets.set_normalisation(*(m.moments() for m in self.moments.values()))
             for _ in range(c.model_updates):
@@ -233,7 +270,8 @@ class MVCAgent:
     def prepare_transfer(self) -> None:
         """Start fine-tuning in a new env: empty B, fresh noise, k fixed to `transfer_k`."""
         self.replay.clear()
-        self.noise.reset()
+        for noise in self.noises:
+            noise.reset()
         self.phase = "transfer"
         self.steps = 0
 
@@ -253,6 +291,9 @@ class MVCAgent:
             raise ValueError(f"a trained agent cannot change {details}; fields it can change: "
                              f"{', '.join(RETUNABLE)}")
         self.config = config
+        while len(self.noises) < config.n_envs:
+            self.noises.append(self._new_noise())
+        del self.noises[config.n_envs:]
         if any(name.startswith("planner_") for name in changed):
             self.planner = Planner(self.nets, config.planner_starts, config.planner_lr,
                                    config.planner_bf16)
@@ -263,6 +304,7 @@ class MVCAgent:
             "networks": self.nets.state_dict(),
             "optimizers": {name: opt.state_dict() for name, opt in self.optimizers.items()},
             "noise": self.noise.state_dict(),
+            "more_noise": [noise.state_dict() for noise in self.noises[1:]],
             "moments": {name: m.state_dict() for name, m in self.moments.items()},
             "generator": self.generator.get_state(),
             "counters": {"phase": self.phase, "steps": self.steps, "total_steps": self.total_steps,
@@ -278,6 +320,8 @@ class MVCAgent:
         for name, opt in self.optimizers.items():
             opt.load_state_dict(state["optimizers"][name])
         self.noise.load_state_dict(state["noise"])
+        for noise, saved in zip(self.noises[1:], state.get("more_noise", []), strict=False):
+            noise.load_state_dict(saved)
         for name, m in self.moments.items():
             m.load_state_dict(state["moments"][name])
         self.generator.set_state(state["generator"])

@@ -97,6 +97,12 @@ class MVCConfig:
     random_steps: int = 0
     """Uniformly random actions for the first steps of training from scratch (0 in the paper)."""
 
+    n_envs: int = 1
+    """Envs stepped side by side in training, as Stable-Baselines3's `n_envs`: each round plans
+    for all of them in one planner call, steps each once, and then does one env step's updates
+    (so n times fewer updates per env step); the schedules of k, noise, random warm-up and model
+    training count env steps. 1 is Algorithm 1 as written."""
+
     def validate(self) -> MVCConfig:
         """Raise ValueError naming the field, what it takes and the value given, if a field has
         the wrong type or an impossible value; return the config.
@@ -153,7 +159,7 @@ _RANGES: dict[str, str] = {
     **dict.fromkeys(["model_train_every", "model_updates", "model_batch_size", "buffer_size",
                      "planner_starts", "value_updates_per_step", "value_batch_size",
                      "k_increase_every", "noise_decay_steps", "model_lr", "value_lr",
-                     "planner_lr", "termination_temperature", "noise_dt"], "(0, inf)"),
+                     "planner_lr", "termination_temperature", "noise_dt", "n_envs"], "(0, inf)"),
     "gamma": "[0, 1]",
     "tau": "(0, 1]",
     "termination_threshold": "[0, 1]",

@@ -170,15 +170,12 @@ class MVC:
     ):
         self.agent = MVCAgent(env.observation_space, env.action_space, config, seed, device)
         self.run = RunInfo(env_id=env_id_of(env), xi=env_xi(env), seed=seed)
-        self.env = env
         self.seed = seed
+        self.set_env(env)
         self.save_replay = save_replay
         self.num_timesteps = 0
         self.interrupted = False
         self._predict_generator = torch.Generator().manual_seed(derived_seed(seed, PLAN_STREAM, 1))
-        self._obs: np.ndarray | None = None
-        self._episode_return = 0.0
-        self._episode_length = 0
         self._start_time = time.time()
 
     # --- SB3 interface ------------------------------------------------------------------------
@@ -198,7 +195,8 @@ class MVC:
         return self.env
 
     def set_env(self, env: gym.Env, transfer: bool = False) -> None:
-        """Train on `env` from the next `learn` on (spaces must fit).
+        """Train on `env` from the next `learn` on (spaces must fit); with `n_envs` > 1, on it
+        and `n_envs` - 1 copies made from its spec (`mvc_envs.evaluation.side_by_side`).
 
         `transfer=True` also calls `prepare_transfer`, for SB3-style code that only knows set_env.
         """
@@ -206,15 +204,25 @@ class MVC:
         if transfer:
             self.prepare_transfer()
         self.env = env
-        self._obs = None
+        self._make_envs()
 
+    def _make_envs(self) -> None:
+        n = self.config.n_envs
+        envs = side_by_side(self.env, n) if self.env is not None else []
+        if self.env is not None and len(envs) < n:
+            raise ValueError(f"n_envs = {n} needs copies of the env, and this one cannot be "
+                             "copied (not made by gym.make, a wrapper Gymnasium cannot recreate, "
+                             "or physics edited after construction); use n_envs = 1")
+        self.envs = envs
+        self._obs: list[np.ndarray | None] = [None] * n
+        self._episode_return, self._episode_length = [0.0] * n, [0] * n
     def prepare_transfer(self) -> None:
         """Fine-tune from here: empty replay buffer, reset noise, k fixed to `transfer_k`."""
         if self.agent.phase == "train":
             self.run.source_env_id = self.run.env_id
         self.agent.prepare_transfer()
         self.num_timesteps = 0
-        self._obs = None
+        self._obs = [None] * len(self._obs)
 
     def learn(
         self,
@@ -246,34 +254,47 @@ class MVC:
             eval_env = gym.make(self.env.spec)
         eval_envs = side_by_side(eval_env, eval_episodes) if eval_every > 0 else []
         self.run.env_id, self.run.xi = env_id_of(self.env), env_xi(self.env)
+        if len(self.envs) != self.config.n_envs:  # n_envs changed by a new config
+            self._make_envs()
         agent = self.agent
         target = agent.steps + total_timesteps
-        evaluated = {int(r["step"]) for r in self.metrics
-                     if r["kind"] == "eval" and r["phase"] == agent.phase}
+        evals = [int(r["step"]) for r in self.metrics
+                 if r["kind"] == "eval" and r["phase"] == agent.phase]
+        # An evaluation is due when a multiple of eval_every has been reached since the last one
+        # (with n_envs > 1 a round can step past the multiple itself).
+        evaluated_blocks = {step // eval_every for step in evals} if eval_every > 0 else set()
         self.interrupted = False
         self._info_rows = -1
         with _InterruptGuard() as guard:
             while agent.steps < target:
-                if eval_every > 0 and agent.steps % eval_every == 0 and agent.steps not in evaluated:
+                if eval_every > 0 and agent.steps // eval_every not in evaluated_blocks:
                     self._evaluate(eval_envs, eval_episodes)
-                    evaluated.add(agent.steps)
-                if self._obs is None:
-                    self._start_episode()
-                action = agent.act(self._obs, explore=True)
-                next_obs, reward, terminated, truncated, _ = self.env.step(action)
-                agent.observe(self._obs, action, float(reward), next_obs, bool(terminated))
-                self.num_timesteps += 1
-                self._episode_return += float(reward)
-                self._episode_length += 1
-                self._obs = next_obs
-                if terminated or truncated:
-                    self._end_episode()
+                    evaluated_blocks.add(agent.steps // eval_every)
+                    evals.append(agent.steps)
+                for i, obs in enumerate(self._obs):
+                    if obs is None:
+                        self._start_episode(i)
+                actions = agent.act_many(np.stack(self._obs), explore=True)
+                steps = [env.step(action) for env, action in zip(self.envs, actions, strict=True)]
+                next_obs = np.stack([s[0] for s in steps])
+                rewards = np.array([float(s[1]) for s in steps])
+                terminated = np.array([bool(s[2]) for s in steps])
+                agent.observe_many(np.stack(self._obs), actions, rewards, next_obs, terminated)
+                self.num_timesteps += len(steps)
+                ended = False
+                for i, (obs, reward, term, trunc, _) in enumerate(steps):
+                    self._episode_return[i] += float(reward)
+                    self._episode_length[i] += 1
+                    self._obs[i] = obs
+                    if term or trunc:
+                        self._end_episode(i)
+                        ended = True
                 if callback is not None and callback(self._info(target)) is False:
                     break
-                if guard.level >= 2 or (guard.level == 1 and self._obs is None):
+                if guard.level >= 2 or (guard.level == 1 and ended):
                     self.interrupted = True
                     break
-        if eval_every > 0 and not self.interrupted and agent.steps not in evaluated:
+        if eval_every > 0 and not self.interrupted and (not evals or evals[-1] != agent.steps):
             self._evaluate(eval_envs, eval_episodes)
         return self
 
@@ -341,12 +362,12 @@ class MVC:
         model._predict_generator = torch.Generator().manual_seed(
             derived_seed(run.seed, PLAN_STREAM, 1)
         )
-        model._obs, model._episode_return, model._episode_length = None, 0.0, 0
         model._start_time = time.time()
         model.env = None
         if env is not None:
             check_spaces(manifest, env)
             model.env = env
+        model._make_envs()
         return model
 
     # --- internals ----------------------------------------------------------------------------
@@ -356,21 +377,22 @@ class MVC:
                 "observation_space": space_to_dict(self.agent.observation_space),
                 "action_space": space_to_dict(self.agent.action_space)}
 
-    def _start_episode(self) -> None:
-        seed = derived_seed(self.seed, TRAIN_STREAM, self.run.episodes)
-        self._obs, _ = self.env.reset(seed=seed)
-        self.agent.noise.reset_episode()
-        self._episode_return, self._episode_length = 0.0, 0
+    def _start_episode(self, i: int) -> None:
+        # Episodes are numbered in the order they start; with one env, that is run.episodes.
+        index = self.run.episodes + sum(obs is not None for obs in self._obs)
+        self._obs[i], _ = self.envs[i].reset(seed=derived_seed(self.seed, TRAIN_STREAM, index))
+        self.agent.noises[i].reset_episode()
+        self._episode_return[i], self._episode_length[i] = 0.0, 0
 
-    def _end_episode(self) -> None:
+    def _end_episode(self, i: int) -> None:
         self.metrics.append({
             "kind": "episode", "phase": self.agent.phase, "step": self.agent.steps,
             "total_step": self.agent.total_steps, "episode": self.run.episodes,
-            "return": self._episode_return, "length": self._episode_length,
+            "return": self._episode_return[i], "length": self._episode_length[i],
             "env_id": self.run.env_id, "wall_time": round(time.time() - self._start_time, 3),
         })
         self.run.episodes += 1
-        self._obs = None
+        self._obs[i] = None
 
     def _evaluate(self, envs: list[gym.Env], episodes: int) -> None:
         returns = evaluate(self.agent, envs, episodes, self.seed)
