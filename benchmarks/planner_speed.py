@@ -59,25 +59,30 @@ def gemm_throughput(repeats: int) -> None:
 
 
 def batch_speed(repeats: int) -> None:
-    """CPU time per state of a plan on n states, n = 1 ... 100, against one state per call."""
+    """CPU time per state of a plan on n states, n = 1 ... 100, against one state per call.
+
+    Interleaved: every round plans once at each n, so a change of load hits all alike."""
     torch.set_num_threads(1)
     torch.manual_seed(0)
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
-    print(f"states per planner call, {STARTS} starts x {K} Adam steps, 1 thread (CPU ms per state):")
+    sizes = (1, 2, 4, 10, 25, 100)
+    print(f"states per planner call, {STARTS} starts x {K} Adam steps, 1 thread, medians of "
+          f"{repeats} interleaved rounds (CPU ms per state, and its ratio to 1 state per call):")
     for bf16 in (True, False):
-        planner, cells, one = Planner(nets, STARTS, 0.1, bf16), [], None
-        for n in (1, 4, 10, 25, 100):
-            obs, generator = torch.randn(n, OBS_DIM), torch.Generator().manual_seed(0)
-            planner.plan(obs, K, GAMMA, None, generator)
-            times = []
-            for _ in range(max(3, repeats // n)):
+        planner = Planner(nets, STARTS, 0.1, bf16)
+        obs = {n: torch.randn(n, OBS_DIM) for n in sizes}
+        generator = torch.Generator().manual_seed(0)
+        times: dict[int, list[float]] = {n: [] for n in sizes}
+        for round_ in range(repeats + 1):
+            for n in sizes:
                 start = time.thread_time()
-                planner.plan(obs, K, GAMMA, None, generator)
-                times.append((time.thread_time() - start) * 1e3 / n)
-            per_state = statistics.median(times)
-            one = one or per_state
-            cells.append(f"{n}: {per_state:6.1f} ({per_state / one:.2f})")
-        print(f"  {'bf16' if bf16 else 'fp32'}  " + "   ".join(cells))
+                planner.plan(obs[n], K, GAMMA, None, generator)
+                if round_:  # the first round warms up
+                    times[n].append((time.thread_time() - start) * 1e3 / n)
+        one = statistics.median(times[1])
+        cells = [f"{n}: {statistics.median(times[n]):5.1f} ({statistics.median(times[n]) / one:.2f})"
+                 for n in sizes]
+        print(f"  {'bf16' if bf16 else 'fp32'}  " + "  ".join(cells))
 
 
 def visited_states(path: str, n: int) -> tuple[MVCNetworks, torch.Tensor, str]:

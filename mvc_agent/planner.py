@@ -136,12 +136,12 @@ this many units; narrower ones gain nothing from AMX and stay fp32."""
 RESCORE = 8
 """With bf16 Adam steps, the starts are ranked in bf16 and the best `RESCORE` rescored in fp32."""
 
-CHUNK_ROWS = 2000
-"""Rows (states x starts) per chunk of a batched plan. At HalfCheetah's sizes, 1 thread, the time
-per state at k = 10 in bf16 was lowest at 4-10 states of 200 starts (0.48-0.59 of one state's
-time) and rose again at 25 and 100 states (0.90), where the activations outgrow the cache
-(`benchmarks/planner_speed.py --batch`)."""
-"""With bf16 Adam steps, the starts are ranked in bf16 and the best `RESCORE` rescored in fp32."""
+CHUNK_ROWS = 800
+"""Rows (states x starts) per chunk of a batched plan: 4 states of 200 starts. The bf16 GEMM
+(M x 512) @ (512 x 512) ran fastest at M = 800 (about 1 TFLOP/s on AMX, half that at M = 3200),
+and at HalfCheetah's sizes, k = 10, 1 thread, 25 states per call took 0.61 of one state's time
+per state with 800-row chunks against 0.73 with 2000-row ones (`benchmarks/planner_speed.py
+--batch --gemm`, interleaved rounds)."""
 
 
 def _stack(nets: list[nn.Sequential], bf16: bool) -> list[Layer]:
