@@ -78,12 +78,20 @@ def run_demo(root: Path, steps: int = 6000, transfer_steps: int | None = None, s
     model.save(source_dir)
     untrained, trained = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
 
+    zero_shot, fine_tuned = fine_tune(model, target_dir, transfer_steps, episodes, learn)
+    return DemoResult(seed=seed, steps=steps, transfer_steps=transfer_steps, episodes=episodes,
+                      untrained=untrained, trained=trained, zero_shot=zero_shot,
+                      fine_tuned=fine_tuned, source_dir=source_dir, target_dir=target_dir)
+
+
+def fine_tune(model: MVC, target_dir: Path, transfer_steps: int, episodes: int,
+              learn: Learn | None = None) -> tuple[float, float]:
+    """The demo's second phase on a trained `model`: transfer to the target, fine-tune for
+    ``transfer_steps``, save ``target_dir``; returns (zero-shot, fine-tuned)."""
+    learn = learn or _plain_learn
     model.set_env(make_env(TARGET_ENV), transfer=True)
     model.run.metrics, model.run.episodes = [], 0  # the source's episodes stay in its checkpoint
     learn(model, transfer_steps, make_env(TARGET_ENV), transfer_steps, episodes,
           f"transfer {TARGET_ENV}")
     model.save(target_dir)
-    zero_shot, fine_tuned = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
-    return DemoResult(seed=seed, steps=steps, transfer_steps=transfer_steps, episodes=episodes,
-                      untrained=untrained, trained=trained, zero_shot=zero_shot,
-                      fine_tuned=fine_tuned, source_dir=source_dir, target_dir=target_dir)
+    return model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
