@@ -1,8 +1,12 @@
-# PendulumXi-v0 and its variants (`mvc train PendulumXi-v0` picks it): the `pendulum-short`
-# preset unchanged. Its 8000-step bench ended at -85.2, -167.4 and -108.5 (seeds 0-2, 5
-# evaluation episodes; docs/RESULTS.md, Table 3). Normalisation, random warm-up and models
-# trained every step were measured on top of it and not kept: 10000 steps, 10 evaluation
-# episodes, -211.4 and -313.2 (normalise + 1000 random steps, seeds 0-1), -188.6 (the same with
-# models trained every step, seed 0; 3x slower). The diagnosis puts the pendulum's failures in
-# the value, not in the model or the planner (docs/RESULTS.md, "Making MVC learn").
+# PendulumXi-v0 and its variants (`mvc train PendulumXi-v0` and `mvc demo` pick it):
+# `pendulum-short` with 4 value updates per env step instead of 2.
+# The diagnosis puts the pendulum's failures in the value, not in the model (f_T nRMSE 0.008) or
+# the planner (regret 0.01 of the spread): from some starts the greedy policy holds the rod near
+# the bottom at full torque. At 10000 steps, 10 evaluation episodes (benchmarks/learning_check.py
+# --config pendulum-short --seeds 10), `pendulum-short` ended >= -200 on 3 of 10 seeds (mean
+# -297.4; seed 1 -578.1). With value_updates_per_step 4, seed 1 ended at -191.6; the 10 seeds
+# are in docs/RESULTS.md, "Making MVC learn". Tried and not kept on seed 1: discount 0.98
+# (-553.2); normalise + 1000 random warm-up steps (-313.2, and -211.4 on seed 0).
+# Training is about 1.5x slower per step (the value updates dominate a step at k = 0).
 base: pendulum-short
+value_updates_per_step: 4
