@@ -1,4 +1,5 @@
-# PendulumXi-v0 and its variants (`mvc train PendulumXi-v0` and `mvc demo` pick it):
+# PendulumXi-v0 and its variants (`mvc train PendulumXi-v0` picks it; `mvc demo` keeps
+# `pendulum-short`, faster at its 6000 steps, where this preset was no better):
 # `pendulum-short` with 4 value updates per env step instead of 2.
 # The diagnosis puts the pendulum's failures in the value, not in the model (f_T nRMSE 0.008) or
 # the planner (regret 0.01 of the spread): from some starts the greedy policy holds the rod near
