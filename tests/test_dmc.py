@@ -376,7 +376,8 @@ def test_mvc_bench_runs_sb3_and_mvc_on_a_dmc_id(tmp_path: Path):
         "--agent-config", str(agents), "--seeds", "1", "--source-steps", "100", "--target-steps", "100",
         "--eval-every", "50", "--eval-episodes", "1", "--out", str(out)])
     assert result.exit_code == 0, result.output
-    assert "2 runs in" in result.output and "4 phases computed, 0 reused" in result.output
+    said = " ".join(result.output.split())  # rich wraps long paths at the terminal's width
+    assert "2 runs in" in said and "4 phases computed, 0 reused" in said
     for agent in ("sb3-TD3", "mvc"):
         run = out / "dmc" / "PendulumSwingupXi-v0" / agent / "seed_0"
         record = json.loads((run / "results.json").read_text())
