@@ -104,7 +104,7 @@ def test_a_bad_base_is_a_value_error(tmp_path):
 
 def test_task_presets_hold_the_levers_they_document():
     base = load_config("pendulum-short")
-    assert load_config("pendulum") == dataclasses.replace(base, value_updates_per_step=4)
+    assert load_config("pendulum") == base
     assert load_config("invertedpendulum") == dataclasses.replace(
         base, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
         transfer_k=3)
