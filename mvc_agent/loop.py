@@ -216,6 +216,7 @@ class MVC:
         self.envs = envs
         self._obs: list[np.ndarray | None] = [None] * n
         self._episode_return, self._episode_length = [0.0] * n, [0] * n
+
     def prepare_transfer(self) -> None:
         """Fine-tune from here: empty replay buffer, reset noise, k fixed to `transfer_k`."""
         if self.agent.phase == "train":
