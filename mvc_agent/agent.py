@@ -24,12 +24,12 @@ from mvc_agent.config import MVCConfig
 from mvc_agent.networks import MVCNetworks, soft_update
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
 from mvc_agent.normalisation import RunningMoments
-from mvc_agent.planner import Gate, Planner
+from mvc_agent.planner import Gate, Planner, objective
 from mvc_agent.replay import ReplayBuffer
 
 PHASES = ("train", "transfer")
 RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_bf16", "value_td",
-             "value_batch_size", "value_updates_per_step", "tau", "n_envs")
+             "value_batch_size", "cvi_actions", "value_updates_per_step", "tau", "n_envs")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
 
@@ -234,27 +234,49 @@ class MVCAgent:
         return {name: x.to(self.device) for name, x in batch.items()}
 
     def update_value(self, batch: dict) -> float:
-        """One TD step on f_V (Eq. 5; truncations bootstrap, terminations do not) + Eq. 7."""
+        """One TD step on f_V (Eq. 5; truncations bootstrap, terminations do not) + Eq. 7.
+
+        With `value_td: cvi` the target is the model's backup `cvi_target` instead."""
         b = self._to_device(batch)
         with torch.no_grad():
-            bootstrap = self.nets.value_target(b["next_obs"])[:, 0]
-            target = b["reward"] + self.config.gamma * (1.0 - b["terminated"]) * bootstrap
+            if self.config.value_td == "cvi":
+                target = self.cvi_target(b["obs"], b["action"])
+            else:
+                bootstrap = self.nets.value_target(b["next_obs"])[:, 0]
+                target = b["reward"] + self.config.gamma * (1.0 - b["terminated"]) * bootstrap
         loss = F.mse_loss(self.nets.value(b["obs"])[:, 0], target)
         self._step("value", loss)
         soft_update(self.nets.value_target, self.nets.value, self.config.tau)
         return loss.item()
 
+    @torch.no_grad()
+    def cvi_target(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """max over a of f_R(s, a) + g(s, a) * gamma * f_V'(s + f_T(s, a)) for states obs (n,
+        obs_dim): CVI's backup (Definition 1) with the learned model and the target value, the
+        max taken over the stored actions `action` (n, act_dim) and `cvi_actions` uniform ones
+        per state, with Eq. 10's gate where the planner has it. Every candidate goes through the
+        model, the stored one too, so that no candidate is favoured by a different error."""
+        n = obs.shape[0]
+        drawn = torch.rand((n, self.config.cvi_actions, self.act_dim), generator=self.generator)
+        candidates = torch.cat([action[:, None, :], drawn.to(obs.device) * 2.0 - 1.0], dim=1)
+        j = objective(self.nets, obs[:, None, :], candidates, self.config.gamma, self.gate,
+                      self.nets.value_target)
+        return j.max(dim=1).values
+
     def update_model(self, batch: dict) -> dict[str, float]:
-        """One supervised step of f_T (Eq. 2), f_R (Eq. 3) and f_D (cross-entropy) on a batch."""
+        """One supervised step of f_T (Eq. 2), f_R (Eq. 3) and f_D (cross-entropy) on a batch.
+
+        f_D only trains while Eq. 10's gate is on (`gate`): nothing reads it before, and on an
+        env that never terminates it would cost a third of model training for nothing."""
         b = self._to_device(batch)
         obs, action = b["obs"], b["action"]
         losses = {
             "transition": self.nets.transition.regression_loss(obs, action, b["next_obs"] - obs),
             "reward": self.nets.reward.regression_loss(obs, action, b["reward"][:, None]),
-            "termination": F.binary_cross_entropy_with_logits(
-                self.nets.termination(obs, action)[:, 0], b["terminated"]
-            ),
         }
+        if self.gate is not None:
+            losses["termination"] = F.binary_cross_entropy_with_logits(
+                self.nets.termination(obs, action)[:, 0], b["terminated"])
         for name, loss in losses.items():
             self._step(name, loss)
         return {name: loss.item() for name, loss in losses.items()}

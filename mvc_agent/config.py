@@ -41,11 +41,16 @@ class MVCConfig:
     """Soft target update rate, applied after every value update (not stated; DDPG's value)."""
 
     value_td: str = "online"
-    """Value TD data: 'online' (the paper's Eq. 5: the current transition) or 'replay'."""
+    """The value's TD target: 'online', the paper's Eq. 5 on the current transition; 'replay',
+    r + gamma * V'(s') on replay minibatches; 'cvi', Continuous Value Iteration's backup
+    (Definition 1) through the learned model on replay states: the best of J'(s, a) over the
+    stored action and `cvi_actions` random ones, J' being Eq. 4 / 10 with the target value."""
     value_updates_per_step: int = 2
     """Value updates per env step."""
     value_batch_size: int = 256
-    """Minibatch size of value TD when value_td is 'replay'."""
+    """Minibatch size of value TD when value_td is 'replay' or 'cvi'."""
+    cvi_actions: int = 16
+    """Random actions per state scored by the model in a 'cvi' target, besides the stored one."""
 
     model_train_every: int = 40
     """Env steps between two rounds of model (transition, reward, termination) training."""
@@ -150,7 +155,7 @@ class MVCConfig:
 
 
 _CHOICES: dict[str, tuple[str, ...]] = {
-    "value_td": ("online", "replay"),
+    "value_td": ("online", "replay", "cvi"),
     "termination": ("auto", "on", "off"),
 }
 """The values a string field may take."""

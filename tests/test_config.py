@@ -64,7 +64,7 @@ def test_a_yaml_with_a_wrong_type_is_exit_2_without_a_traceback(field, tmp_path)
     ({"model_lr": float("nan")}, "model_lr must be a finite number, got nan"),
     ({"noise_sigma": -0.1}, "noise_sigma must lie in [0, inf), got -0.1"),
     ({"random_steps": -1}, "random_steps must lie in [0, inf), got -1"),
-    ({"value_td": "offline"}, "value_td must be one of 'online', 'replay', got 'offline'"),
+    ({"value_td": "offline"}, "value_td must be one of 'online', 'replay', 'cvi', got 'offline'"),
     ({"termination": "maybe"}, "termination must be one of 'auto', 'on', 'off', got 'maybe'"),
 ])
 def test_values_out_of_range_are_refused(values, message):

@@ -57,7 +57,7 @@ def test_transition_and_reward_networks_fit_a_known_linear_system():
         s, a = torch.randn((n, 3), generator=g), torch.rand((n, 2), generator=g) * 2 - 1
         return s, a, s @ a_mat.T + a @ b_mat.T, s @ c + a @ d
 
-    agent = small_agent(3, 2, model_lr=3e-3)
+    agent = small_agent(3, 2, model_lr=3e-3, termination="on")
     s, a, s2, r = data(1024)
     for i in range(1024):
         agent.replay.add(s[i], a[i], float(r[i]), s2[i], False)
@@ -70,6 +70,20 @@ def test_transition_and_reward_networks_fit_a_known_linear_system():
         reward_error = ((agent.nets.reward(s, a)[:, 0] - r) ** 2).mean().item()
     # Targets have variance ~1; a fit this close means the linear map was learnt.
     assert transition_error < 5e-3 and reward_error < 5e-3
+
+
+def test_the_termination_network_trains_only_while_the_gate_can_be_on():
+    agent = small_agent(3, 2)  # termination: auto, nothing terminated yet
+    g = torch.Generator().manual_seed(0)
+    for _ in range(64):
+        agent.replay.add(torch.randn(3, generator=g), torch.zeros(2), 0.0, torch.zeros(3), False)
+    before = [p.clone() for p in agent.nets.termination.parameters()]
+    assert set(agent.update_model(agent.replay.sample(32, g))) == {"transition", "reward"}
+    assert all(torch.equal(p, q) for p, q in zip(before, agent.nets.termination.parameters(),
+                                                 strict=True))
+    agent.terminations_seen = 1
+    assert "termination" in agent.update_model(agent.replay.sample(32, g))
+    assert not torch.equal(before[0], next(agent.nets.termination.parameters()))
 
 
 def test_td_value_learning_converges_to_v_star_on_a_chain():
@@ -144,3 +158,44 @@ def test_normalisation_holds_the_moments_of_the_data_and_leaves_actions_alone():
     for net in (nets.value, nets.value_target, nets.termination.net):
         assert torch.equal(affine_ends(net)[0].scale[:3], into.scale[:3])
     assert affine_ends(nets.termination.net)[1] is None and affine_ends(nets.value)[1] is None
+
+
+def test_cvi_target_is_the_best_model_backup_over_the_stored_and_random_actions():
+    agent = small_agent(3, 2, gamma=0.9, value_td="cvi", cvi_actions=5)
+    g = torch.Generator().manual_seed(1)
+    with torch.no_grad():  # a target value unlike the online one, so the test sees which is read
+        for p in agent.nets.value_target.parameters():
+            p.add_(torch.randn(p.shape, generator=g))
+    obs, stored = torch.randn(4, 3, generator=g), torch.rand(4, 2, generator=g) * 2 - 1
+    draws = torch.Generator().set_state(agent.generator.get_state())
+    target = agent.cvi_target(obs, stored)
+    random = torch.rand((4, 5, 2), generator=draws) * 2 - 1
+    nets = agent.nets
+    with torch.no_grad():
+        for i in range(4):
+            js = []
+            for a in [stored[i], *random[i]]:
+                next_obs = obs[i] + nets.transition(obs[i], a)
+                js.append(nets.reward(obs[i], a)[0] + 0.9 * nets.value_target(next_obs)[0])
+            assert torch.isclose(target[i], max(js), atol=1e-6)
+    # The gate of Eq. 10 scales the bootstrap once the agent has seen a termination.
+    agent.terminations_seen = 1
+    draws.set_state(agent.generator.get_state())
+    gated = agent.cvi_target(obs, stored)
+    random = torch.rand((4, 5, 2), generator=draws) * 2 - 1
+    with torch.no_grad():
+        a = torch.cat([stored[:, None], random], 1)
+        done = torch.sigmoid(nets.termination(obs[:, None], a)[..., 0])
+        j = (nets.reward(obs[:, None], a)[..., 0] + torch.sigmoid(0.5 - done) * 0.9
+             * nets.value_target(obs[:, None] + nets.transition(obs[:, None], a))[..., 0])
+    assert torch.allclose(gated, j.max(1).values, atol=1e-6)
+    # update_value fits f_V to it, whatever the stored reward and next state say.
+    batch = {"obs": obs, "action": stored, "reward": torch.full((4,), 1e3),
+             "next_obs": obs + 1e3, "terminated": torch.ones(4)}
+    draws.set_state(agent.generator.get_state())
+    expected = agent.cvi_target(obs, stored)
+    agent.generator.set_state(draws.get_state())
+    with torch.no_grad():
+        before = nets.value(obs)[:, 0]
+    assert np.isclose(agent.update_value(batch), torch.mean((before - expected) ** 2).item(),
+                      rtol=1e-5)
