@@ -42,9 +42,10 @@ class MVCConfig:
 
     value_td: str = "online"
     """The value's TD target: 'online', the paper's Eq. 5 on the current transition; 'replay',
-    r + gamma * V'(s') on replay minibatches; 'cvi', Continuous Value Iteration's backup
-    (Definition 1) through the learned model on replay states: the best of J'(s, a) over the
-    stored action and `cvi_actions` random ones, J' being Eq. 4 / 10 with the target value."""
+    r + gamma * V'(s') on replay minibatches; 'cvi', the backup of Continuous Value Iteration
+    (the paper's Eq. 1) through the learned model on replay states: the best of J'(s, a) over the
+    stored action and `cvi_actions` random ones, J' being Eq. 4 / 10 with the target value. 'replay'
+    learns the value of the replay's mix of past policies; 'cvi' that of the greedy one."""
     value_updates_per_step: int = 2
     """Value updates per env step."""
     value_batch_size: int = 256

@@ -104,7 +104,9 @@ def test_a_bad_base_is_a_value_error(tmp_path):
 
 def test_task_presets_hold_the_levers_they_document():
     base = load_config("pendulum-short")
-    assert load_config("pendulum") == base
+    assert load_config("pendulum") == dataclasses.replace(
+        base, value_td="cvi", value_batch_size=64, cvi_actions=8, model_train_every=1,
+        model_updates=1)
     assert load_config("invertedpendulum") == dataclasses.replace(
         base, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
         transfer_k=3)

@@ -1,13 +1,22 @@
-# PendulumXi-v0 and its variants (`mvc train PendulumXi-v0` picks it): the `pendulum-short`
-# preset unchanged. At 10000 steps, 10 evaluation episodes (benchmarks/learning_check.py
-# --config pendulum-short --seeds 10), it ends >= -200 on 3 of 10 seeds (mean -297.4, worst
-# -578.1). The diagnosis puts the failures in the value, not in the model (f_T nRMSE 0.008) or the
-# planner (regret 0.01 of the spread). Levers measured on top of it and not kept
-# (docs/RESULTS.md, "Making MVC learn"):
-# - value_updates_per_step 4: seeds 1-7 -191.6, -207.0, -196.1, -262.2, -433.7, -230.1, -454.5
-#   (mean -282.2, against -290.0 for the same seeds without it; 2 of 7 >= -200 either way),
-#   and 1.5-2x slower;
-# - discount 0.98: seed 1 -553.2 (-578.1 without);
-# - normalise + 1000 random warm-up steps: -211.4 and -313.2 (seeds 0-1); the same with models
-#   trained every step, -188.6 (seed 0; 3x slower).
+# PendulumXi-v0 and its variants (`mvc train PendulumXi-v0` picks it): `pendulum-short` with the
+# value learnt by the backup of Continuous Value Iteration (the paper's Eq. 1) through the learnt
+# model, and the models trained every step so that the backup reads an accurate model early.
+# - value_td: cvi, value_batch_size: 64, cvi_actions: 8. The target of f_V at a replay state is
+#   the best of f_R(s, a) + gamma * f_V'(s + f_T(s, a)) over the stored action and 8 random ones.
+#   With `pendulum-short`'s replay TD (r + gamma * f_V'(s') on old transitions), f_V is the value
+#   of the replay's mix of past policies; from some starts the greedy policy then held the rod
+#   near the bottom at full torque, and 10000 steps ended >= -200 on 3 of 10 seeds (mean -297.4;
+#   the diagnosis put the error in f_V, not in the model or the planner).
+# - model_train_every: 1, model_updates: 1 (the paper trains 2 steps every 40). With the paper's
+#   schedule the backup read a model trained 125 steps by 2500 env steps: -1478.9 and -1483.0 at
+#   2500 steps and -968.9 and -1318.1 at 5000 (seeds 1 and 8), worse than with replay TD.
+# Measured (benchmarks/learning_check.py --config pendulum --steps 10000 --every 5000, seeds 0-9,
+# 10 evaluation episodes; docs/RESULTS.md "Making MVC learn"): >= -200 on all 10 seeds at 5000
+# steps (-186.7 to -179.1, mean -181.9) and on 9 of 10 at 10000 (mean -187.7; seed 1 fell back to
+# -236.5 after -180.1 at 5000). A run takes about 3x the wall time of `pendulum-short`'s.
 base: pendulum-short
+value_td: cvi
+value_batch_size: 64
+cvi_actions: 8
+model_train_every: 1
+model_updates: 1
