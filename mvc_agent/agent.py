@@ -20,7 +20,7 @@ import torch
 import torch.nn.functional as F
 from gymnasium import spaces
 
-from mvc_agent.config import MVCConfig
+from mvc_agent.config import MVCConfig, resolve_bf16
 from mvc_agent.networks import MVCNetworks, soft_update
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
 from mvc_agent.normalisation import RunningMoments
@@ -90,7 +90,8 @@ class MVCAgent:
                          "reward": RunningMoments(1)} if config.normalise else {})
         self.noises = [self._new_noise() for _ in range(config.n_envs)]
         """One OU process per env stepped side by side (`config.n_envs`)."""
-        self.planner = Planner(self.nets, config.planner_starts, config.planner_lr, config.planner_bf16)
+        self.planner = Planner(self.nets, config.planner_starts, config.planner_lr,
+                               resolve_bf16(config.planner_bf16, self.device.type))
         # One CPU generator drives every random choice, so a checkpoint captures it exactly.
         self.generator = torch.Generator().manual_seed(seed)
         self.phase = "train"
@@ -318,7 +319,7 @@ class MVCAgent:
         del self.noises[config.n_envs:]
         if any(name.startswith("planner_") for name in changed):
             self.planner = Planner(self.nets, config.planner_starts, config.planner_lr,
-                                   config.planner_bf16)
+                                   resolve_bf16(config.planner_bf16, self.device.type))
 
     def state_dict(self, include_replay: bool = True) -> dict:
         """Everything needed to continue exactly, as tensors, numbers and strings only."""

@@ -14,7 +14,7 @@ import typing
 from dataclasses import dataclass, field, fields
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import yaml
 
@@ -70,9 +70,11 @@ class MVCConfig:
     """Random initial actions of the multi-start Adam planner."""
     planner_lr: float = 0.1
     """Adam learning rate of the planner, in normalised action units ([-1, 1])."""
-    planner_bf16: bool = True
-    """Run the planner's Adam steps in bfloat16 for networks at least 128 wide (AMX on recent
-    Xeons); Adam's state stays fp32 and the best starts are rescored in fp32. False: exact fp32."""
+    planner_bf16: bool | Literal["auto"] = "auto"
+    """Run the planner's Adam steps in bfloat16 for networks at least 128 wide; Adam's state
+    stays fp32 and the best starts are rescored in fp32. False: exact fp32. 'auto': bf16 on a CPU
+    with AMX (recent Xeons, where it measured 1.8x faster than fp32) and on a CUDA device that
+    has bf16, fp32 on any other CPU (`resolve_bf16`)."""
     k_initial: int = 0
     """Planner Adam steps at the start of training from scratch."""
     k_increase_every: int = 150_000
@@ -234,6 +236,19 @@ def _describe(annotation: Any) -> str:
         item = _describe(args[0])
         return f"a list of {item.removeprefix('an ').removeprefix('a ')}s"
     return f"a {getattr(origin or annotation, '__name__', str(annotation))}"
+
+
+def resolve_bf16(planner_bf16: bool | Literal["auto"], device: str = "cpu") -> bool:
+    """Whether the planner runs in bf16 on `device` ('cpu' or 'cuda'): `planner_bf16` itself
+    when it is true or false; for 'auto', whether the CPU has AMX tiles, or the CUDA device bf16."""
+    if planner_bf16 != "auto":
+        return bool(planner_bf16)
+    import torch
+
+    if str(device).startswith("cuda"):
+        return torch.cuda.is_available() and torch.cuda.is_bf16_supported()
+    amx = getattr(torch.cpu, "_is_amx_tile_supported", None)
+    return bool(amx and amx())
 
 
 def preset_names() -> list[str]:

@@ -7,6 +7,8 @@ import dataclasses
 import typing
 
 import pytest
+import torch
+from gymnasium import spaces
 from typer.testing import CliRunner
 
 from cli import app
@@ -54,7 +56,8 @@ def test_a_yaml_with_a_wrong_type_is_exit_2_without_a_traceback(field, tmp_path)
 @pytest.mark.parametrize(("values", "message"), [
     ({"transition_hidden": 512}, "transition_hidden must be a list of integers, got 512 (int)"),
     ({"gamma": "abc"}, "gamma must be a number, got 'abc' (str)"),
-    ({"planner_bf16": 1}, "planner_bf16 must be true or false, got 1 (int)"),
+    ({"planner_bf16": 1}, "planner_bf16 must be true or false or one of 'auto', got 1 (int)"),
+    ({"planner_bf16": "on"}, "planner_bf16 must be true or false or one of 'auto', got 'on'"),
     ({"k_max": 2.0}, "k_max must be an integer, got 2.0 (float)"),
     ({"value_hidden": [16, True]}, "value_hidden must be a list of integers"),
     ({"value_hidden": []}, "value_hidden must be a non-empty list of positive sizes"),
@@ -110,3 +113,20 @@ def test_task_presets_hold_the_levers_they_document():
     assert load_config("invertedpendulum") == dataclasses.replace(
         base, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
         transfer_k=3)
+
+
+def test_planner_bf16_auto_follows_the_cpus_amx(monkeypatch):
+    from mvc_agent.agent import MVCAgent
+    from mvc_agent.config import resolve_bf16
+
+    assert MVCConfig().planner_bf16 == "auto"
+    assert (resolve_bf16(True), resolve_bf16(False)) == (True, False)
+    for amx in (True, False):
+        monkeypatch.setattr(torch.cpu, "_is_amx_tile_supported", lambda amx=amx: amx)
+        assert resolve_bf16("auto", "cpu") is amx
+        agent = MVCAgent(spaces.Box(-1, 1, (3,)), spaces.Box(-1, 1, (1,)), MVCConfig())
+        assert agent.planner.bf16 is amx
+        agent.reconfigure(MVCConfig(planner_bf16=not amx))
+        assert agent.planner.bf16 is (not amx)
+    if not torch.cuda.is_available():
+        assert resolve_bf16("auto", "cuda") is False
