@@ -536,7 +536,7 @@ def demo(
     out: Annotated[Path | None, typer.Option(
         help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
     overwrite: Annotated[bool, typer.Option("--overwrite", help="Replace runs already in --out.")] = False,
-    config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum-short",
+    config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum",
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
     """Train on PendulumXi-v0, transfer to PendulumXi-Harder-v0, print zero-shot vs fine-tuned."""

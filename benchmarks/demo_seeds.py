@@ -3,7 +3,7 @@ seed, its wall time, and the demo's targets (trained >= -200; fine-tuned at leas
 than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
-        [--config pendulum-short] [--json out.json]
+        [--config pendulum] [--json out.json]
 
 Each run is `mvc_agent.demo.run_demo` with the demo's defaults (6000 source steps, 2000 on
 PendulumXi-Harder-v0, 5 evaluation episodes), checkpoints in a temporary directory. The bf16
@@ -34,7 +34,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--bf16", nargs="+", choices=["on", "off"], default=["on", "off"])
-    parser.add_argument("--config", default="pendulum-short")
+    parser.add_argument("--config", default="pendulum")
     parser.add_argument("--steps", type=int, default=6000, help="source steps (a third more on the target)")
     parser.add_argument("--json", default=None)
     args = parser.parse_args()

@@ -55,7 +55,7 @@ def _plain_learn(model: MVC, steps: int, eval_env: Any, eval_every: int, eval_ep
 
 
 def run_demo(root: Path, steps: int = 6000, transfer_steps: int | None = None, seed: int = 0,
-             episodes: int = 5, config: str | MVCConfig = "pendulum-short",
+             episodes: int = 5, config: str | MVCConfig = "pendulum",
              learn: Learn | None = None) -> DemoResult:
     """Train on the source for ``steps``, fine-tune on the target for ``transfer_steps``
     (default a third of ``steps``); save ``root/source`` and ``root/transfer``.
