@@ -24,7 +24,7 @@ from mvc_agent.config import MVCConfig, resolve_bf16
 from mvc_agent.networks import MVCNetworks, soft_update
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
 from mvc_agent.normalisation import RunningMoments
-from mvc_agent.planner import Gate, Planner, objective
+from mvc_agent.planner import Gate, Planner
 from mvc_agent.replay import ReplayBuffer
 
 PHASES = ("train", "transfer")
@@ -252,16 +252,24 @@ class MVCAgent:
 
     @torch.no_grad()
     def cvi_target(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        """max over a of f_R(s, a) + g(s, a) * gamma * f_V'(s + f_T(s, a)) for states obs (n,
-        obs_dim): CVI's backup (Definition 1) with the learned model and the target value, the
-        max taken over the stored actions `action` (n, act_dim) and `cvi_actions` uniform ones
-        per state, with Eq. 10's gate where the planner has it. Every candidate goes through the
-        model, the stored one too, so that no candidate is favoured by a different error."""
+        """max over a of f_R(s, a) + gamma * (1 - P_D(s, a)) * f_V'(s + f_T(s, a)) for states obs
+        (n, obs_dim): CVI's backup (the paper's Eq. 1) with the learned model and the target
+        value, the max taken over the stored actions `action` (n, act_dim) and `cvi_actions`
+        uniform ones per state. Every candidate goes through the model, the stored one too, so
+        that no candidate is favoured by a different error.
+
+        P_D = sigmoid(f_D) is the model's probability that (s, a) terminates, read once Eq. 10's
+        gate is on (before, P_D = 0). It is not Eq. 10's gate: that gate, sigmoid((0.5 - P_D) /
+        1), stays within [0.38, 0.62] and ranks actions in the planner, but as a factor of the
+        bootstrap it would cut the discount to about 0.6."""
         n = obs.shape[0]
         drawn = torch.rand((n, self.config.cvi_actions, self.act_dim), generator=self.generator)
         candidates = torch.cat([action[:, None, :], drawn.to(obs.device) * 2.0 - 1.0], dim=1)
-        j = objective(self.nets, obs[:, None, :], candidates, self.config.gamma, self.gate,
-                      self.nets.value_target)
+        nets, obs = self.nets, obs[:, None, :]
+        bootstrap = nets.value_target(obs + nets.transition(obs, candidates))[..., 0]
+        if self.gate is not None:
+            bootstrap = bootstrap * (1.0 - torch.sigmoid(nets.termination(obs, candidates)[..., 0]))
+        j = nets.reward(obs, candidates)[..., 0] + self.config.gamma * bootstrap
         return j.max(dim=1).values
 
     def update_model(self, batch: dict) -> dict[str, float]:

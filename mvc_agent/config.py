@@ -44,8 +44,9 @@ class MVCConfig:
     """The value's TD target: 'online', the paper's Eq. 5 on the current transition; 'replay',
     r + gamma * V'(s') on replay minibatches; 'cvi', the backup of Continuous Value Iteration
     (the paper's Eq. 1) through the learned model on replay states: the best of J'(s, a) over the
-    stored action and `cvi_actions` random ones, J' being Eq. 4 / 10 with the target value. 'replay'
-    learns the value of the replay's mix of past policies; 'cvi' that of the greedy one."""
+    stored action and `cvi_actions` random ones, J'(s, a) = f_R + gamma * (1 - P_D) * f_V'(s + f_T)
+    with the target value and the model's termination probability P_D (`MVCAgent.cvi_target`).
+    'replay' learns the value of the replay's mix of past policies; 'cvi' that of the greedy one."""
     value_updates_per_step: int = 2
     """Value updates per env step."""
     value_batch_size: int = 256

@@ -40,16 +40,12 @@ class Gate:
 
 
 def objective(
-    nets: MVCNetworks, obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None,
-    value_net: nn.Module | None = None,
+    nets: MVCNetworks, obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None
 ) -> torch.Tensor:
-    """J(s, a) of Eq. 4 / Eq. 10 by plain autograd-friendly forward passes; shape action[..., 0].
-
-    `value_net` scores the next state (default `nets.value`; the value update's model backup
-    reads `nets.value_target`)."""
+    """J(s, a) of Eq. 4 / Eq. 10 by plain autograd-friendly forward passes; shape action[..., 0]."""
     reward = nets.reward(obs, action)[..., 0]
     next_obs = obs + nets.transition(obs, action)
-    value = (value_net or nets.value)(next_obs)[..., 0]
+    value = nets.value(next_obs)[..., 0]
     if gate is None:
         return reward + gamma * value
     done = torch.sigmoid(nets.termination(obs, action)[..., 0])

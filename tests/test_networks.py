@@ -178,7 +178,7 @@ def test_cvi_target_is_the_best_model_backup_over_the_stored_and_random_actions(
                 next_obs = obs[i] + nets.transition(obs[i], a)
                 js.append(nets.reward(obs[i], a)[0] + 0.9 * nets.value_target(next_obs)[0])
             assert torch.isclose(target[i], max(js), atol=1e-6)
-    # The gate of Eq. 10 scales the bootstrap once the agent has seen a termination.
+    # Once the agent has seen a termination, the model's P(terminated) scales the bootstrap.
     agent.terminations_seen = 1
     draws.set_state(agent.generator.get_state())
     gated = agent.cvi_target(obs, stored)
@@ -186,7 +186,7 @@ def test_cvi_target_is_the_best_model_backup_over_the_stored_and_random_actions(
     with torch.no_grad():
         a = torch.cat([stored[:, None], random], 1)
         done = torch.sigmoid(nets.termination(obs[:, None], a)[..., 0])
-        j = (nets.reward(obs[:, None], a)[..., 0] + torch.sigmoid(0.5 - done) * 0.9
+        j = (nets.reward(obs[:, None], a)[..., 0] + (1 - done) * 0.9
              * nets.value_target(obs[:, None] + nets.transition(obs[:, None], a))[..., 0])
     assert torch.allclose(gated, j.max(1).values, atol=1e-6)
     # update_value fits f_V to it, whatever the stored reward and next state say.
