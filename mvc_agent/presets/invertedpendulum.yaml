@@ -8,6 +8,8 @@
 # Measured (benchmarks/learning_check.py --env InvertedPendulumXi-v0 --steps 10000 --every 2500
 # --seeds 3 --target 1000, 10 evaluation episodes; docs/RESULTS.md "Making MVC learn"): 1000.0,
 # 1000.0 and 949.3 at 10000 steps (seeds 0-2); seeds 0 and 1 first reached 1000 at 5000 and 7500.
+# Not taken: the `pendulum` preset's value_td cvi (with value_batch_size 64, cvi_actions 8)
+# ended at 130.0 and 78.8 (seeds 0 and 2; seed 2 was at 1000.0 at 5000 steps).
 base: pendulum-short
 normalise: true
 model_train_every: 1
