@@ -25,7 +25,7 @@ from pathlib import Path
 import torch
 
 from mvc_agent import MVC, load_config
-from mvc_agent.demo import SOURCE_ENV, fine_tune, run_demo
+from mvc_agent.demo import CONFIG, SOURCE_ENV, fine_tune, run_demo
 from mvc_agent.loop import make_env
 
 
@@ -34,7 +34,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--bf16", nargs="+", choices=["on", "off"], default=["on", "off"])
-    parser.add_argument("--config", default="pendulum")
+    parser.add_argument("--config", default=CONFIG)
     parser.add_argument("--steps", type=int, default=6000, help="source steps (a third more on the target)")
     parser.add_argument("--json", default=None)
     args = parser.parse_args()

@@ -50,9 +50,11 @@ def main() -> None:
     print(f"{args.run}: {run.env_id} {run.xi or ''}, phase {agent.phase}, {agent.total_steps} steps, "
           f"k = {agent.k}, gate {'on' if agent.gate else 'off'}")
     print(f"greedy returns: {', '.join(f'{r:.1f}' for r in out['returns'])}")
+    f_d = ("unused (no termination seen)" if m["termination_accuracy"] is None
+           else f"accuracy {m['termination_accuracy']:.3f}")
     print(f"model ({m['transitions']} held-out transitions): f_T nRMSE mean {m['transition_nrmse_mean']:.3f}"
           f" [{', '.join(f'{e:.2f}' for e in m['transition_nrmse'])}]; f_R nRMSE {m['reward_nrmse']:.3f};"
-          f" f_D accuracy {m['termination_accuracy']:.3f} ({m['terminations']} terminations)")
+          f" f_D {f_d} ({m['terminations']} terminations)")
     print(f"value ({v['states']} states): mean return {v['mean_return']:.1f}, bias {v['bias']:+.1f}, "
           f"RMSE {v['rmse']:.1f} ({v['relative_rmse']:.2f} of the returns' std), "
           f"correlation {v['correlation']:.3f}, tail {v['tail']:.2f}")

@@ -19,6 +19,8 @@ from mvc_agent.loop import MVC, make_env
 
 SOURCE_ENV = "PendulumXi-v0"
 TARGET_ENV = "PendulumXi-Harder-v0"
+CONFIG = "pendulum"
+"""The demo's default preset."""
 
 
 @dataclass
@@ -55,7 +57,7 @@ def _plain_learn(model: MVC, steps: int, eval_env: Any, eval_every: int, eval_ep
 
 
 def run_demo(root: Path, steps: int = 6000, transfer_steps: int | None = None, seed: int = 0,
-             episodes: int = 5, config: str | MVCConfig = "pendulum",
+             episodes: int = 5, config: str | MVCConfig = CONFIG,
              learn: Learn | None = None) -> DemoResult:
     """Train on the source for ``steps``, fine-tune on the target for ``transfer_steps``
     (default a third of ``steps``); save ``root/source`` and ``root/transfer``.

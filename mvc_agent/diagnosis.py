@@ -106,7 +106,9 @@ def model_errors(agent: MVCAgent, episodes: list[Episode]) -> dict:
         "transition_nrmse": transition.tolist(),
         "transition_nrmse_mean": float(transition.mean()),
         "reward_nrmse": float(reward_err),
-        "termination_accuracy": float(((p_done > 0.5).float() == done).float().mean()),
+        # f_D is neither trained nor read before Eq. 10's gate is on: no accuracy to report.
+        "termination_accuracy": (None if agent.gate is None
+                                 else float(((p_done > 0.5).float() == done).float().mean())),
         "terminations": int(done.sum()),
     }
 
