@@ -60,6 +60,15 @@ class ModelFacts:
     lift_height: float | None = None
     """Default height of the schema's ``lift`` reference in the initial pose."""
 
+    @functools.cached_property
+    def scalar_mass_index(self) -> slice | np.ndarray:
+        """``scalar_mass_ids`` as a numpy index: a slice where the ids are consecutive (a view,
+        the cheapest in-place edit), else an integer array."""
+        ids = self.scalar_mass_ids
+        if ids and list(ids) == list(range(ids[0], ids[-1] + 1)):
+            return slice(ids[0], ids[-1] + 1)
+        return np.array(ids, dtype=np.intp)
+
 
 def _mass_bodies(spec: mujoco.MjSpec, schema: PhysicsSchema) -> list[mujoco.MjsBody]:
     return [
@@ -513,11 +522,13 @@ def edit_live(
                 body_mass[body] *= factor
                 inertia[body] *= factor
         else:
-            ids = list(facts.scalar_mass_ids)
-            factor = mass / float(body_mass[ids].sum())
+            ids = facts.scalar_mass_index
+            # Python's sum over a list: a few bodies sum faster so than through numpy's reduce.
+            factor = mass / sum(body_mass[ids].tolist())
             body_mass[ids] *= factor
             inertia[ids] *= factor
         mujoco.mj_setConst(model, scratch)
-        # The compiler's statistics over bodies and dofs (``sum / n``: cheaper than ``mean``).
-        model.stat.meanmass = float(model.body_mass[1:].sum()) / (model.nbody - 1)
-        model.stat.meaninertia = float(model.dof_M0.sum()) / model.nv
+        # The compiler's statistics over bodies and dofs, summed in its order.
+        stat = model.stat
+        stat.meanmass = sum(body_mass[1:].tolist()) / (model.nbody - 1)
+        stat.meaninertia = sum(model.dof_M0.tolist()) / model.nv

@@ -98,6 +98,22 @@ def test_within_an_episode_changes_edit_the_live_model():
                     every_steps=5)
 
 
+def test_the_scalar_mass_index_selects_the_bodies_the_scalar_mass_scales():
+    from dataclasses import replace
+
+    from mvc_envs.physics import model_facts
+
+    ant = gym.make("AntXi-v0").unwrapped
+    facts = model_facts(ant.fullpath, ant.physics)
+    # Every body but the world, the unnamed lower legs included: consecutive ids, a slice.
+    assert facts.scalar_mass_ids == tuple(range(1, ant.model.nbody))
+    assert facts.scalar_mass_index == slice(1, ant.model.nbody)
+    gaps = replace(facts, scalar_mass_ids=(1, 3, 4))
+    np.testing.assert_array_equal(gaps.scalar_mass_index, [1, 3, 4])
+    np.testing.assert_array_equal(ant.model.body_mass[gaps.scalar_mass_index],
+                                  ant.model.body_mass[[1, 3, 4]])
+
+
 FIELDS_EXACT = ("opt.gravity", "dof_damping", "geom_friction", "geom_priority", "geom_condim")
 
 
