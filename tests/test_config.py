@@ -110,7 +110,7 @@ def test_task_presets_hold_the_levers_they_document():
     assert load_config("pendulum") == dataclasses.replace(
         base, value_td="cvi", value_batch_size=64, cvi_actions=8, model_train_every=1,
         model_updates=1, transition_hidden=[256, 256], reward_hidden=[256, 256],
-        termination_hidden=[256, 256])
+        termination_hidden=[256, 256], transfer_k=0)
     assert load_config("invertedpendulum") == dataclasses.replace(
         base, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
         transfer_k=3)

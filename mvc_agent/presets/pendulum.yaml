@@ -16,6 +16,11 @@
 #   takes about 0.4x of that. With 2 x 512: 10 of 10 seeds >= -200 at 5000 steps, 9 of 10 at 10000
 #   (seed 1 fell to -236.5). With 2 x 128 (about 0.3x): 9 of 10 at 10000, seed 4 at -235.8 (f_T's
 #   error 4x that of 2 x 512; slower swing-ups from some starts). The value keeps the paper's sizes.
+# - transfer_k: 0 (the paper's 10). Fine-tuning plans as the source was trained: with a 1-D action
+#   the 200 random starts already cover the range, and a step at k = 10 took 1.7x one at k = 0
+#   (benchmarks/train_speed.py) without a better transfer (benchmarks/demo_seeds.py, 6000 + 2000 steps, seed 0: fine-tuned
+#   -728.5 at k = 0; -799.8 at k = 10 with the bf16 planner and -679.5 in fp32, so at k = 10 the
+#   demo depends on the CPU's precision, at k = 0 it cannot). `--set transfer_k=10` restores it.
 # Measured (benchmarks/learning_check.py --config pendulum --steps 10000 --every 2500, seeds 0-9,
 # 10 evaluation episodes; docs/RESULTS.md "Making MVC learn"): >= -200 on all 10 seeds at 5000
 # steps (-186.2 to -179.0) and at 10000 (-189.3 to -179.1, mean -182.4); seeds 1 and 4 were the
@@ -29,3 +34,4 @@ model_updates: 1
 transition_hidden: [256, 256]
 reward_hidden: [256, 256]
 termination_hidden: [256, 256]
+transfer_k: 0
