@@ -9,8 +9,9 @@ Each run is `mvc_agent.demo.run_demo` with the demo's defaults (6000 source step
 PendulumXi-Harder-v0, 5 evaluation episodes), checkpoints in a temporary directory. The bf16
 setting only acts where the planner takes Adam steps (k > 0: the fine-tuning phase with
 `transfer_k` > 0; the `pendulum` preset fine-tunes at k = 0, where both settings give the same
-numbers), so with both settings asked for, each seed trains once with the first and fine-tunes its saved source
-checkpoint again with the second (`mvc_agent.demo.fine_tune`). Threads: 1.
+numbers), so with both settings asked for, each seed trains once with the first and
+fine-tunes its saved source checkpoint again with the second (`mvc_agent.demo.fine_tune`).
+Threads: 1.
 """
 
 from __future__ import annotations
