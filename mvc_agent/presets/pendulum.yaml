@@ -18,9 +18,10 @@
 #   error 4x that of 2 x 512; slower swing-ups from some starts). The value keeps the paper's sizes.
 # - transfer_k: 0 (the paper's 10). Fine-tuning plans as the source was trained: with a 1-D action
 #   the 200 random starts already cover the range, and a step at k = 10 took 1.7x one at k = 0
-#   (benchmarks/train_speed.py) without a better transfer (benchmarks/demo_seeds.py, 6000 + 2000 steps, seed 0: fine-tuned
-#   -728.5 at k = 0; -799.8 at k = 10 with the bf16 planner and -679.5 in fp32, so at k = 10 the
-#   demo depends on the CPU's precision, at k = 0 it cannot). `--set transfer_k=10` restores it.
+#   (benchmarks/train_speed.py) without a better transfer (benchmarks/demo_seeds.py, 6000 + 2000
+#   steps: fine-tuned minus zero-shot +204.4 and +208.9 at k = 0 on seeds 0 and 1; at k = 10
+#   +132.9 and +117.0 with the bf16 planner, +251.8 and +49.9 in fp32: at k = 10 the demo depends
+#   on the CPU's precision, at k = 0 it cannot). `--set transfer_k=10` restores the paper's k.
 # Measured (benchmarks/learning_check.py --config pendulum --steps 10000 --every 2500, seeds 0-9,
 # 10 evaluation episodes; docs/RESULTS.md "Making MVC learn"): >= -200 on all 10 seeds at 5000
 # steps (-186.2 to -179.0) and at 10000 (-189.3 to -179.1, mean -182.4); seeds 1 and 4 were the
