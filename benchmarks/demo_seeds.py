@@ -3,7 +3,7 @@ seed, its wall time, and the demo's targets (trained >= -200; fine-tuned at leas
 than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
-        [--config pendulum] [--json out.json]
+        [--config pendulum] [--threads 1] [--json out.json]
 
 Each run is `mvc_agent.demo.run_demo` with the demo's defaults (6000 source steps, 2000 on
 PendulumXi-Harder-v0, 5 evaluation episodes), checkpoints in a temporary directory. The bf16
@@ -11,7 +11,7 @@ setting only acts where the planner takes Adam steps (k > 0: the fine-tuning pha
 `transfer_k` > 0; the `pendulum` preset fine-tunes at k = 0, where both settings give the same
 numbers), so with both settings asked for, each seed trains once with the first and
 fine-tunes its saved source checkpoint again with the second (`mvc_agent.demo.fine_tune`).
-Threads: 1.
+Threads: 1, or `--threads`.
 """
 
 from __future__ import annotations
@@ -39,8 +39,9 @@ def main() -> None:
     parser.add_argument("--config", default=CONFIG)
     parser.add_argument("--steps", type=int, default=6000, help="source steps (a third more on the target)")
     parser.add_argument("--json", default=None)
+    parser.add_argument("--threads", type=int, default=1, help="torch threads (as mvc demo --threads)")
     args = parser.parse_args()
-    torch.set_num_threads(1)
+    torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
     rows = []
     base = load_config(args.config)
