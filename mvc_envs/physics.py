@@ -523,12 +523,12 @@ def edit_live(
                 inertia[body] *= factor
         else:
             ids = facts.scalar_mass_index
-            # Python's sum over a list: a few bodies sum faster so than through numpy's reduce.
+            # Python's sum over a list: for a few bodies, faster than numpy's reduce.
             factor = mass / sum(body_mass[ids].tolist())
             body_mass[ids] *= factor
             inertia[ids] *= factor
         mujoco.mj_setConst(model, scratch)
-        # The compiler's statistics over bodies and dofs, summed in its order.
+        # The compiler's statistics over bodies and dofs, summed in order as it does.
         stat = model.stat
         stat.meanmass = sum(body_mass[1:].tolist()) / (model.nbody - 1)
         stat.meaninertia = sum(model.dof_M0.tolist()) / model.nv
