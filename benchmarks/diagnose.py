@@ -52,9 +52,12 @@ def main() -> None:
     print(f"greedy returns: {', '.join(f'{r:.1f}' for r in out['returns'])}")
     f_d = ("unused (no termination seen)" if m["termination_accuracy"] is None
            else f"accuracy {m['termination_accuracy']:.3f}")
-    print(f"model ({m['transitions']} held-out transitions): f_T nRMSE mean {m['transition_nrmse_mean']:.3f}"
-          f" [{', '.join(f'{e:.2f}' for e in m['transition_nrmse'])}]; f_R nRMSE {m['reward_nrmse']:.3f};"
-          f" f_D {f_d} ({m['terminations']} terminations)")
+    per_dim = ", ".join("const" if e is None else f"{e:.2f}" for e in m["transition_nrmse"])
+    constant = "".join(f"; dimension {i} never changes, RMSE {e:.2g}"
+                       for i, e in m["transition_constant_rmse"].items())
+    mean = "n/a" if m["transition_nrmse_mean"] is None else f"{m['transition_nrmse_mean']:.3f}"
+    print(f"model ({m['transitions']} held-out transitions): f_T nRMSE mean {mean} [{per_dim}]"
+          f"{constant}; f_R nRMSE {m['reward_nrmse']:.3f}; f_D {f_d} ({m['terminations']} terminations)")
     print(f"value ({v['states']} states): mean return {v['mean_return']:.1f}, bias {v['bias']:+.1f}, "
           f"RMSE {v['rmse']:.1f} ({v['relative_rmse']:.2f} of the returns' std), "
           f"correlation {v['correlation']:.3f}, tail {v['tail']:.2f}")

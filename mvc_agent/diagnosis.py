@@ -2,7 +2,9 @@
 
 - **Model**: one-step errors of f_T, f_R and f_D on held-out transitions (greedy episodes the
   agent never trained on). Each state dimension's RMSE is divided by the std of that dimension's
-  true change, so 1.0 means "no better than predicting the mean change", whatever the units.
+  true change, so 1.0 means "no better than predicting the mean change", whatever the units; a
+  dimension whose true change is constant (a target that never moves) gets its RMSE in its own
+  units instead, and stays out of the mean.
 - **Value**: f_V at the visited states against their discounted Monte Carlo returns. Returns of
   truncated episodes are completed with gamma^(T-t) f_V(s_T), as TD does; `tail` reports how
   much of the return that completion weighs on average.
@@ -26,6 +28,8 @@ import torch
 from mvc_agent.agent import MVCAgent
 from mvc_agent.planner import objective
 
+CONSTANT_SPREAD = 1e-6
+"""A true change with at most this std over the held-out transitions counts as constant."""
 STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 """Everything MuJoCo needs to integrate on exactly, warm start included."""
 
@@ -94,18 +98,22 @@ def model_errors(agent: MVCAgent, episodes: list[Episode]) -> dict:
     done[[int(i) for i, e in zip(ends, episodes, strict=True) if e.terminated]] = 1.0
     nets = agent.nets
 
-    def normalised_rmse(pred: torch.Tensor, true: torch.Tensor) -> torch.Tensor:
-        spread = true.std(0, unbiased=False).clamp_min(1e-8)
-        return (pred - true).square().mean(0).sqrt() / spread
+    def rmse_and_spread(pred: torch.Tensor, true: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        return (pred - true).square().mean(0).sqrt(), true.std(0, unbiased=False)
 
-    transition = normalised_rmse(nets.transition(obs, action), delta)
-    reward_err = normalised_rmse(nets.reward(obs, action)[:, 0], reward)
+    rmse, spread = rmse_and_spread(nets.transition(obs, action), delta)
+    # A dimension whose true change is constant (Reacher's target position never moves) has no
+    # spread to normalise by: its RMSE is reported in its own units, outside the mean.
+    constant = spread <= CONSTANT_SPREAD
+    transition = rmse / spread.clamp_min(CONSTANT_SPREAD)
+    reward_rmse, reward_spread = rmse_and_spread(nets.reward(obs, action)[:, 0], reward)
     p_done = torch.sigmoid(nets.termination(obs, action)[:, 0])
     return {
         "transitions": len(obs),
-        "transition_nrmse": transition.tolist(),
-        "transition_nrmse_mean": float(transition.mean()),
-        "reward_nrmse": float(reward_err),
+        "transition_nrmse": [None if c else float(e) for c, e in zip(constant, transition, strict=True)],
+        "transition_nrmse_mean": float(transition[~constant].mean()) if (~constant).any() else None,
+        "transition_constant_rmse": {int(i): float(rmse[i]) for i in torch.nonzero(constant)[:, 0]},
+        "reward_nrmse": float(reward_rmse / reward_spread.clamp_min(CONSTANT_SPREAD)),
         # f_D is neither trained nor read before Eq. 10's gate is on: no accuracy to report.
         "termination_accuracy": (None if agent.gate is None
                                  else float(((p_done > 0.5).float() == done).float().mean())),

@@ -13,6 +13,7 @@ from mvc_agent.diagnosis import (
     Episode,
     diagnose,
     greedy_episodes,
+    model_errors,
     planner_regret,
     restore,
     value_errors,
@@ -64,6 +65,30 @@ def test_value_error_is_measured_against_discounted_returns(terminated):
     assert out["mean_return"] == pytest.approx((g0 + g1 + g2) / 3)
     assert out["bias"] == pytest.approx(4.0 - (g0 + g1 + g2) / 3)
     assert out["tail"] == pytest.approx(0.0 if terminated else (gamma**3 + gamma**2 + gamma) / 3)
+
+
+def test_model_errors_leave_a_dimension_that_never_changes_out_of_the_normalised_mean():
+    """f_T predicts a change of 0.5 in a dimension that never changes (as Reacher's target
+    position) and 0 in the two that do; f_R predicts 0. By hand: per dimension RMSE over the
+    population std of the true change, the constant one's RMSE in its units."""
+    env = gym.make("PendulumXi-v0")
+    agent = agent_for(env)
+    with torch.no_grad():
+        for p in [*agent.nets.transition.parameters(), *agent.nets.reward.parameters()]:
+            p.zero_()
+        linear_layers(agent.nets.transition.net)[-1].bias.copy_(torch.tensor([0.0, 0.0, 0.5]))
+    start = np.array([0.0, 0.0, 2.0], dtype=np.float32)
+    ends = [np.array(x, dtype=np.float32) for x in ([1, 0, 2], [-1, 2, 2], [3, 4, 2])]
+    episode = Episode(obs=[start] * 3, action=[np.zeros(1)] * 3, reward=[1.0, 2.0, 3.0],
+                      next_obs=ends, terminated=False)
+    out = model_errors(agent, [episode])
+    # changes: [1, -1, 3] (std sqrt(8/3)) and [0, 2, 4] (std sqrt(8/3)); the third is always 0
+    expected = [np.sqrt(11 / 8), np.sqrt(20 / 8)]
+    assert out["transition_nrmse"][:2] == pytest.approx(expected, rel=1e-6)
+    assert out["transition_nrmse"][2] is None
+    assert out["transition_constant_rmse"] == {2: pytest.approx(0.5)}
+    assert out["transition_nrmse_mean"] == pytest.approx(np.mean(expected), rel=1e-6)
+    assert out["reward_nrmse"] == pytest.approx(np.sqrt(7), rel=1e-6)
 
 
 def test_regret_on_the_true_simulator_is_the_best_candidates_margin():
