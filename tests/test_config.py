@@ -114,6 +114,8 @@ def test_task_presets_hold_the_levers_they_document():
     assert load_config("invertedpendulum") == dataclasses.replace(
         base, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
         transfer_k=3)
+    assert load_config("reacher") == dataclasses.replace(
+        load_config("invertedpendulum"), value_td="cvi", value_batch_size=64, cvi_actions=8)
 
 
 def test_planner_bf16_auto_follows_the_cpus_amx(monkeypatch):
