@@ -23,8 +23,8 @@ from mvc_envs.physics import (
     LIVE_PARAMS,
     body_volume,
     build_model,
+    LiveEditor,
     can_edit_live,
-    edit_live,
     model_facts,
     read_xi,
 )
@@ -117,7 +117,7 @@ class XiParameters:
 
         Where the request differs from the current one only in the values of gravity, damping,
         friction or mass (same forms, same element names), the live model is edited in place
-        (``physics.edit_live``): no recompile, and the state is kept, so this also serves changes
+        (``physics.LiveEditor``): no recompile, and the state is kept, so this also serves changes
         within an episode. Otherwise the model is rebuilt as ``set_xi`` does (the state is reset;
         call ``reset`` afterwards). A bad request raises ``ValueError`` and changes nothing.
         """
@@ -125,18 +125,18 @@ class XiParameters:
         if not can_edit_live(self._xi_checked, checked):
             self.set_xi(request)
             return False
-        facts = model_facts(self.fullpath, self.physics)
-        if getattr(self, "_scratch_model", None) is not self.model:
-            self._scratch_model = self.model
-            self._scratch = mujoco.MjData(self.model)  # mj_setConst's workspace, made once
+        editor = getattr(self, "_editor", None)
+        if editor is None or editor.model is not self.model:  # made once per compiled model
+            facts = model_facts(self.fullpath, self.physics)
+            editor = self._editor = LiveEditor(self.model, facts)
             self._volumes = {b: body_volume(self.model, b) for b in facts.names["density"]}
-        edit_live(self.model, self._scratch, self.physics, facts, checked)
+        editor.apply(checked)
         # ``xi`` reads back, when next asked, what a live edit can change (a mass changes the
         # density too): a change within an episode does not pay for a read nobody makes.
-        changed = {p for p in checked if p in LIVE_PARAMS}
-        if "mass" in changed and "density" in self.physics.params:
-            changed.add("density")
-        self._xi_stale = tuple(changed | set(getattr(self, "_xi_stale", ())))
+        stale = set(getattr(self, "_xi_stale", ())).union(p for p in checked if p in LIVE_PARAMS)
+        if "mass" in stale and "density" in self.physics.params:
+            stale.add("density")
+        self._xi_stale = tuple(stale)
         self._xi_checked = checked
         self.xi_version += 1
         self._remember(request)

@@ -9,7 +9,7 @@ bit. A model whose compiler rescales masses (``settotalmass``, as in ``half_chee
 that rescaling unless masses are edited; then the rescaling is folded into the geom densities
 first (the cheetah's effective density is about 661 kg/m^3) so that the edit really holds.
 
-``edit_live`` is the other path, for changes of gravity, damping, friction and mass on a model
+``LiveEditor`` is the other path, for changes of gravity, damping, friction and mass on a model
 already built with the same structure: it writes the compiled model in place, as a recompile
 would fill it, at a small fraction of a recompile's cost.
 """
@@ -457,7 +457,8 @@ LIVE_PARAMS = ("gravity", "damping", "friction", "mass")
 
 def can_edit_live(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
     """Whether ``new`` differs from ``old`` (both checked requests) only in the values of live
-    parameters, with the same forms and the same mapping keys: then ``edit_live`` applies it."""
+    parameters, with the same forms and the same mapping keys: then ``LiveEditor`` applies it.
+    Checked requests hold plain dicts, lists and floats (``normalize_request``)."""
     if set(old) != set(new):
         return False
     for param, value in new.items():
@@ -465,70 +466,80 @@ def can_edit_live(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
         if param not in LIVE_PARAMS:
             if value != before:
                 return False
-        elif isinstance(value, Mapping) != isinstance(before, Mapping) or (
+        elif isinstance(value, dict) != isinstance(before, dict) or (
             isinstance(value, list) != isinstance(before, list)
         ):
             return False
-        elif isinstance(value, Mapping) and set(value) != set(before):
+        elif isinstance(value, dict) and set(value) != set(before):
             return False
     return True
 
 
-def edit_live(
-    model: mujoco.MjModel,
-    scratch: mujoco.MjData,
-    schema: PhysicsSchema,
-    facts: ModelFacts,
-    request: Mapping[str, Any],
-) -> None:
-    """Write a request's live parameters into a compiled model built with the same structure.
+class LiveEditor:
+    """Writes a request's live parameters into one compiled model, in place, with no recompile.
 
-    Gravity, damping and friction land in the fields a recompile fills, bit for bit (a per-geom
-    friction's ``priority`` and ``condim`` were set when the model was built with those geoms).
-    A mass scales the body's mass and inertia, as ``scale_mass`` does through the spec, and
-    ``mj_setConst`` (on ``scratch``, a data of this model, so the simulation's state is kept)
+    Made once per compiled model (it holds views of the model's arrays and a data for
+    ``mj_setConst``, so one edit pays for no lookup), for requests built with the same structure
+    (``can_edit_live``). Gravity, damping and friction land in the fields a recompile fills, bit
+    for bit (a per-geom friction's ``priority`` and ``condim`` were set when the model was built
+    with those geoms). A mass scales the body's mass and inertia, as ``scale_mass`` does through
+    the spec, and ``mj_setConst`` (on a data of its own, so the simulation's state is kept)
     recomputes what depends on mass (``dof_M0``, ``body_invweight0``, ``actuator_acc0``,
     ``body_subtreemass``, ...), with the statistics the solver scales by (``stat.meanmass``,
     ``stat.meaninertia``): equal to a recompile to rounding (about 1e-15 relative), as the
     compiler sums in its own order.
     """
-    index = facts.index
-    if "gravity" in request:
-        gravity = request["gravity"]
-        if isinstance(gravity, list):
-            model.opt.gravity[:] = gravity
-        else:
-            model.opt.gravity[2] = gravity
-    if "damping" in request:
-        damping = request["damping"]
-        if isinstance(damping, Mapping):
-            for joint, value in damping.items():
-                model.dof_damping[index["damping"][joint]] = value
-        else:
-            model.dof_damping[list(index["damping"].values())] = damping
-    if "friction" in request:
-        friction = request["friction"]
-        if isinstance(friction, Mapping):
-            for geom, value in friction.items():
-                model.geom_friction[index["friction"][geom], 0] = value
-        else:
-            model.geom_friction[:, 0] = friction
-    if "mass" in request:
-        mass, body_mass, inertia = request["mass"], model.body_mass, model.body_inertia
-        if isinstance(mass, Mapping):
-            for name, value in mass.items():
-                body = index["mass"][name]
-                factor = value / body_mass[body]
-                body_mass[body] *= factor
-                inertia[body] *= factor
-        else:
-            ids = facts.scalar_mass_index
-            # Python's sum over a list: for a few bodies, faster than numpy's reduce.
-            factor = mass / sum(body_mass[ids].tolist())
-            body_mass[ids] *= factor
-            inertia[ids] *= factor
-        mujoco.mj_setConst(model, scratch)
-        # The compiler's statistics over bodies and dofs, summed in order as it does.
-        stat = model.stat
-        stat.meanmass = sum(body_mass[1:].tolist()) / (model.nbody - 1)
-        stat.meaninertia = sum(model.dof_M0.tolist()) / model.nv
+
+    def __init__(self, model: mujoco.MjModel, facts: ModelFacts):
+        self.model = model
+        self.scratch = mujoco.MjData(model)
+        self.index = facts.index
+        self.gravity, self.damping, self.friction = model.opt.gravity, model.dof_damping, model.geom_friction
+        self.robot_dofs = list(facts.index.get("damping", {}).values())
+        self.body_mass, self.inertia, self.dof_M0 = model.body_mass, model.body_inertia, model.dof_M0
+        self.scalar_mass = facts.scalar_mass_index
+        self.stat, self.nbody, self.nv = model.stat, model.nbody, model.nv
+
+    def apply(self, request: Mapping[str, Any]) -> None:
+        """Edit the model to the checked ``request`` (``normalize_request``: plain dicts, lists and
+        floats; only its live parameters are read)."""
+        index = self.index
+        if "gravity" in request:
+            gravity = request["gravity"]
+            if isinstance(gravity, list):
+                self.gravity[:] = gravity
+            else:
+                self.gravity[2] = gravity
+        if "damping" in request:
+            damping = request["damping"]
+            if isinstance(damping, dict):
+                for joint, value in damping.items():
+                    self.damping[index["damping"][joint]] = value
+            else:
+                self.damping[self.robot_dofs] = damping
+        if "friction" in request:
+            friction = request["friction"]
+            if isinstance(friction, dict):
+                for geom, value in friction.items():
+                    self.friction[index["friction"][geom], 0] = value
+            else:
+                self.friction[:, 0] = friction
+        if "mass" in request:
+            mass, body_mass, inertia = request["mass"], self.body_mass, self.inertia
+            if isinstance(mass, dict):
+                for name, value in mass.items():
+                    body = index["mass"][name]
+                    factor = value / body_mass[body]
+                    body_mass[body] *= factor
+                    inertia[body] *= factor
+            else:
+                ids = self.scalar_mass
+                # Python's sum over a list: for a few bodies, faster than numpy's reduce.
+                factor = mass / sum(body_mass[ids].tolist())
+                body_mass[ids] *= factor
+                inertia[ids] *= factor
+            mujoco.mj_setConst(self.model, self.scratch)
+            # The compiler's statistics over bodies and dofs, summed in order as it does.
+            stat = self.stat
+            stat.meanmass = sum(body_mass[1:].tolist()) / (self.nbody - 1)
+            stat.meaninertia = sum(self.dof_M0.tolist()) / self.nv

@@ -80,7 +80,9 @@ SCALAR_DOC = {
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, Real) and not isinstance(value, bool)
+    # float and int first: the abstract Real check costs a microsecond a call.
+    kind = type(value)
+    return kind is float or kind is int or (isinstance(value, Real) and kind is not bool)
 
 
 def _check_value(param: str, value: Any, where: str) -> float:
@@ -116,9 +118,12 @@ def normalize_request(
             raise ValueError(
                 f"unknown physics parameter {param!r} for {env}; valid: {', '.join(schema.params)}"
             )
+        if _is_number(value):
+            clean[param] = _check_value(param, value, param)
+            continue
         if param == "gravity" and isinstance(value, Mapping):
             raise ValueError("gravity has no mapping form; give a number or a 3-vector")
-        if param == "gravity" and not _is_number(value):
+        if param == "gravity":
             if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
                 raise ValueError(
                     f"gravity must be a number (the z-component) or a 3-vector, got {value!r}"

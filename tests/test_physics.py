@@ -104,6 +104,16 @@ def test_bad_physics_raise_value_error_naming_the_input(kwargs, message):
     assert message in str(err.value)
 
 
+def test_numbers_of_every_numeric_type_give_the_same_physics_as_floats():
+    plain = gym.make("ReacherXi-v0", damping=3.0, density={"body1": 500.0}).unwrapped
+    for number in (3, np.float32(3.0), np.int64(3), np.float64(3.0)):
+        env = gym.make("ReacherXi-v0", damping=number, density={"body1": np.float32(500.0)}).unwrapped
+        assert env.xi == plain.xi
+        assert type(env.xi["damping"]["joint0"]) is float
+        np.testing.assert_array_equal(env.model.dof_damping, plain.model.dof_damping)
+        np.testing.assert_array_equal(env.model.body_mass, plain.model.body_mass)
+
+
 def test_bad_gravity_forms():
     for gravity, message in [([0, -9.81], "needs 3 components"), ({"z": 1}, "no mapping form")]:
         with pytest.raises(ValueError, match=message):
