@@ -21,9 +21,9 @@ from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
 from mvc_envs.physics import (
     LIVE_PARAMS,
+    LiveEditor,
     body_volume,
     build_model,
-    LiveEditor,
     can_edit_live,
     model_facts,
     read_xi,
