@@ -325,6 +325,7 @@ def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
 @pytest.mark.parametrize("env_id, preset", [("HalfCheetahXi-Harder-v0", "halfcheetah"),
                                             ("InvertedPendulumXi-Hard-v0", "invertedpendulum"),
                                             ("ReacherXi-Harder-v0", "reacher"),
+                                            ("InvertedDoublePendulumXi-v0", "inverteddoublependulum"),
                                             ("MountainCarContinuous-v0", None)])
 def test_train_without_config_takes_the_tasks_preset_and_says_which(tmp_path, env_id, preset):
     from mvc_agent import load_config

@@ -116,6 +116,7 @@ def test_task_presets_hold_the_levers_they_document():
         transfer_k=3)
     assert load_config("reacher") == dataclasses.replace(
         load_config("invertedpendulum"), value_td="cvi", value_batch_size=64, cvi_actions=8)
+    assert load_config("inverteddoublependulum") == load_config("invertedpendulum")
 
 
 def test_planner_bf16_auto_follows_the_cpus_amx(monkeypatch):

@@ -169,3 +169,24 @@ def test_bench_evaluates_other_agents_by_predict_on_the_shared_episodes(tmp_path
                        env, 3)
     expected = evaluate_policy(lambda obs: agent.predict(obs, deterministic=True)[0], env, 2, 3)
     assert point["returns"] == expected
+
+
+def test_evaluating_between_learning_chunks_leaves_the_run_bit_identical():
+    # A learning curve's evaluation schedule must not change the run it measures.
+    config = MVCConfig(**TINY, random_steps=20, model_train_every=1, model_updates=1,
+                       normalise=True)
+
+    def weights(chunks: list[int], evaluate_between: bool) -> dict[str, torch.Tensor]:
+        model = MVC(gym.make("InvertedPendulumXi-v0", max_episode_steps=30), seed=4, config=config)
+        eval_envs = side_by_side(gym.make("InvertedPendulumXi-v0", max_episode_steps=30), 3)
+        for steps in chunks:
+            model.learn(steps, reset_num_timesteps=False)
+            if evaluate_between:
+                evaluate(model.agent, eval_envs, 3, 0)
+        assert model.agent.terminations_seen > 0  # the gated planner and f_D were used
+        return model.agent.nets.state_dict()
+
+    at_once = weights([120], False)
+    for chunked in (weights([40, 40, 40], True), weights([60, 60], False)):
+        for name, tensor in at_once.items():
+            assert torch.equal(tensor, chunked[name]), name
