@@ -7,7 +7,7 @@
 # "InvertedDoublePendulumXi-v0"), at 10000 / 20000 / 30000 steps:
 # - seed 0: 6681.3, 6740.1, 8408.8;
 # - seed 1: 3220.3, 5874.5, 1711.1;
-# - seed 2: 682.6, SEED2_20K, SEED2_30K.
+# - seed 2: 682.6, 7526.4, 8435.8.
 # SB3's TD3 is at 9318-9325 by then. The target of >= 9000 is missed. Seed 1's diagnosis puts
 # the fault in the value: bias +141 and correlation 0.39 with the returns, with regret 0.04 of
 # the spread.
