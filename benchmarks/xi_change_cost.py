@@ -11,7 +11,8 @@ load on a shared machine does not inflate):
 - ``live g/d/f``: ``env.unwrapped.update_xi(request)`` changing gravity, the damping of every
   robot joint and the friction of every geom in place (what ``ScheduledXi`` does within an
   episode, and ``RandomizedXi`` at reset);
-- ``live mass``: the same for the total mass, which also runs ``mj_setConst``.
+- ``live mass``: the same for the total mass, which also runs ``mj_setConst``;
+- ``setConst``: ``mj_setConst`` alone on that model, the floor of a live mass change.
 
 And per reset of a randomised env (a new gravity and damping at every reset):
 
@@ -29,6 +30,7 @@ import statistics
 import time
 
 import gymnasium as gym
+import mujoco
 
 import mvc_envs
 from mvc_envs import RandomizedXi, Uniform
@@ -68,11 +70,12 @@ def main() -> None:
     parser.add_argument("--envs", nargs="*", default=DEFAULT_ENVS)
     args = parser.parse_args()
     print(f"{'env':<24}{'recompile us':>14}{'live g/d/f us':>15}{'ratio':>9}"
-          f"{'live mass us':>14}{'ratio':>9}{'reset recompile us':>20}{'reset live us':>15}"
+          f"{'live mass us':>14}{'ratio':>9}{'setConst us':>13}"
+          f"{'reset recompile us':>20}{'reset live us':>15}"
           f"{'ratio':>9}")
     for env_id in args.envs:
         assert env_id in mvc_envs.ENVS, env_id
-        timings: dict[str, list[float]] = {"recompile": [], "live": [], "mass": [],
+        timings: dict[str, list[float]] = {"recompile": [], "live": [], "mass": [], "setConst": [],
                                            "reset recompile": [], "reset live": []}
         envs = {k: gym.make(env_id) for k in ("recompile", "live", "mass")}
         reqs = {"recompile": requests(envs["recompile"], "live"),
@@ -95,13 +98,18 @@ def main() -> None:
             timings["recompile"].append(per_call(envs["recompile"].unwrapped.set_xi, reqs["recompile"], few))
             for k in ("live", "mass"):
                 timings[k].append(per_call(envs[k].unwrapped.update_xi, reqs[k], args.calls))
+            mass_env = envs["mass"].unwrapped
+            timings["setConst"].append(per_call(
+                lambda _, u=mass_env: mujoco.mj_setConst(u.model, u._editor.scratch), reqs["mass"],
+                args.calls))
             timings["reset recompile"].append(per_call(rebuild_and_reset, reqs["recompile"], few))
             timings["reset live"].append(
                 per_call(lambda _, env=randomized: env.reset(), reqs["live"], args.calls))
         med = {k: statistics.median(v) * 1e6 for k, v in timings.items()}
         print(f"{env_id:<24}{med['recompile']:>14.1f}{med['live']:>15.1f}"
               f"{med['live'] / med['recompile']:>9.4f}{med['mass']:>14.1f}"
-              f"{med['mass'] / med['recompile']:>9.4f}{med['reset recompile']:>20.1f}"
+              f"{med['mass'] / med['recompile']:>9.4f}{med['setConst']:>13.1f}"
+              f"{med['reset recompile']:>20.1f}"
               f"{med['reset live']:>15.1f}{med['reset live'] / med['reset recompile']:>9.4f}")
 
 
