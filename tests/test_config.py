@@ -113,9 +113,10 @@ def test_task_presets_hold_the_levers_they_document():
         termination_hidden=[256, 256], transfer_k=0)
     assert load_config("invertedpendulum") == dataclasses.replace(
         base, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
-        transfer_k=3)
+        transfer_k=3, value_lr=3e-4)
     assert load_config("reacher") == dataclasses.replace(
-        load_config("invertedpendulum"), value_td="cvi", value_batch_size=64, cvi_actions=8)
+        load_config("invertedpendulum"), value_td="cvi", value_batch_size=64, cvi_actions=8,
+        value_lr=1e-3)
     assert load_config("inverteddoublependulum") == load_config("invertedpendulum")
 
 

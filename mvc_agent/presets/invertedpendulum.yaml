@@ -1,17 +1,22 @@
 # InvertedPendulumXi-v0 and its variants (`mvc train InvertedPendulumXi-v0` picks it): the
-# `halfcheetah` levers at k = 0. It starts from `pendulum-short` and changes:
+# `halfcheetah` levers at k = 0, and a slower value. It starts from `pendulum-short` and changes:
 # - random_steps: 1000. With `pendulum-short` seed 1 pushed at full force from the first step and
 #   never left the bound (every evaluation 2 steps long); uniform warm-up actions show the models
 #   both directions of force.
 # - normalise: true, model_train_every: 1, model_updates: 1 (as `halfcheetah`).
 # - transfer_k: 3; from scratch k stays 0: with a 1-D action 200 random starts cover the range.
-# Measured (benchmarks/learning_check.py --env InvertedPendulumXi-v0 --steps 10000 --every 2500
-# --seeds 3 --target 1000, 10 evaluation episodes; docs/RESULTS.md "Making MVC learn"): 617.0,
-# 623.2 and 170.5 at 10000 steps (seeds 0-2). On the commit before f_D waited for the first
-# fall (5c496a1) the same seeds gave 1000.0, 1000.0 and 949.3: a run's path turns on changes
-# that small, and the pole is balanced by 10000 steps in about a third of the runs. The value,
-# not the model or the planner, loses the balance (benchmarks/diagnose.py).
-# Not taken: the `pendulum` preset's value_td cvi (with value_batch_size 64, cvi_actions 8)
+# - value_lr: 3e-4 (`pendulum-short`: 1e-3). The pole falls when f_V, flat across the states one
+#   push reaches, lets its small errors pick the push, and the pushes swing from bound to bound
+#   in a growing oscillation (benchmarks/diagnose.py). A value that learns 3.3x slower holds the
+#   balance once found.
+# Measured (benchmarks/learning_check.py --env InvertedPendulumXi-v0 --config invertedpendulum
+# --steps 10000 --every 2500 --seeds 1 --first-seed N --target 1000, 10 evaluation episodes;
+# docs/RESULTS.md "InvertedPendulumXi-v0"), at 10000 steps on seeds 0-5:
+# - value_lr 3e-4: 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0;
+# - value_lr 1e-3: 617.0, 623.2, 170.5, 654.2, 79.1, 1000.0. P(3e-4 > 1e-3) = 0.88 [0.67, 1.00].
+# - value_lr 1e-4 (the paper's): 240.5 on seed 2, still climbing: too slow for 10000 steps.
+# Not taken: value_lr 3e-4 with tau 1e-3 (the paper's tau; `pendulum-short`: 5e-3) ended at
+# 92.2 on seed 2. The `pendulum` preset's value_td cvi (with value_batch_size 64, cvi_actions 8)
 # ended at 130.0 and 78.8 (seeds 0 and 2; seed 2 was at 1000.0 at 5000 steps).
 base: pendulum-short
 normalise: true
@@ -19,3 +24,4 @@ model_train_every: 1
 model_updates: 1
 random_steps: 1000
 transfer_k: 3
+value_lr: 0.0003
