@@ -7,8 +7,8 @@
 # - transfer_k: 3; from scratch k stays 0: with a 1-D action 200 random starts cover the range.
 # - value_lr: 3e-4 (`pendulum-short`: 1e-3). The pole falls when f_V, flat across the states one
 #   push reaches, lets its small errors pick the push, and the pushes swing from bound to bound
-#   in a growing oscillation (benchmarks/diagnose.py). A value that learns 3.3x slower holds the
-#   balance once found.
+#   in a growing oscillation (benchmarks/diagnose.py). A value that learns 3.3x slower loses
+#   the balance less often; it still does on some seeds.
 # Measured (benchmarks/learning_check.py --env InvertedPendulumXi-v0 --config invertedpendulum
 # --steps 10000 --every 2500 --seeds 1 --first-seed N --target 1000, 10 evaluation episodes;
 # docs/RESULTS.md "InvertedPendulumXi-v0"), at 10000 steps on seeds 0-7 (chosen on seeds 0-5):
