@@ -15,6 +15,7 @@
 # - value_lr 3e-4: 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0, 103.6, 296.7 (5 of 8 at 1000);
 # - value_lr 1e-3: 617.0, 623.2, 170.5, 654.2, 79.1, 1000.0, 255.3, 128.9 (1 of 8).
 #   P(3e-4 > 1e-3) = 0.76 [0.50, 0.97]. Neither holds the balance on every seed.
+# - seeds 8 and 9, the preset alone: 346.4 and 1000.0 (6 of 10 at 1000 over seeds 0-9).
 # - value_lr 1e-4 (the paper's): 240.5 on seed 2, still climbing: too slow for 10000 steps.
 # Not taken: value_lr 3e-4 with tau 1e-3 (the paper's tau; `pendulum-short`: 5e-3) ended at
 # 92.2 on seed 2. The `pendulum` preset's value_td cvi (with value_batch_size 64, cvi_actions 8)
