@@ -28,7 +28,7 @@ from mvc_agent.planner import Gate, Planner
 from mvc_agent.replay import ReplayBuffer
 
 PHASES = ("train", "transfer")
-RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_bf16", "value_td",
+RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_bf16", "value_td",
              "value_batch_size", "cvi_actions", "value_updates_per_step", "tau", "n_envs")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
@@ -90,8 +90,7 @@ class MVCAgent:
                          "reward": RunningMoments(1)} if config.normalise else {})
         self.noises = [self._new_noise() for _ in range(config.n_envs)]
         """One OU process per env stepped side by side (`config.n_envs`)."""
-        self.planner = Planner(self.nets, config.planner_starts, config.planner_lr,
-                               resolve_bf16(config.planner_bf16, self.device.type))
+        self.planner = self._new_planner(config)
         # One CPU generator drives every random choice, so a checkpoint captures it exactly.
         self.generator = torch.Generator().manual_seed(seed)
         self.phase = "train"
@@ -105,6 +104,11 @@ class MVCAgent:
         planning with the gate its source policy was trained with."""
         self._low = torch.as_tensor(action_space.low, dtype=torch.float32)
         self._high = torch.as_tensor(action_space.high, dtype=torch.float32)
+
+    def _new_planner(self, config: MVCConfig) -> Planner:
+        return Planner(self.nets, config.planner_starts, config.planner_lr,
+                       resolve_bf16(config.planner_bf16, self.device.type),
+                       action_cost=config.planner_action_cost)
 
     @property
     def noise(self) -> OrnsteinUhlenbeckNoise:
@@ -326,8 +330,7 @@ class MVCAgent:
             self.noises.append(self._new_noise())
         del self.noises[config.n_envs:]
         if any(name.startswith("planner_") for name in changed):
-            self.planner = Planner(self.nets, config.planner_starts, config.planner_lr,
-                                   resolve_bf16(config.planner_bf16, self.device.type))
+            self.planner = self._new_planner(config)
 
     def state_dict(self, include_replay: bool = True) -> dict:
         """Everything needed to continue exactly, as tensors, numbers and strings only."""

@@ -71,6 +71,10 @@ class MVCConfig:
     """Random initial actions of the multi-start Adam planner."""
     planner_lr: float = 0.1
     """Adam learning rate of the planner, in normalised action units ([-1, 1])."""
+    planner_action_cost: float = 0.0
+    """c in J(s, a) - c * mean(a^2), the objective the planner maximises, with a in normalised
+    units: a tie-breaker toward gentle actions where f_V is flat across the states one action
+    can reach (not in the paper; 0 is Eq. 4 / Eq. 10 as written)."""
     planner_bf16: bool | Literal["auto"] = "auto"
     """Run the planner's Adam steps in bfloat16 for networks at least 128 wide; Adam's state
     stays fp32 and the best starts are rescored in fp32. False: exact fp32. 'auto': bf16 on a CPU

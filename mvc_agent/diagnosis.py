@@ -170,7 +170,7 @@ def planner_regret(agent: MVCAgent, env: gym.Env, episodes: list[Episode], state
             next_obs, reward, terminated, _, _ = env.unwrapped.step(agent.to_env_action(a))
             bootstrap = 0.0 if terminated else float(agent.nets.value(_tensor(next_obs)[None])[0, 0])
             q[i] = reward + gamma * bootstrap
-        j = objective(agent.nets, obs, actions, gamma, gate).numpy()
+        j = objective(agent.nets, obs, actions, gamma, gate, agent.config.planner_action_cost).numpy()
         regrets.append(q.max() - q[0])
         spreads.append(q.std())
         ranks.append(float((q[1:] > q[0]).mean()))

@@ -1,7 +1,10 @@
 """Action selection of MVC: multi-start Adam on the one-step objective (paper Eq. 4, 8, 10).
 
-    J(s, a) = f_R(s, a) + g(s, a) * gamma * f_V(s + f_T(s, a)),
+    J(s, a) = f_R(s, a) + g(s, a) * gamma * f_V(s + f_T(s, a)) - c * mean(a^2),
     g(s, a) = sigmoid((t - sigmoid(f_D(s, a))) / temperature)   (Eq. 10; g = 1 when not gated)
+
+c, the action cost, is 0 in the paper (and by default); a small c breaks the ties of a flat f_V
+toward gentle actions.
 
 `Planner.plan` draws `starts` random actions in [-1, 1] per state, takes k Adam steps of
 gradient ascent on J for all of them at once (one batched tensor), clips them to the bounds after
@@ -40,16 +43,21 @@ class Gate:
 
 
 def objective(
-    nets: MVCNetworks, obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None
+    nets: MVCNetworks, obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None,
+    action_cost: float = 0.0,
 ) -> torch.Tensor:
     """J(s, a) of Eq. 4 / Eq. 10 by plain autograd-friendly forward passes; shape action[..., 0]."""
     reward = nets.reward(obs, action)[..., 0]
     next_obs = obs + nets.transition(obs, action)
     value = nets.value(next_obs)[..., 0]
     if gate is None:
-        return reward + gamma * value
-    done = torch.sigmoid(nets.termination(obs, action)[..., 0])
-    return reward + torch.sigmoid((gate.threshold - done) / gate.temperature) * gamma * value
+        total = reward + gamma * value
+    else:
+        done = torch.sigmoid(nets.termination(obs, action)[..., 0])
+        total = reward + torch.sigmoid((gate.threshold - done) / gate.temperature) * gamma * value
+    if action_cost:
+        total = total - action_cost * action.square().mean(-1)
+    return total
 
 
 Generators = torch.Generator | Sequence[torch.Generator] | None
@@ -86,6 +94,7 @@ def plan_reference(
     starts: int = 200,
     lr: float = 0.1,
     generator: Generators = None,
+    action_cost: float = 0.0,
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """Eager autograd planner: best action (n, act_dim) and its objective (n,) for obs (n, obs_dim)."""
     obs = obs[:, None, :]
@@ -93,12 +102,12 @@ def plan_reference(
     optimizer = torch.optim.Adam([action], lr=lr, maximize=True)
     for _ in range(k):
         optimizer.zero_grad()
-        objective(nets, obs, action, gamma, gate).sum().backward()
+        objective(nets, obs, action, gamma, gate, action_cost).sum().backward()
         optimizer.step()
         with torch.no_grad():
             action.clamp_(-1.0, 1.0)
     with torch.no_grad():
-        return _best(action.detach(), objective(nets, obs, action, gamma, gate))
+        return _best(action.detach(), objective(nets, obs, action, gamma, gate, action_cost))
 
 
 def adam_ascent(
@@ -257,9 +266,10 @@ class Planner:
         bf16: bool = True,
         betas: tuple[float, float] = (0.9, 0.999),
         eps: float = 1e-8,
+        action_cost: float = 0.0,
     ):
         self.nets, self.starts, self.lr, self.bf16 = nets, starts, lr, bf16
-        self.betas, self.eps = betas, eps
+        self.betas, self.eps, self.action_cost = betas, eps, action_cost
         self._keys: dict[tuple, tuple] = {}
         self._caches: dict[tuple, object] = {}
 
@@ -282,10 +292,10 @@ class Planner:
             self._caches[group], self._keys[group] = build(), key
         return self._caches[group]
 
-    @staticmethod
     def _evaluate(
-        stacks: list[_StateActionStack], value_layers: list[Layer], firsts: list[torch.Tensor],
-        obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None, need_grad: bool,
+        self, stacks: list[_StateActionStack], value_layers: list[Layer],
+        firsts: list[torch.Tensor], obs: torch.Tensor, action: torch.Tensor, gamma: float,
+        gate: Gate | None, need_grad: bool,
     ) -> tuple[torch.Tensor, torch.Tensor | None]:
         """Objective (rows,) and, if asked, its gradient w.r.t. the actions (rows, act_dim).
 
@@ -309,6 +319,8 @@ class Planner:
             done = torch.sigmoid(outs["termination"][:, 0])
             g = torch.sigmoid((gate.threshold - done) / gate.temperature)
             total = reward + g * gamma * value
+        if self.action_cost:
+            total = total - self.action_cost * action.square().mean(-1)
         if not need_grad:
             return total, None
         grad_next = _backward(value_layers, value_hidden, torch.ones_like(value)[None, :, None])[0]
@@ -325,6 +337,8 @@ class Planner:
             for i, name in enumerate(stack.names):
                 up[i, :, : stack.out_dims[i]] = upstream[name]
             grad_action = grad_action + _backward(stack.layers, hidden, up).sum(0)
+        if self.action_cost:
+            grad_action = grad_action - (2.0 * self.action_cost / action.shape[-1]) * action
         return total, grad_action
 
     @torch.no_grad()

@@ -172,3 +172,25 @@ def test_noise_decay_counts_random_warm_up_steps():
     model = MVC(gym.make("PendulumXi-v0"), seed=0, config=MVCConfig(**TINY, random_steps=20))
     model.learn(30)
     assert model.agent.noise.steps == 30
+
+
+def test_the_agent_plans_with_its_action_cost_and_a_trained_agent_can_change_it():
+    from mvc_agent.planner import plan_reference
+
+    config = MVCConfig(**TINY, planner_action_cost=0.4, planner_bf16=False, k_initial=3)
+    model = MVC(short_env(), seed=0, config=config)
+    agent = model.agent
+    obs = torch.randn(2, 3, generator=torch.Generator().manual_seed(1))
+
+    def reference(cost):
+        return plan_reference(agent.nets, obs, 3, config.gamma, agent.gate, starts=8,
+                              action_cost=cost, generator=torch.Generator().manual_seed(5))[0]
+
+    assert torch.allclose(agent.plan(obs, torch.Generator().manual_seed(5)), reference(0.4),
+                          atol=1e-5)
+    assert not torch.allclose(reference(0.4), reference(0.0), atol=1e-3)
+    agent.reconfigure(MVCConfig(**{**vars(config), "planner_action_cost": 0.0}))
+    assert torch.allclose(agent.plan(obs, torch.Generator().manual_seed(5)), reference(0.0),
+                          atol=1e-5)
+    with pytest.raises(ValueError, match="planner_action_cost must lie in"):
+        MVCConfig(planner_action_cost=-1.0).validate()

@@ -100,6 +100,29 @@ def test_multi_start_finds_the_global_peak_where_one_start_does_not(bf16):
     assert abs(single.item() + 0.6) < 0.1
 
 
+def test_action_cost_is_subtracted_from_the_objective_as_c_times_the_mean_square_action():
+    nets = tent_networks()
+    a = torch.tensor([[-0.6], [0.5], [0.0], [-0.5]])
+    j = objective(nets, torch.zeros(1, 1), a, gamma=0.9, gate=None, action_cost=3.0)
+    assert torch.allclose(j, torch.tensor([1.0 - 1.08, 2.0 - 0.75, 0.0, 0.5 - 0.75]), atol=1e-6)
+
+
+@pytest.mark.parametrize("k", [0, 10])
+def test_an_action_cost_above_a_peaks_worth_moves_the_choice_to_the_gentlest_action(k):
+    """J = tents - 9 a^2: the higher tent (2 at a = 0.5) now scores 2 - 2.25 < 0 = J(0)."""
+    nets = tent_networks()
+    obs = torch.zeros(1, 1)
+    free, _ = Planner(nets, starts=200, bf16=False).plan(
+        obs, k, 0.9, generator=torch.Generator().manual_seed(0))
+    costly, value = Planner(nets, starts=200, bf16=False, action_cost=9.0).plan(
+        obs, k, 0.9, generator=torch.Generator().manual_seed(0))
+    assert abs(free.item() - 0.5) < 0.03
+    assert abs(costly.item()) < 0.03 and -0.01 < value.item() <= 0.0
+    ref, ref_value = plan_reference(nets, obs, k, 0.9, starts=200, action_cost=9.0,
+                                    generator=torch.Generator().manual_seed(0))
+    assert torch.allclose(costly, ref, atol=1e-5) and torch.allclose(value, ref_value, atol=1e-6)
+
+
 def _autograd_grad(nets, obs, a):
     a = a.clone().requires_grad_(True)
     objective(nets, obs, a, 0.9, None).sum().backward()
@@ -127,20 +150,21 @@ def random_networks(seed=0, width=32, reward_hidden=None, normalise=False) -> MV
     return normalised(nets, seed) if normalise else nets
 
 
+@pytest.mark.parametrize("action_cost", [0.0, 0.7], ids=["no cost", "action cost"])
 @pytest.mark.parametrize("normalise", [False, True], ids=["raw", "normalised"])
 @pytest.mark.parametrize("reward_hidden", [None, [16]], ids=["one stack", "two stacks"])
 @pytest.mark.parametrize("gate", [None, Gate(0.5, 0.2)])
-def test_hand_written_gradient_equals_autograd(gate, reward_hidden, normalise):
+def test_hand_written_gradient_equals_autograd(gate, reward_hidden, normalise, action_cost):
     """The (s, a) networks are stacked by layer sizes: all in one, or the reward net apart."""
     nets = random_networks(reward_hidden=reward_hidden, normalise=normalise)
     obs = torch.randn(1, 5)
     a = torch.rand(40, 3) * 2 - 1
-    planner = Planner(nets, bf16=False)
+    planner = Planner(nets, bf16=False, action_cost=action_cost)
     stacks, value_layers = planner._weights(False, gate is not None)
     firsts = [stack.first(obs) for stack in stacks]
     value, grad = planner._evaluate(stacks, value_layers, firsts, obs, a, 0.9, gate, True)
     a_ref = a.clone().requires_grad_(True)
-    j = objective(nets, obs, a_ref, 0.9, gate)
+    j = objective(nets, obs, a_ref, 0.9, gate, action_cost)
     j.sum().backward()
     assert torch.allclose(value, j.detach(), atol=1e-5)
     assert torch.allclose(grad, a_ref.grad, atol=1e-5)
