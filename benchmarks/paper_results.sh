@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The runs behind docs/RESULTS.md's reproduction of the paper (Table 3, Fig. 3, Sec. 6.3).
 #
-#   bash benchmarks/paper_results.sh STAGE...      stages: pendulum pendulum-onpolicy invpend cheetah
+#   bash benchmarks/paper_results.sh STAGE...      stages: pendulum pendulum-onpolicy invpend invpend10k cheetah
 #                                                  ablation-planner ablation-value export
 #                                                  cheetah-full (the paper's scale, Ray)
 #   AGENTS="mvc" bash benchmarks/paper_results.sh invpend     only these agents of a stage
@@ -43,6 +43,14 @@ invpend() {  # Table 3 and Fig. 3 on InvertedPendulumXi-v0: 6 agents x 3 seeds, 
         --target-steps 2000 --eval-every 1000 --eval-episodes 2 --out results/table3_invpend
 }
 
+invpend10k() {  # the same with the `invertedpendulum` preset at its budget: 10k source, Hard and Harder (Ray: 2 at once)
+    # shellcheck disable=SC2046
+    "$MVC" bench --env InvertedPendulumXi-v0 $(agents mvc $BASELINES) \
+        --agent-config "$DATA/table3_invpend10k/agents.yaml" --seeds 3 --source-steps 10000 \
+        --target-steps 2000 --eval-every 1000 --eval-episodes 10 --backend ray \
+        --out results/table3_invpend10k
+}
+
 cheetah() {  # the bigger task at a reduced budget: HalfCheetahXi-v0 -> Harder, 3 seeds (Ray: 2 at once)
     # shellcheck disable=SC2046
     "$MVC" bench --env HalfCheetahXi-v0 --variant harder $(agents mvc sb3:TD3) \
@@ -79,7 +87,7 @@ ablation_value() {  # value TD on the current transition (paper Eq. 5) instead o
 
 export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables and curves
     local name
-    for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/cheetah \
+    for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/table3_invpend10k results/cheetah \
                results/ablation_planner/* results/ablation_value; do
         [ -n "$(find "$dir" -name results.json 2>/dev/null | head -1)" ] || continue  # no finished run
         name=${dir#results/}
@@ -98,12 +106,13 @@ for stage in "$@"; do
         pendulum) pendulum ;;
         pendulum-onpolicy) pendulum_onpolicy ;;
         invpend) invpend ;;
+        invpend10k) invpend10k ;;
         cheetah) cheetah ;;
         cheetah-full) cheetah_full ;;
         ablation-planner) ablation_planner ;;
         ablation-value) ablation_value ;;
         export) export_results ;;
-        *) echo "unknown stage $stage; stages: pendulum pendulum-onpolicy invpend cheetah cheetah-full ablation-planner ablation-value export" >&2
+        *) echo "unknown stage $stage; stages: pendulum pendulum-onpolicy invpend invpend10k cheetah cheetah-full ablation-planner ablation-value export" >&2
            exit 2 ;;
     esac
 done

@@ -52,29 +52,43 @@ def _records(data: Path, directory: str) -> list[dict]:
     return load_records(path) if path.is_dir() else []
 
 
+def _minutes(records: list[dict], env_id: str, agent: str, phase: str) -> str:
+    """Median wall time of a phase over seeds, in minutes: learning (evaluations apart)."""
+    times = [r["phases"][phase]["timing"]["learn_time_s"] for r in records
+             if r["env_id"] == env_id and r["agent"]["spec"] == agent and phase in r["phases"]
+             and "timing" in r["phases"][phase]]
+    return f"{float(np.median(times)) / 60:.1f}" if times else ""
+
+
 def table3(data: Path) -> str:
     rows = []
     for directory, label in BENCHES.items():
-        for row in summarize_source(_records(data, directory)):
+        records = _records(data, directory)
+        for row in summarize_source(records):
             paper = PAPER_TABLE3.get(row.env_id, {}).get(row.agent)
             rows.append([row.env_id, row.agent + label, str(len(row.finals)), str(row.steps),
+                         _minutes(records, row.env_id, row.agent, "source"),
                          _fmt(row.final), ", ".join(f"{v:.1f}" for v in row.finals.values()),
                          "" if paper is None else f"{paper:.1f}"])
-    head = ["env", "agent", "seeds", "steps", "final (ours)", "per seed", "paper Table 3"]
+    head = ["env", "agent", "seeds", "steps", "learning min", "final (ours)", "per seed",
+            "paper Table 3"]
     return _markdown(head, rows)
 
 
 def transfer(data: Path, env_id: str | None = None) -> str:
     rows = []
     for directory, label in BENCHES.items():
-        for row in summarize(_records(data, directory)):
+        records = _records(data, directory)
+        for row in summarize(records):
             if env_id is not None and row.env_id != env_id:
                 continue
             steps = "—" if row.steps is None else f"{row.steps[0]:.0f}"
             rows.append([f"{row.env_id} → {row.phase}", row.agent + label, str(len(row.seeds)),
                          _fmt(row.source), _fmt(row.zero_shot), _fmt(row.final), _fmt(row.auc),
-                         f"{steps} ({row.reached}/{len(row.seeds)})"])
-    head = ["target", "agent", "seeds", "source", "zero-shot", "final", "AUC", "steps to 90 %"]
+                         f"{steps} ({row.reached}/{len(row.seeds)})",
+                         _minutes(records, row.env_id, row.agent, row.phase)])
+    head = ["target", "agent", "seeds", "source", "zero-shot", "final", "AUC", "steps to 90 %",
+            "learning min"]
     return _markdown(head, rows)
 
 
