@@ -38,7 +38,7 @@ REPS = 2000
 
 ENV, TARGET = "PendulumXi-v0", "harder"
 BENCHES = {"table3_pendulum": "", "pendulum_onpolicy": " (100k source steps)",
-           "table3_invpend": "", "cheetah": ""}
+           "table3_invpend": " (6k source steps)", "table3_invpend10k": "", "cheetah": ""}
 """Bench directories under the data directory, and what their agent names get appended."""
 PAPER_TABLE3 = {  # paper Table 3: scores of the source agents, mean of 10 evaluations
     "PendulumXi-v0": {"mvc": -163.1, "sb3:DDPG": -124.7, "sb3-contrib:TRPO": -110.9},
@@ -187,10 +187,13 @@ def _versus(records: list[dict], task: str, metric: str, targets: bool, x: str,
 
 
 def _claim_row(claim: str, records: list[dict], task: str, metric: str, targets: bool, x: str,
-               others: list[str], holds_if: str) -> list[str]:
+               others: list[str], holds_if: str) -> list[str] | None:
     """One claim on one task: P(x > y) per other agent, and whether the intervals support it:
-    ``holds_if`` "better" (every interval above 0.5) or "not worse" (none below)."""
+    ``holds_if`` "better" (every interval above 0.5) or "not worse" (none below). None where
+    the data hold no such comparison."""
     names, found = _versus(records, task, metric, targets, x, others)
+    if not names:
+        return None
     verdicts = {y: stats.verdict(found[y]) for y in names}
     cells = "; ".join(f"{y} {found[y].format(2)}" for y in names)
     if any(np.isnan(found[y].low) for y in names):
@@ -214,7 +217,7 @@ def claims_table(data: Path) -> str:
         rows.append(_claim_row("comparable with the baselines from scratch (Table 3)", records, task,
                                "final", False, "mvc", list(OFF_POLICY), "not worse"))
     on_policy = ["sb3-contrib:TRPO (100k source steps)", "sb3:PPO (100k source steps)"]
-    for task in ("PendulumXi-v0 → hard", "PendulumXi-v0 → harder",
+    for task in ("PendulumXi-v0 → hard", "PendulumXi-v0 → harder", "InvertedPendulumXi-v0 → hard",
                  "InvertedPendulumXi-v0 → harder", "HalfCheetahXi-v0 → harder"):
         others = [*OFF_POLICY, *(on_policy if task.startswith("PendulumXi") else
                                  ["sb3-contrib:TRPO", "sb3:PPO"])]
@@ -234,7 +237,8 @@ def claims_table(data: Path) -> str:
     rows.append(_claim_row("value: TD on replay minibatches (ours) beats Eq. 5", value,
                            "PendulumXi-v0 → harder", "final", True, "mvc replay TD",
                            ["mvc Eq. 5 TD"], "better"))
-    return _markdown(["claim", "task", "score", "A", "X: P(A > X) [95 % CI]", "holds?"], rows)
+    return _markdown(["claim", "task", "score", "A", "X: P(A > X) [95 % CI]", "holds?"],
+                     [row for row in rows if row is not None])
 
 
 def _markdown(head: list[str], rows: list[list[str]]) -> str:
