@@ -21,8 +21,9 @@
 # 92.2 on seed 2. The `pendulum` preset's value_td cvi (with value_batch_size 64, cvi_actions 8)
 # ended at 130.0 and 78.8 (seeds 0 and 2; seed 2 was at 1000.0 at 5000 steps).
 # Not taken: planner_action_cost 0.1 (a tie-breaker toward gentle pushes) ended at 751.1,
-# 1000.0, 149.5, 495.0, 1000.0 on seeds 0, 2, 6, 7, 8 (the preset: 1000.0, 641.8, 103.6, 296.7,
-# 346.4), P = 0.68 [0.30, 1.00]; 1.0 ended at 242.1 on seed 2.
+# 102.8, 1000.0, 1000.0, 171.2, 149.5, 495.0, 1000.0 on seeds 0, 1, 2, 3, 4, 6, 7, 8 (the
+# preset: 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 103.6, 296.7, 346.4), P = 0.42 [0.16, 0.69];
+# 1.0 ended at 242.1 on seed 2.
 base: pendulum-short
 normalise: true
 model_train_every: 1
