@@ -28,8 +28,9 @@ from mvc_agent.planner import Gate, Planner
 from mvc_agent.replay import ReplayBuffer
 
 PHASES = ("train", "transfer")
-RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_bf16", "value_td",
-             "value_batch_size", "cvi_actions", "value_updates_per_step", "tau", "n_envs")
+RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_horizon",
+             "planner_bf16", "value_td", "value_batch_size", "cvi_actions",
+             "value_updates_per_step", "tau", "n_envs")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
 
@@ -108,7 +109,7 @@ class MVCAgent:
     def _new_planner(self, config: MVCConfig) -> Planner:
         return Planner(self.nets, config.planner_starts, config.planner_lr,
                        resolve_bf16(config.planner_bf16, self.device.type),
-                       action_cost=config.planner_action_cost)
+                       action_cost=config.planner_action_cost, horizon=config.planner_horizon)
 
     @property
     def noise(self) -> OrnsteinUhlenbeckNoise:

@@ -75,6 +75,11 @@ class MVCConfig:
     """c in J(s, a) - c * mean(a^2), the objective the planner maximises, with a in normalised
     units: a tie-breaker toward gentle actions where f_V is flat across the states one action
     can reach (not in the paper; 0 is Eq. 4 / Eq. 10 as written)."""
+    planner_horizon: int = 1
+    """Steps the planner looks ahead through the learned model: it optimises sequences of this
+    many actions on J_H = sum_t gamma^t G_t f_R(s_t, a_t) + gamma^H G_H f_V(s_H) (G_t: the
+    product of Eq. 10's gates so far) and acts with the first. 1 is Eq. 4 / Eq. 10 as written;
+    above 1 the planner runs in fp32 by autograd (`mvc_agent.planner`), not the fused fast path."""
     planner_bf16: bool | Literal["auto"] = "auto"
     """Run the planner's Adam steps in bfloat16 for networks at least 128 wide; Adam's state
     stays fp32 and the best starts are rescored in fp32. False: exact fp32. 'auto': bf16 on a CPU
@@ -170,7 +175,7 @@ _CHOICES: dict[str, tuple[str, ...]] = {
 
 _RANGES: dict[str, str] = {
     **dict.fromkeys(["model_train_every", "model_updates", "model_batch_size", "buffer_size",
-                     "planner_starts", "value_updates_per_step", "value_batch_size",
+                     "planner_starts", "planner_horizon", "value_updates_per_step", "value_batch_size",
                      "k_increase_every", "noise_decay_steps", "model_lr", "value_lr",
                      "planner_lr", "termination_temperature", "noise_dt", "n_envs"], "(0, inf)"),
     "gamma": "[0, 1]",

@@ -6,6 +6,16 @@
 c, the action cost, is 0 in the paper (and by default); a small c breaks the ties of a flat f_V
 toward gentle actions.
 
+With a horizon H > 1 (not in the paper; 1 by default) the planner looks H steps ahead through
+the learned model: it optimises a sequence a_0 .. a_{H-1} from s_0 = s, s_{t+1} = s_t + f_T(s_t,
+a_t), on
+
+    J_H = sum_t gamma^t G_t (f_R(s_t, a_t) - c * mean(a_t^2)) + gamma^H G_H f_V(s_H),
+    G_t = g(s_0, a_0) ... g(s_{t-1}, a_{t-1}),
+
+and acts with a_0. J_1 is J. A sequence is one action vector of H * act_dim numbers, so the
+random starts, Adam and the bounds treat it as they treat one action.
+
 `Planner.plan` draws `starts` random actions in [-1, 1] per state, takes k Adam steps of
 gradient ascent on J for all of them at once (one batched tensor), clips them to the bounds after
 each step, scores the starts once more in fp32, and returns the best one.
@@ -46,18 +56,25 @@ def objective(
     nets: MVCNetworks, obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None,
     action_cost: float = 0.0,
 ) -> torch.Tensor:
-    """J(s, a) of Eq. 4 / Eq. 10 by plain autograd-friendly forward passes; shape action[..., 0]."""
-    reward = nets.reward(obs, action)[..., 0]
-    next_obs = obs + nets.transition(obs, action)
-    value = nets.value(next_obs)[..., 0]
-    if gate is None:
-        total = reward + gamma * value
-    else:
-        done = torch.sigmoid(nets.termination(obs, action)[..., 0])
-        total = reward + torch.sigmoid((gate.threshold - done) / gate.temperature) * gamma * value
-    if action_cost:
-        total = total - action_cost * action.square().mean(-1)
-    return total
+    """J(s, a) of Eq. 4 / Eq. 10 by plain autograd-friendly forward passes; shape action[..., 0].
+
+    An `action` of H * act_dim numbers is a sequence of H actions, scored by J_H (module
+    docstring); H = 1 is Eq. 4 / Eq. 10.
+    """
+    horizon = action.shape[-1] // nets.act_dim
+    total, cost, weight, state = 0.0, 0.0, 1.0, obs
+    for t in range(horizon):
+        a = action[..., t * nets.act_dim : (t + 1) * nets.act_dim]
+        total = total + weight * nets.reward(state, a)[..., 0]
+        if action_cost:
+            cost = cost + weight * (action_cost * a.square().mean(-1))
+        if gate is not None:
+            done = torch.sigmoid(nets.termination(state, a)[..., 0])
+            weight = weight * torch.sigmoid((gate.threshold - done) / gate.temperature)
+        weight = gamma * weight
+        state = state + nets.transition(state, a)
+    total = total + weight * nets.value(state)[..., 0]
+    return total - cost if action_cost else total
 
 
 Generators = torch.Generator | Sequence[torch.Generator] | None
@@ -95,10 +112,16 @@ def plan_reference(
     lr: float = 0.1,
     generator: Generators = None,
     action_cost: float = 0.0,
+    horizon: int = 1,
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    """Eager autograd planner: best action (n, act_dim) and its objective (n,) for obs (n, obs_dim)."""
+    """Eager autograd planner: best action (n, act_dim) and its objective (n,) for obs (n, obs_dim).
+
+    With `horizon` H > 1 it optimises sequences of H actions on J_H and returns the first action
+    of the best one, with that sequence's J_H.
+    """
     obs = obs[:, None, :]
-    action = random_starts(obs.shape[0], starts, nets.act_dim, generator).requires_grad_(True)
+    action = random_starts(obs.shape[0], starts, nets.act_dim * horizon, generator)
+    action.requires_grad_(True)
     optimizer = torch.optim.Adam([action], lr=lr, maximize=True)
     for _ in range(k):
         optimizer.zero_grad()
@@ -107,7 +130,8 @@ def plan_reference(
         with torch.no_grad():
             action.clamp_(-1.0, 1.0)
     with torch.no_grad():
-        return _best(action.detach(), objective(nets, obs, action, gamma, gate, action_cost))
+        best, value = _best(action.detach(), objective(nets, obs, action, gamma, gate, action_cost))
+    return best[:, : nets.act_dim], value
 
 
 def adam_ascent(
@@ -267,9 +291,12 @@ class Planner:
         betas: tuple[float, float] = (0.9, 0.999),
         eps: float = 1e-8,
         action_cost: float = 0.0,
+        horizon: int = 1,
     ):
+        if horizon < 1:
+            raise ValueError(f"the planner's horizon must be a whole number >= 1, got {horizon!r}")
         self.nets, self.starts, self.lr, self.bf16 = nets, starts, lr, bf16
-        self.betas, self.eps, self.action_cost = betas, eps, action_cost
+        self.betas, self.eps, self.action_cost, self.horizon = betas, eps, action_cost, horizon
         self._keys: dict[tuple, tuple] = {}
         self._caches: dict[tuple, object] = {}
 
@@ -357,6 +384,8 @@ class Planner:
         are fastest: beyond it the activations leave the cache and the time per state grows.
         """
         obs = obs.float()
+        if self.horizon > 1:
+            return self._plan_sequences(obs, k, gamma, gate, generator)
         action = random_starts(obs.shape[0], self.starts, self.nets.act_dim, generator)
         action = action.to(obs.device)
         per_chunk = max(1, CHUNK_ROWS // self.starts)
@@ -365,6 +394,29 @@ class Planner:
         if len(chunks) == 1:
             return chunks[0]
         return torch.cat([a for a, _ in chunks]), torch.cat([v for _, v in chunks])
+
+    def _plan_sequences(
+        self, obs: torch.Tensor, k: int, gamma: float, gate: Gate | None, generator: Generators
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """`plan` with a horizon H > 1: Adam on sequences of H actions, J_H and its gradient by
+        autograd (fp32; the fast path's fused one-step layers do not chain through f_T). Returns
+        the first action of each state's best sequence and that sequence's J_H."""
+        act_dim = self.nets.act_dim
+        action = random_starts(obs.shape[0], self.starts, act_dim * self.horizon, generator)
+        obs = obs[:, None, :]
+
+        def value_and_grad(a: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+            with torch.enable_grad():
+                a = a.detach().requires_grad_(True)
+                total = objective(self.nets, obs, a, gamma, gate, self.action_cost)
+                (grad,) = torch.autograd.grad(total.sum(), a)
+            return total.detach(), grad
+
+        action = adam_ascent(value_and_grad, action.to(obs.device), k, self.lr, self.betas,
+                             self.eps)
+        best, value = _best(action, objective(self.nets, obs, action, gamma, gate,
+                                              self.action_cost))
+        return best[:, :act_dim], value
 
     def _plan_chunk(
         self, obs: torch.Tensor, action: torch.Tensor, k: int, gamma: float, gate: Gate | None

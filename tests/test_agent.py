@@ -194,3 +194,24 @@ def test_the_agent_plans_with_its_action_cost_and_a_trained_agent_can_change_it(
                           atol=1e-5)
     with pytest.raises(ValueError, match="planner_action_cost must lie in"):
         MVCConfig(planner_action_cost=-1.0).validate()
+
+
+def test_the_agent_plans_with_its_horizon_and_a_trained_agent_can_change_it():
+    from mvc_agent.planner import plan_reference
+
+    config = MVCConfig(**TINY, planner_horizon=3, k_initial=2)
+    model = MVC(short_env(), seed=0, config=config)
+    model.learn(40)
+    agent = model.agent
+    obs = torch.randn(2, 3, generator=torch.Generator().manual_seed(1))
+
+    def reference(horizon):
+        return plan_reference(agent.nets, obs, 2, config.gamma, agent.gate, starts=8,
+                              generator=torch.Generator().manual_seed(5), horizon=horizon)[0]
+
+    assert torch.allclose(agent.plan(obs, torch.Generator().manual_seed(5)), reference(3),
+                          atol=1e-5)
+    assert not torch.allclose(reference(3), reference(1), atol=1e-3)
+    agent.reconfigure(MVCConfig(**{**vars(config), "planner_horizon": 1, "planner_bf16": False}))
+    assert torch.allclose(agent.plan(obs, torch.Generator().manual_seed(5)), reference(1),
+                          atol=1e-5)

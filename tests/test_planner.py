@@ -240,3 +240,72 @@ def test_planner_reads_updated_weights():
         linear_layers(nets.reward.net)[-1].bias.add_(1.0)
     after = planner.plan(obs, 0, 0.9, generator=torch.Generator().manual_seed(0))[1]
     assert torch.allclose(after, before + 1.0, atol=1e-5)
+
+
+def test_a_sequence_of_two_tent_actions_scores_the_first_tent_plus_the_discounted_second():
+    """f_T = 0 and f_V = 0: J_2(s, [a0, a1]) = tent(a0) + gamma * tent(a1)."""
+    nets = tent_networks()
+    a = torch.tensor([[-0.6, 0.5], [0.5, 0.5], [0.0, -0.6], [0.55, 0.0]])
+    j = objective(nets, torch.zeros(1, 1), a, gamma=0.9, gate=None)
+    assert torch.allclose(j, torch.tensor([1.0 + 1.8, 2.0 + 1.8, 0.9, 1.0]), atol=1e-6)
+    cost = objective(nets, torch.zeros(1, 1), a, gamma=0.9, gate=None, action_cost=2.0)
+    expected = j - 2.0 * (a[:, 0] ** 2 + 0.9 * a[:, 1] ** 2)
+    assert torch.allclose(cost, expected, atol=1e-6)
+
+
+def test_the_gated_lookahead_is_the_nested_sum_through_the_model():
+    """J_2 = r0 + g0 gamma (r1 + g1 gamma V(s2)), from the networks' own outputs step by step."""
+    nets = random_networks(5)
+    gate, gamma = Gate(0.5, 0.3), 0.9
+    obs = torch.randn(4, 5)
+    a0, a1 = torch.rand(4, 3) * 2 - 1, torch.rand(4, 3) * 2 - 1
+
+    def g(s, a):
+        return torch.sigmoid((gate.threshold - torch.sigmoid(nets.termination(s, a)[:, 0]))
+                             / gate.temperature)
+
+    with torch.no_grad():
+        s1 = obs + nets.transition(obs, a0)
+        s2 = s1 + nets.transition(s1, a1)
+        nested = nets.reward(obs, a0)[:, 0] + g(obs, a0) * gamma * (
+            nets.reward(s1, a1)[:, 0] + g(s1, a1) * gamma * nets.value(s2)[:, 0])
+        j = objective(nets, obs, torch.cat([a0, a1], -1), gamma, gate)
+    assert torch.allclose(j, nested, atol=1e-5)
+
+
+def myopic_networks() -> MVCNetworks:
+    """s' = s + a, f_R(s, a) = a - 4 relu(s), f_V = 0. From s = 0 one step pays most for a = 1,
+    but it leads where every step costs 4 s: two steps ahead, a0 = 0 then a1 = 1 is best."""
+    config = MVCConfig(transition_hidden=[1], reward_hidden=[2], termination_hidden=[1],
+                       value_hidden=[1])
+    nets = MVCNetworks(1, 1, config)
+    with torch.no_grad():
+        for p in nets.parameters():
+            p.zero_()
+        first, out = linear_layers(nets.transition.net)  # relu(a + 1) - 1 = a on [-1, 1]
+        first.weight[0, 1], first.bias[0], out.weight[0, 0], out.bias[0] = 1.0, 1.0, 1.0, -1.0
+        first, out = linear_layers(nets.reward.net)  # units relu(a + 1), relu(s)
+        first.weight[0, 1], first.bias[0], first.weight[1, 0] = 1.0, 1.0, 1.0
+        out.weight[0] = torch.tensor([1.0, -4.0])
+        out.bias[0] = -1.0
+    return nets
+
+
+@pytest.mark.parametrize("k", [0, 10])
+def test_a_two_step_horizon_sees_past_the_myopic_choice_and_matches_the_reference(k):
+    nets = myopic_networks()
+    obs = torch.zeros(1, 1)
+    seed = torch.Generator().manual_seed
+    one, _ = Planner(nets, starts=200, bf16=False).plan(obs, k, 0.9, generator=seed(0))
+    two, j2 = Planner(nets, starts=200, bf16=False, horizon=2).plan(obs, k, 0.9, generator=seed(0))
+    assert one.item() > 0.97
+    assert two.shape == (1, 1) and abs(two.item()) < 0.1 and 0.8 < j2.item() <= 0.9 + 1e-6
+    ref, ref_j = plan_reference(nets, obs, k, 0.9, starts=200, generator=seed(0), horizon=2)
+    assert torch.allclose(two, ref, atol=1e-5) and torch.allclose(j2, ref_j, atol=1e-5)
+
+
+def test_a_horizon_below_one_is_refused():
+    with pytest.raises(ValueError, match="horizon must be a whole number >= 1, got 0"):
+        Planner(tent_networks(), horizon=0)
+    with pytest.raises(ValueError, match="planner_horizon must lie in"):
+        MVCConfig(planner_horizon=0).validate()
