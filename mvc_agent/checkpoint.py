@@ -36,6 +36,7 @@ from gymnasium import spaces
 
 from mvc_agent.agent import MVCAgent
 from mvc_agent.config import MVCConfig
+from mvc_agent.replay import ReplayBuffer
 
 FORMAT = "mvc-checkpoint"
 FORMAT_VERSION = 1
@@ -208,6 +209,39 @@ def _load_file(directory: Path, name: str, expected_sha: str) -> dict:
             f"checkpoint file {path} holds something other than plain tensors and numbers; "
             f"refused to load it ({first_line})"
         ) from None
+
+
+def save_replay(path: str | Path, replay: ReplayBuffer) -> Path:
+    """Write the replay buffer alone to the file `path`, atomically (plain tensors)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    state = replay.state_dict()
+    _write_atomic(path, lambda handle: torch.save(state, handle))
+    return path
+
+
+def load_replay(path: str | Path, replay: ReplayBuffer) -> None:
+    """Fill `replay` from a file `save_replay` wrote; CheckpointError if it is missing, not a
+    replay buffer, or holds transitions of other sizes than `replay`'s."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"replay buffer file {path} does not exist")
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:  # noqa: BLE001 - any unpickling failure means an unusable file
+        raise CheckpointError(f"{path} is not a replay buffer of plain tensors "
+                              f"({type(exc).__name__})") from None
+    names = ("capacity", "size", "position", "obs", "action", "reward", "next_obs", "terminated")
+    if not isinstance(state, dict) or any(name not in state for name in names):
+        raise CheckpointError(f"{path} is not an MVC replay buffer")
+    dims = (state["obs"].shape[-1], state["action"].shape[-1])
+    if dims != (replay.obs.shape[-1], replay.action.shape[-1]):
+        raise CheckpointError(f"replay buffer {path} holds observations and actions of sizes "
+                              f"{dims}; this agent's are {(replay.obs.shape[-1], replay.action.shape[-1])}")
+    try:
+        replay.load_state_dict(state)
+    except (ValueError, RuntimeError) as exc:
+        raise CheckpointError(f"replay buffer {path} does not fit this agent: {exc}") from None
 
 
 def load_checkpoint(

@@ -41,7 +41,9 @@ from mvc_agent.checkpoint import (
     RunInfo,
     check_spaces,
     load_checkpoint,
+    load_replay,
     save_checkpoint,
+    save_replay,
     space_to_dict,
 )
 from mvc_agent.config import MVCConfig
@@ -337,6 +339,16 @@ class MVC:
             process.steps = train.steps  # the training noise's current decay scale
             samples.append(process.sample(self._predict_generator))
         return torch.stack(samples)
+
+    def save_replay_buffer(self, path: str | Path) -> Path:
+        """Save the replay buffer alone to the file `path` (Stable-Baselines3's method)."""
+        return save_replay(path, self.agent.replay)
+
+    def load_replay_buffer(self, path: str | Path) -> None:
+        """Fill the replay buffer from a file `save_replay_buffer` wrote (Stable-Baselines3's
+        method), e.g. to fine-tune with the source's transitions after `prepare_transfer`.
+        Raises `mvc_agent.checkpoint.CheckpointError` for a file that does not fit."""
+        load_replay(path, self.agent.replay)
 
     def save(self, path: str | Path) -> Path:
         """Save a checkpoint directory at `path` (the replay buffer if `save_replay`)."""

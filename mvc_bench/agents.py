@@ -289,8 +289,8 @@ def prepare_transfer(
     Exploration is reset and the env switched for every agent. An off-policy SB3 agent gets
     ``learning_starts = 0``: its step counter restarts at 0 on the target, and with the source
     value it would act uniformly at random and not train for the first ``learning_starts``
-    target steps. Its replay buffer starts empty unless ``replay_buffer_path`` names the
-    source's buffer to keep.
+    target steps. Its replay buffer, and MVC's, starts empty unless ``replay_buffer_path``
+    names the source's buffer to keep.
     """
     from stable_baselines3.common.base_class import BaseAlgorithm
 
@@ -301,7 +301,7 @@ def prepare_transfer(
         agent.set_random_seed(seed)
         return choices
     if spec.kind == "mvc":
-        choices = _prepare_mvc(agent, env, replay_buffer_path is not None)
+        choices = _prepare_mvc(agent, env, replay_buffer_path)
     else:
         reset = getattr(agent, "reset_exploration", None)
         if callable(reset):
@@ -315,13 +315,14 @@ def prepare_transfer(
     return choices
 
 
-def _prepare_mvc(agent: Any, env: gym.Env, keep_replay_buffer: bool) -> dict[str, Any]:
+def _prepare_mvc(agent: Any, env: gym.Env, replay_buffer_path: str | None) -> dict[str, Any]:
     agent.prepare_transfer()
+    if replay_buffer_path is not None:
+        agent.load_replay_buffer(replay_buffer_path)
     agent.set_env(env)
     return {
         "exploration": "Ornstein-Uhlenbeck noise reset by prepare_transfer()",
-        "replay_buffer": "empty" + (" (MVC always starts a target empty)" if keep_replay_buffer
-                                    else ""),
+        "replay_buffer": "kept from source" if replay_buffer_path is not None else "empty",
         "replay_buffer_size_at_switch": len(agent.agent.replay),
         "planner_k": agent.config.transfer_k,
     }

@@ -143,3 +143,18 @@ def test_an_agent_that_stopped_early_on_ctrl_c_stops_the_bench():
     agent = Finished()
     _learn(agent, 10, first=True)
     assert agent.steps == 10
+
+
+@pytest.mark.parametrize("keep", [False, True], ids=["empty", "kept"])
+def test_mvc_fine_tunes_with_the_source_buffer_only_when_asked(tmp_path: Path, keep):
+    tiny = {"transition_hidden": [16], "reward_hidden": [16], "termination_hidden": [16],
+            "value_hidden": [16], "planner_starts": 8, "model_batch_size": 16,
+            "value_batch_size": 16, "buffer_size": 1000, "transfer_k": 0}
+    results = run_transfer("mvc", TASK, seeds=[0], source_steps=200, target_steps=100,
+                           eval_every=100, eval_episodes=1, out=tmp_path, variants=["hard"],
+                           agent_kwargs=tiny, keep_replay_buffer=keep)
+    transfer = results.records[0]["phases"]["hard"]["transfer"]
+    assert transfer["replay_buffer"] == ("kept from source" if keep else "empty")
+    assert transfer["replay_buffer_size_at_switch"] == (200 if keep else 0)
+    source = tmp_path / "PendulumXi-v0" / "mvc" / "seed_0" / "source"
+    assert (source / store.REPLAY_BUFFER).is_file() == keep

@@ -185,3 +185,30 @@ def test_a_loaded_agent_takes_new_planner_and_value_settings_but_not_new_shapes(
     with pytest.raises(ValueError, match=r"cannot change value_hidden \(agent: \[16\], asked: "
                                          r"\[32\]\); fields it can change: transfer_k"):
         MVC.load(path, env=env(), config=replace(TINY, value_hidden=[32]))
+
+
+def test_the_replay_buffer_alone_round_trips_into_a_transferred_agent(tmp_path):
+    model, _ = trained(tmp_path, steps=30, save_replay=False)
+    model.save_replay_buffer(tmp_path / "buffer.pt")
+    other = MVC(env(), seed=4, config=TINY)
+    other.prepare_transfer()
+    assert len(other.agent.replay) == 0
+    other.load_replay_buffer(tmp_path / "buffer.pt")
+    saved, loaded = model.agent.replay.state_dict(), other.agent.replay.state_dict()
+    assert loaded["size"] == 30 and loaded.keys() == saved.keys()
+    for name, value in saved.items():
+        assert torch.equal(torch.as_tensor(loaded[name]), torch.as_tensor(value)), name
+
+
+def test_a_replay_buffer_file_that_does_not_fit_is_refused(tmp_path):
+    model, _ = trained(tmp_path, steps=30, save_replay=False)
+    model.save_replay_buffer(tmp_path / "buffer.pt")
+    cart = MVC(gym.make("InvertedPendulumXi-v0"), seed=0, config=TINY)
+    with pytest.raises(CheckpointError, match=r"sizes \(3, 1\); this agent's are \(4, 1\)"):
+        cart.load_replay_buffer(tmp_path / "buffer.pt")
+    with pytest.raises(CheckpointError, match="does not exist"):
+        cart.load_replay_buffer(tmp_path / "nothing.pt")
+    torch.save({"obs": torch.zeros(2)}, tmp_path / "foreign.pt")
+    with pytest.raises(CheckpointError, match="is not an MVC replay buffer"):
+        cart.load_replay_buffer(tmp_path / "foreign.pt")
+    assert len(cart.agent.replay) == 0
