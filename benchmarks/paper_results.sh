@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The runs behind docs/RESULTS.md's reproduction of the paper (Table 3, Fig. 3, Sec. 6.3).
 #
-#   bash benchmarks/paper_results.sh STAGE...      stages: pendulum pendulum-onpolicy invpend invpend10k reacher
-#                                                  cheetah ablation-planner ablation-value export
+#   bash benchmarks/paper_results.sh STAGE...      stages: pendulum pendulum-onpolicy invpend invpend10k
+#                                                  invpend10k-keep reacher cheetah ablation-planner
+#                                                  ablation-value export
 #                                                  cheetah-full (the paper's scale, Ray)
 #   AGENTS="mvc" bash benchmarks/paper_results.sh invpend     only these agents of a stage
 #
@@ -51,6 +52,13 @@ invpend10k() {  # the same with the `invertedpendulum` preset at its budget: 10k
         --out results/table3_invpend10k
 }
 
+invpend10k_keep() {  # MVC of invpend10k fine-tuned on Hard with the source's replay buffer kept (one process)
+    "$MVC" bench --env InvertedPendulumXi-v0 --variant hard --agent mvc \
+        --agent-config "$DATA/table3_invpend10k/agents.yaml" --seeds 3 --source-steps 10000 \
+        --target-steps 2000 --eval-every 1000 --eval-episodes 10 --keep-replay-buffer \
+        --out results/invpend10k_keep
+}
+
 reacher() {  # Table 3 and Fig. 3 on ReacherXi-v0 with the `reacher` preset: 10k source, Hard and Harder (Ray: 2 at once)
     # shellcheck disable=SC2046
     "$MVC" bench --env ReacherXi-v0 $(agents mvc $BASELINES) \
@@ -95,7 +103,7 @@ ablation_value() {  # value TD on the current transition (paper Eq. 5) instead o
 
 export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables and curves
     local name
-    for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/table3_invpend10k results/table3_reacher results/cheetah \
+    for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/table3_invpend10k results/invpend10k_keep results/table3_reacher results/cheetah \
                results/ablation_planner/* results/ablation_value; do
         [ -n "$(find "$dir" -name results.json 2>/dev/null | head -1)" ] || continue  # no finished run
         name=${dir#results/}
@@ -108,8 +116,8 @@ export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables
     done
 }
 
-STAGES="pendulum pendulum-onpolicy invpend invpend10k reacher cheetah cheetah-full ablation-planner ablation-value export"
-[ $# -gt 0 ] || { sed -n 2,13p "$0"; exit 2; }
+STAGES="pendulum pendulum-onpolicy invpend invpend10k invpend10k-keep reacher cheetah cheetah-full ablation-planner ablation-value export"
+[ $# -gt 0 ] || { sed -n 2,14p "$0"; exit 2; }
 for stage in "$@"; do
     case " $STAGES " in
         *" $stage "*) ;;
