@@ -397,13 +397,17 @@ def transfer(
         help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only).")] = 1000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
     save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
+    keep_buffer: Annotated[bool, typer.Option(
+        "--keep-buffer", help="Fine-tune with the checkpoint's replay buffer (saved with "
+        "--save-buffer) instead of an empty one.")] = False,
     resume: Annotated[bool, typer.Option(
         "--resume", help="Continue the transfer run saved in --out.")] = False,
     overwrite: Annotated[bool, typer.Option(
         "--overwrite", help="Replace a run already in --out.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
 ) -> None:
-    """Fine-tune a checkpoint on a target env: empty replay buffer, fresh noise, k = transfer_k.
+    """Fine-tune a checkpoint on a target env: empty replay buffer (or the source's, with
+    --keep-buffer), fresh noise, k = transfer_k.
 
     The target: ENV_ID if given; otherwise --variant and --xi apply to the env the run started
     from (for a checkpoint that is itself a transfer, its source env). One of them is needed.
@@ -417,6 +421,9 @@ def transfer(
         resolve_device(device)
     except (CheckpointError, ValueError) as exc:
         fail(str(exc))
+    if keep_buffer and not resume and not manifest.get("has_replay"):
+        fail(f"--keep-buffer: {checkpoint} was saved without its replay buffer; save the source "
+             "with --save-buffer, or fine-tune from an empty buffer without --keep-buffer")
     target_id = target_env_id(manifest, env_id, variant, xi)
     if target_id is None:
         fail("give the target: an ENV_ID, or --variant hard|harder (and/or --xi) of the "
@@ -432,7 +439,7 @@ def transfer(
         model = _load_model(checkpoint, env, device)
         if seed is not None:
             model.seed = model.run.seed = seed
-        model.prepare_transfer()
+        model.prepare_transfer(keep_replay=keep_buffer)
         model.save_replay = save_buffer
         # A fresh run: the source's episodes stay in its own checkpoint.
         model.run.metrics, model.run.episodes = [], 0

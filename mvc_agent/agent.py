@@ -303,9 +303,11 @@ class MVCAgent:
 
     # --- transfer and state -------------------------------------------------------------------
 
-    def prepare_transfer(self) -> None:
-        """Start fine-tuning in a new env: empty B, fresh noise, k fixed to `transfer_k`."""
-        self.replay.clear()
+    def prepare_transfer(self, keep_replay: bool = False) -> None:
+        """Start fine-tuning in a new env: empty B (unless `keep_replay`: the source's
+        transitions stay), fresh noise, k fixed to `transfer_k`."""
+        if not keep_replay:
+            self.replay.clear()
         for noise in self.noises:
             noise.reset()
         self.phase = "transfer"

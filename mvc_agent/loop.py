@@ -219,11 +219,12 @@ class MVC:
         self._obs: list[np.ndarray | None] = [None] * n
         self._episode_return, self._episode_length = [0.0] * n, [0] * n
 
-    def prepare_transfer(self) -> None:
-        """Fine-tune from here: empty replay buffer, reset noise, k fixed to `transfer_k`."""
+    def prepare_transfer(self, keep_replay: bool = False) -> None:
+        """Fine-tune from here: empty replay buffer (unless `keep_replay`), reset noise, k fixed
+        to `transfer_k`."""
         if self.agent.phase == "train":
             self.run.source_env_id = self.run.env_id
-        self.agent.prepare_transfer()
+        self.agent.prepare_transfer(keep_replay)
         self.num_timesteps = 0
         self._obs = [None] * len(self._obs)
 

@@ -99,6 +99,28 @@ def test_transfer_to_a_variant_then_eval_as_json(source, tmp_path):
     assert json.loads(result.output)["env_id"] == "PendulumXi-Hard-v0"
 
 
+@pytest.mark.parametrize("keep", [False, True], ids=["empty", "kept"])
+def test_transfer_keeps_the_source_buffer_only_with_keep_buffer(source, tmp_path, keep):
+    from mvc_agent import MVC
+
+    out = tmp_path / "hard"
+    result = mvc("transfer", source, "--variant", "hard", "--steps", 30, "--out", out,
+                 "--eval-every", 0, "--eval-episodes", 1, "--save-buffer",
+                 *(["--keep-buffer"] if keep else []))
+    assert result.exit_code == 0, result.output
+    assert len(MVC.load(out).agent.replay) == (220 + 30 if keep else 30)
+
+
+def test_keep_buffer_from_a_checkpoint_saved_without_one_is_refused(tiny, tmp_path):
+    result = mvc("train", "PendulumXi-v0", "--steps", 10, "--config", tiny, "--out",
+                 tmp_path / "bare", "--eval-every", 0, "--eval-episodes", 1)
+    assert result.exit_code == 0, result.output
+    result = mvc("transfer", tmp_path / "bare", "--variant", "hard", "--steps", 10, "--out",
+                 tmp_path / "t", "--keep-buffer")
+    assert result.exit_code == 2 and "saved without its replay buffer" in result.output
+    assert "Traceback" not in result.output and not (tmp_path / "t").exists()
+
+
 def test_transfer_by_env_id_and_xi(source, tmp_path):
     result = mvc("transfer", source, "PendulumXi-v0", "--xi", "mass=1.5", "--steps", 10,
                  "--out", tmp_path / "xi", "--eval-every", 0, "--eval-episodes", 1)
