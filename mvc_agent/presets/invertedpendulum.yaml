@@ -24,6 +24,10 @@
 # 102.8, 1000.0, 1000.0, 171.2, 149.5, 495.0, 1000.0 on seeds 0, 1, 2, 3, 4, 6, 7, 8 (the
 # preset: 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 103.6, 296.7, 346.4), P = 0.42 [0.16, 0.69];
 # 1.0 ended at 242.1 on seed 2.
+# Not taken: planner_horizon 3 (sequences of 3 actions through the model, k = 0) ended at
+# 1000.0, 1000.0, 1000.0, 748.6, 88.5, 857.7, 333.1, 1000.0, 188.0 on seeds 0-8 (the preset:
+# 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0, 103.6, 296.7, 346.4), P = 0.50 [0.20, 0.70];
+# horizon 5 ended at 900.6 on seed 2.
 base: pendulum-short
 normalise: true
 model_train_every: 1
