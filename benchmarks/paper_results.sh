@@ -2,8 +2,8 @@
 # The runs behind docs/RESULTS.md's reproduction of the paper (Table 3, Fig. 3, Sec. 6.3).
 #
 #   bash benchmarks/paper_results.sh STAGE...      stages: pendulum pendulum-onpolicy invpend invpend10k
-#                                                  invpend10k-keep reacher cheetah ablation-planner
-#                                                  ablation-value export
+#                                                  invpend10k-keep reacher idp cheetah
+#                                                  ablation-planner ablation-value export
 #                                                  cheetah-full (the paper's scale, Ray)
 #   AGENTS="mvc" bash benchmarks/paper_results.sh invpend     only these agents of a stage
 #
@@ -67,6 +67,14 @@ reacher() {  # Table 3 and Fig. 3 on ReacherXi-v0 with the `reacher` preset: 10k
         --out results/table3_reacher
 }
 
+idp() {  # Table 3 and Fig. 3 on InvertedDoublePendulumXi-v0 with its preset: 30k source (TD3's plateau), Hard and Harder (Ray: 2 at once)
+    # shellcheck disable=SC2046
+    "$MVC" bench --env InvertedDoublePendulumXi-v0 $(agents mvc sb3:TD3 sb3:SAC sb3:PPO sb3-contrib:TRPO sb3:DDPG) \
+        --agent-config "$DATA/table3_idp/agents.yaml" --seeds 3 --source-steps 30000 \
+        --target-steps 2000 --eval-every 1000 --eval-episodes 10 --backend ray \
+        --out results/table3_idp
+}
+
 cheetah() {  # the bigger task at a reduced budget: HalfCheetahXi-v0 -> Harder, 3 seeds (Ray: 2 at once)
     # shellcheck disable=SC2046
     "$MVC" bench --env HalfCheetahXi-v0 --variant harder $(agents mvc sb3:TD3) \
@@ -103,7 +111,7 @@ ablation_value() {  # value TD on the current transition (paper Eq. 5) instead o
 
 export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables and curves
     local name
-    for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/table3_invpend10k results/invpend10k_keep results/table3_reacher results/cheetah \
+    for dir in results/table3_pendulum results/pendulum_onpolicy results/table3_invpend results/table3_invpend10k results/invpend10k_keep results/table3_reacher results/table3_idp results/cheetah \
                results/ablation_planner/* results/ablation_value; do
         [ -n "$(find "$dir" -name results.json 2>/dev/null | head -1)" ] || continue  # no finished run
         name=${dir#results/}
@@ -116,7 +124,7 @@ export_results() {  # results/<name> -> docs/data/<name>: JSON only, then tables
     done
 }
 
-STAGES="pendulum pendulum-onpolicy invpend invpend10k invpend10k-keep reacher cheetah cheetah-full ablation-planner ablation-value export"
+STAGES="pendulum pendulum-onpolicy invpend invpend10k invpend10k-keep reacher idp cheetah cheetah-full ablation-planner ablation-value export"
 [ $# -gt 0 ] || { sed -n 2,14p "$0"; exit 2; }
 for stage in "$@"; do
     case " $STAGES " in
