@@ -39,7 +39,7 @@ REPS = 2000
 ENV, TARGET = "PendulumXi-v0", "harder"
 BENCHES = {"table3_pendulum": "", "pendulum_onpolicy": " (100k source steps)",
            "table3_invpend": " (6k source steps)", "table3_invpend10k": "", "table3_reacher": "",
-           "cheetah": ""}
+           "table3_idp": "", "cheetah": ""}
 """Bench directories under the data directory, and what their agent names get appended."""
 PAPER_TABLE3 = {  # paper Table 3: scores of the source agents, mean of 10 evaluations
     "PendulumXi-v0": {"mvc": -163.1, "sb3:DDPG": -124.7, "sb3-contrib:TRPO": -110.9},
@@ -216,12 +216,14 @@ def claims_table(data: Path) -> str:
     """The paper's claims, each per task: P(MVC > X) [95 % CI] and whether the intervals say so."""
     records = _all_records(data)
     rows = []
-    for task in ("PendulumXi-v0", "InvertedPendulumXi-v0", "ReacherXi-v0", "HalfCheetahXi-v0"):
+    for task in ("PendulumXi-v0", "InvertedPendulumXi-v0", "ReacherXi-v0",
+                 "InvertedDoublePendulumXi-v0", "HalfCheetahXi-v0"):
         rows.append(_claim_row("comparable with the baselines from scratch (Table 3)", records, task,
                                "final", False, "mvc", list(OFF_POLICY), "not worse"))
     on_policy = ["sb3-contrib:TRPO (100k source steps)", "sb3:PPO (100k source steps)"]
     for task in ("PendulumXi-v0 → hard", "PendulumXi-v0 → harder", "InvertedPendulumXi-v0 → hard",
                  "InvertedPendulumXi-v0 → harder", "ReacherXi-v0 → hard", "ReacherXi-v0 → harder",
+                 "InvertedDoublePendulumXi-v0 → hard", "InvertedDoublePendulumXi-v0 → harder",
                  "HalfCheetahXi-v0 → harder"):
         others = [*OFF_POLICY, *(on_policy if task.startswith("PendulumXi") else
                                  ["sb3-contrib:TRPO", "sb3:PPO"])]
