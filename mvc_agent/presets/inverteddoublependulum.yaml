@@ -1,6 +1,9 @@
 # InvertedDoublePendulumXi-v0 and its variants (`mvc train InvertedDoublePendulumXi-v0` picks it):
-# the `invertedpendulum` levers, unchanged. These are normalise, models trained every step,
-# 1000 random warm-up steps, k = 0 from scratch, transfer_k 3 and value_lr 3e-4. The paper's
+# the `invertedpendulum` levers but its noise. These are normalise, models trained every step,
+# 1000 random warm-up steps, k = 0 from scratch, transfer_k 3 and value_lr 3e-4; the noise
+# decays over 8000 steps as in `pendulum-short` (noise_decay_steps: 8000). `invertedpendulum`'s
+# paper decay over 10^6 steps gave 527.7 and 9339.4 at 30000 steps on seeds 0 and 1, against
+# 4869.2 and 9332.2 (P = 0.50): not taken here. The paper's
 # values train the models 2 steps every 40 env steps, which over a 30000-step run is 1500 model
 # updates.
 # Measured (benchmarks/learning_check.py --env InvertedDoublePendulumXi-v0 --config
@@ -16,3 +19,4 @@
 # of 1e-3's seed 1 puts the fault in the value: bias +141 and correlation 0.39 with the returns,
 # with regret 0.04 of the spread.
 base: invertedpendulum
+noise_decay_steps: 8000

@@ -5,13 +5,24 @@
 #   both directions of force.
 # - normalise: true, model_train_every: 1, model_updates: 1 (as `halfcheetah`).
 # - transfer_k: 3; from scratch k stays 0: with a 1-D action 200 random starts cover the range.
+# - noise_decay_steps: 1000000, the paper's (`pendulum-short`: 8000). The OU noise stays at
+#   0.99-1.0 of its scale over a run of 10^4 steps instead of falling to 0.1 by step 8000. Once
+#   the pole is balanced, a noiseless policy fills the buffer with upright stretches and no falls,
+#   and the value fit to that buffer flattens across the states one push reaches; with the noise
+#   kept, states near the edge and their falls keep coming (as TD3 and DDPG keep their Gaussian
+#   noise 0.1 in the benches). At 10000 steps on seeds 0-9 (chosen on 2, 6, 7, 8, the 8000-step
+#   decay's failures, then run on the others): 1000.0, 1000.0, 910.1, 1000.0, 1000.0, 1000.0,
+#   242.7, 1000.0, 1000.0, 1000.0 (8 of 10 at 1000, mean 915.3), against 1000.0, 1000.0, 641.8,
+#   1000.0, 1000.0, 1000.0, 103.6, 296.7, 346.4, 1000.0 with the 8000-step decay (6 of 10, mean
+#   738.9): as high or higher on every seed, P = 0.60 [0.40, 0.80].
 # - value_lr: 3e-4 (`pendulum-short`: 1e-3). The pole falls when f_V, flat across the states one
 #   push reaches, lets its small errors pick the push, and the pushes swing from bound to bound
 #   in a growing oscillation (benchmarks/diagnose.py). A value that learns 3.3x slower loses
 #   the balance less often; it still does on some seeds.
-# Measured (benchmarks/learning_check.py --env InvertedPendulumXi-v0 --config invertedpendulum
-# --steps 10000 --every 2500 --seeds 1 --first-seed N --target 1000, 10 evaluation episodes;
-# docs/RESULTS.md "InvertedPendulumXi-v0"), at 10000 steps on seeds 0-7 (chosen on seeds 0-5):
+# Measured with the 8000-step noise decay (benchmarks/learning_check.py --env
+# InvertedPendulumXi-v0 --config invertedpendulum --set noise_decay_steps=8000 --steps 10000
+# --every 2500 --seeds 1 --first-seed N --target 1000, 10 evaluation episodes; docs/RESULTS.md
+# "InvertedPendulumXi-v0"), at 10000 steps on seeds 0-7 (chosen on seeds 0-5):
 # - value_lr 3e-4: 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0, 103.6, 296.7 (5 of 8 at 1000);
 # - value_lr 1e-3: 617.0, 623.2, 170.5, 654.2, 79.1, 1000.0, 255.3, 128.9 (1 of 8).
 #   P(3e-4 > 1e-3) = 0.76 [0.50, 0.97]. Neither holds the balance on every seed.
@@ -35,3 +46,4 @@ model_updates: 1
 random_steps: 1000
 transfer_k: 3
 value_lr: 0.0003
+noise_decay_steps: 1000000
