@@ -2,8 +2,9 @@
 # the `invertedpendulum` levers but its noise. These are normalise, models trained every step,
 # 1000 random warm-up steps, k = 0 from scratch, transfer_k 3 and value_lr 3e-4; the noise
 # decays over 8000 steps as in `pendulum-short` (noise_decay_steps: 8000). `invertedpendulum`'s
-# paper decay over 10^6 steps gave 527.7 and 9339.4 at 30000 steps on seeds 0 and 1, against
-# 4869.2 and 9332.2 (P = 0.50): not taken here. The paper's
+# paper decay over 10^6 steps gave 527.7, 9339.4 and 9351.3 at 30000 steps on seeds 0-2, against
+# 4869.2, 9332.2 and 8444.8 (2 of 3 above 9000 against 1, mean 6406.1 against 7548.7, P = 0.67
+# [0.00, 1.00]): not taken on three seeds that split this way. The paper's
 # values train the models 2 steps every 40 env steps, which over a 30000-step run is 1500 model
 # updates.
 # Measured (benchmarks/learning_check.py --env InvertedDoublePendulumXi-v0 --config
