@@ -14,7 +14,8 @@
 #   decay's failures, then run on the others): 1000.0, 1000.0, 910.1, 1000.0, 1000.0, 1000.0,
 #   242.7, 1000.0, 1000.0, 1000.0 (8 of 10 at 1000, mean 915.3), against 1000.0, 1000.0, 641.8,
 #   1000.0, 1000.0, 1000.0, 103.6, 296.7, 346.4, 1000.0 with the 8000-step decay (6 of 10, mean
-#   738.9): as high or higher on every seed, P = 0.60 [0.40, 0.80].
+#   738.9): as high or higher on every seed, P = 0.60 [0.40, 0.80]. Seeds 10 and 11, run at both
+#   after the choice: 368.5 and 1000.0 against 74.2 and 1000.0.
 # - value_lr: 3e-4 (`pendulum-short`: 1e-3). The pole falls when f_V, flat across the states one
 #   push reaches, lets its small errors pick the push, and the pushes swing from bound to bound
 #   in a growing oscillation (benchmarks/diagnose.py). A value that learns 3.3x slower loses
