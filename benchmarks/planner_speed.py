@@ -6,13 +6,17 @@ faster path is only worth keeping if it chooses as well (see "Choice quality" be
 run also prints how much CPU time a hypervisor took meanwhile, which skews timings on a VM.
 
     .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR]
-        [--gemm] [--batch]
+        [--gemm] [--batch] [--layers]
 
 `--batch` also prints the CPU time per state of one planner call on 1, 4, 10, 25 and 100 states
 (bf16 and fp32, 1 thread), as a ratio to one state per call.
 
 `--gemm` also prints the throughput of the planner's widest GEMM (M x 512 by 512 x 512) in fp32
 and bf16 for M = 50 ... 3200, the floor under any planner on this CPU.
+
+`--layers` also prints the CPU time of every GEMM of one Adam step at one state (the forward
+`baddbmm` and backward `bmm` of each layer, at the stacked shapes the fast planner uses), in bf16
+and in fp32, and what one Adam step's GEMMs would cost with each layer in its faster dtype.
 
 Choice quality: the objective of each planner's choices, rescored in fp32, against the eager
 planner's from the same random starts, as a relative gap of the mean and the share of states
@@ -31,7 +35,7 @@ import time
 import torch
 
 from mvc_agent.config import MVCConfig
-from mvc_agent.networks import MVCNetworks
+from mvc_agent.networks import MVCNetworks, folded_layers
 from mvc_agent.planner import Planner, objective, plan_reference
 
 OBS_DIM, ACT_DIM, STARTS, K, GAMMA = 17, 6, 200, 10, 0.99
@@ -56,6 +60,48 @@ def gemm_throughput(repeats: int) -> None:
             cells.append(f"{str(dtype).split('.')[1]} {seconds * 1e3:7.3f} ms "
                          f"{2 * m * 512 * 512 / seconds / 1e9:6.0f} GFLOP/s")
         print(f"  M = {m:4d}: " + "   ".join(cells))
+
+
+def layer_gemms(repeats: int) -> None:
+    """CPU time of each GEMM of one fast-planner Adam step at one state, bf16 against fp32."""
+    torch.set_num_threads(1)
+    nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
+    sa = [w.shape for w, _ in folded_layers(nets.transition.net)]
+    sa[0] = (sa[0][0], ACT_DIM)  # the action's part of the first layer; the state's is done once
+    sa[-1] = (max(OBS_DIM, 1), sa[-1][1])  # f_T and f_R stacked, outputs padded to the widest
+    value = [w.shape for w, _ in folded_layers(nets.value)]
+    # (name, G, K, N, bias): forward h (G, M, K) @ (G, K, N); backward grad (G, M, N) @ (G, N, K).
+    gemms = [(f"f_T/f_R {k}->{n} fwd", 2, k, n, True) for n, k in sa]
+    gemms += [(f"f_V {k}->{n} fwd", 1, k, n, True) for n, k in value]
+    gemms += [(f"f_V {k}->{n} bwd", 1, n, k, False) for n, k in reversed(value)]
+    gemms += [(f"f_T/f_R {k}->{n} bwd", 2, n, k, False) for n, k in reversed(sa)]
+    print(f"GEMMs of one Adam step at 1 state ({STARTS} rows), 1 thread, CPU us, medians of "
+          f"{repeats} rounds of 50 calls:")
+    totals = {"bf16": 0.0, "fp32": 0.0, "best": 0.0}
+    for name, g, k, n, bias in gemms:
+        cells = {}
+        for label, dtype in (("bf16", torch.bfloat16), ("fp32", torch.float32)):
+            h, w = torch.randn(g, STARTS, k).to(dtype), torch.randn(g, k, n).to(dtype)
+            b = torch.randn(g, 1, n).to(dtype)
+            args = (b, h, w) if bias else (h, w)
+            call = torch.baddbmm if bias else torch.bmm
+            for _ in range(10):
+                call(*args)
+            times = []
+            for _ in range(repeats):
+                start = time.thread_time()
+                for _ in range(50):
+                    call(*args)
+                times.append((time.thread_time() - start) / 50 * 1e6)
+            cells[label] = statistics.median(times)
+        totals["bf16"] += cells["bf16"]
+        totals["fp32"] += cells["fp32"]
+        totals["best"] += min(cells.values())
+        print(f"  {name:26s} G={g}  bf16 {cells['bf16']:7.1f}  fp32 {cells['fp32']:7.1f}  "
+              f"{2 * g * STARTS * k * n / 1e6:7.2f} MFLOP")
+    print(f"  one Adam step: all bf16 {totals['bf16']:.0f} us, all fp32 {totals['fp32']:.0f} us, "
+          f"each layer in its faster dtype {totals['best']:.0f} us "
+          f"({totals['best'] / totals['bf16']:.2f} of all bf16)")
 
 
 def batch_speed(repeats: int) -> None:
@@ -172,12 +218,16 @@ def main() -> None:
     parser.add_argument("--checkpoint", help="Also compare choices on this run's networks.")
     parser.add_argument("--gemm", action="store_true", help="Also time the widest GEMM alone.")
     parser.add_argument("--batch", action="store_true", help="Also time plans of many states.")
+    parser.add_argument("--layers", action="store_true",
+                        help="Also time each GEMM of one Adam step, bf16 against fp32.")
     args = parser.parse_args()
     torch.set_flush_denormal(True)
     if args.gemm:
         gemm_throughput(args.repeats)
     if args.batch:
         batch_speed(args.repeats)
+    if args.layers:
+        layer_gemms(args.repeats)
     torch.manual_seed(0)
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
     variants = planners(nets, args.compile)

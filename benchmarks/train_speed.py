@@ -6,7 +6,12 @@ even on a busy machine. MVC uses the `pendulum-short` preset (paper network size
 `--config` names; TD3 uses the RL Zoo's Pendulum settings with learning starting at once.
 
     .venv/bin/python benchmarks/train_speed.py [--steps 1000] [--threads 1] [--n-envs 1 8]
-        [--config pendulum-short]
+        [--config pendulum-short] [--adam]
+
+`--adam` also times one Adam step of each of the preset's networks with the `foreach`
+implementation the agent uses by default and with `fused=True` (`adam_fused`), prints how far
+the two drift apart in 50 steps on the same gradients, and MVC's steps/s at k = 0 with each,
+in 3 interleaved rounds of `--steps` steps.
 
 With n_envs > 1 each round plans for every env in one planner call and then does one env
 step's updates (SB3's semantics), so the rate per env step rises for two reasons: fewer planner
@@ -31,8 +36,9 @@ import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, load_config
 
 
-def mvc_rate(k: int, steps: int, n_envs: int = 1, preset: str = "pendulum-short") -> float:
-    config = replace(load_config(preset), k_initial=k, k_max=k, n_envs=n_envs)
+def mvc_rate(k: int, steps: int, n_envs: int = 1, preset: str = "pendulum-short",
+             **fields) -> float:
+    config = replace(load_config(preset), k_initial=k, k_max=k, n_envs=n_envs, **fields)
     model = MVC(gym.make("PendulumXi-v0"), seed=0, config=config)
     model.learn(50)  # warm-up: first optimiser calls, weight casts
     start = time.perf_counter()
@@ -52,15 +58,60 @@ def td3_rate(steps: int) -> float:
     return steps / (time.perf_counter() - start)
 
 
+def adam_steps(preset: str, repeats: int = 7, calls: int = 200) -> None:
+    """Microseconds per Adam step, foreach against fused, on each network of the preset."""
+    from mvc_agent.networks import MVCNetworks
+
+    nets = MVCNetworks(3, 1, load_config(preset))
+    print(f"Adam step per network ({preset}, PendulumXi-v0 sizes), CPU us, medians of {repeats} "
+          f"rounds of {calls} steps; max |foreach - fused| after 50 steps on the same gradients:")
+    for name in ("transition", "reward", "value"):
+        params = list(getattr(nets, name).parameters())
+        grads = [[torch.randn(p.shape, generator=torch.Generator().manual_seed(i))
+                  for p in params] for i in range(50)]
+        cells, ends = {}, {}
+        for kind in ("foreach", "fused"):
+            copy = [p.detach().clone().requires_grad_(True) for p in params]
+            opt = torch.optim.Adam(copy, lr=1e-3, **{kind: True})
+            for step_grads in grads:
+                for p, g in zip(copy, step_grads, strict=True):
+                    p.grad = g
+                opt.step()
+            ends[kind] = copy
+            times = []
+            for _ in range(repeats):
+                start = time.thread_time()
+                for _ in range(calls):
+                    opt.step()
+                times.append((time.thread_time() - start) / calls * 1e6)
+            cells[kind] = sorted(times)[repeats // 2]
+        drift = max((a - b).abs().max().item()
+                    for a, b in zip(ends["foreach"], ends["fused"], strict=True))
+        size = sum(p.numel() for p in params)
+        print(f"  {name:10s} {size:7d} parameters  foreach {cells['foreach']:6.1f}  "
+              f"fused {cells['fused']:6.1f}  ({cells['foreach'] / cells['fused']:.2f}x)  "
+              f"drift {drift:.1e}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000)
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--n-envs", type=int, nargs="+", default=[1, 8])
     parser.add_argument("--config", default="pendulum-short", help="MVC's preset or YAML file")
+    parser.add_argument("--adam", action="store_true", help="Also time foreach against fused Adam.")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
+    if args.adam:
+        adam_steps(args.config)
+        rates: dict[bool, list[float]] = {False: [], True: []}
+        for _ in range(3):
+            for fused in rates:
+                rates[fused].append(mvc_rate(0, args.steps, 1, args.config, adam_fused=fused))
+        runs = {fused: ", ".join(f"{r:.1f}" for r in sorted(rates[fused])) for fused in rates}
+        print(f"MVC k=0 steps/s, {args.steps} steps, 3 interleaved rounds: foreach {runs[False]}; "
+              f"fused {runs[True]}; medians {sorted(rates[True])[1] / sorted(rates[False])[1]:.2f}x")
     td3 = td3_rate(args.steps)
     rows = [(f"MVC k={k} n_envs={n}", mvc_rate(k, args.steps, n, args.config))
             for n in args.n_envs for k in (0, 10)] + [("SB3 TD3", td3)]

@@ -76,9 +76,11 @@ class MVCAgent:
             torch.manual_seed(seed)
             self.nets = MVCNetworks(self.obs_dim, self.act_dim, config).to(self.device)
         # The multi-tensor (foreach) Adam: one kernel per step for all of a network's tensors,
-        # where the default on CPU loops over them, a few small ops each.
+        # where the default on CPU loops over them, a few small ops each; or the fused one.
+        kind = {"fused": True} if config.adam_fused else {"foreach": True}
+
         def adam(params, lr):
-            return torch.optim.Adam(params, lr=lr, foreach=True)
+            return torch.optim.Adam(params, lr=lr, **kind)
 
         self.optimizers = {
             "transition": adam(self.nets.transition.parameters(), lr=config.model_lr),

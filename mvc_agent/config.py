@@ -62,6 +62,12 @@ class MVCConfig:
     """Minibatch size of model training, drawn uniformly from the replay buffer."""
     buffer_size: int = 1_000_000
     """Capacity of the replay buffer (transitions)."""
+    adam_fused: bool = False
+    """Step the networks' Adam optimisers with PyTorch's fused kernel (`fused=True`) instead of
+    the multi-tensor one (`foreach=True`). The same update, rounded differently (1e-6 apart after
+    50 steps): 2.0-2.9x faster per Adam step and 1.13x more env steps/s with the `pendulum`
+    preset on one CPU thread (`benchmarks/train_speed.py --adam`). Off by default, so that runs
+    repeat the figures in docs/RESULTS.md to the digit."""
     normalise: bool = False
     """Standardise the networks' state inputs, and the transition's and reward's targets, by the
     running mean and std of all data seen, refreshed before each round of model training (not in

@@ -55,16 +55,20 @@ def test_save_then_load_gives_identical_parameters_and_actions(tmp_path):
     assert rows[0].startswith("kind,phase,step") and rows[1].startswith("episode,train,20,")
 
 
-@pytest.mark.parametrize("normalise", [False, True], ids=["raw", "normalised"])
-def test_resumed_run_continues_counters_and_replay_exactly(tmp_path, normalise):
-    config = MVCConfig.from_dict({"normalise": normalise}, TINY)
+@pytest.mark.parametrize("fields", [{}, {"normalise": True}, {"adam_fused": True}],
+                         ids=["raw", "normalised", "fused-adam"])
+def test_resumed_run_continues_counters_and_replay_exactly(tmp_path, fields):
+    config = MVCConfig.from_dict(fields, TINY)
     straight = MVC(env(), seed=5, config=config)
+    fused = True if fields.get("adam_fused") else None  # torch's `fused` default is None
     straight.learn(60)
     first = MVC(env(), seed=5, config=config, save_replay=True)
     first.learn(40)  # stops at an episode boundary (episodes of 20 steps)
     path = first.save(tmp_path / "half")
     resumed = MVC.load(path, env=env())
     resumed.learn(20, reset_num_timesteps=False)
+    for agent in (straight.agent, resumed.agent):
+        assert all(opt.defaults["fused"] is fused for opt in agent.optimizers.values())
     for name, value in params(straight).items():
         assert torch.equal(value, resumed.agent.nets.state_dict()[name]), name
     a, b = straight.agent.replay, resumed.agent.replay
