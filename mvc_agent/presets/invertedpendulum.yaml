@@ -40,6 +40,10 @@
 # 1000.0, 1000.0, 1000.0, 748.6, 88.5, 857.7, 333.1, 1000.0, 188.0 on seeds 0-8 (the preset:
 # 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0, 103.6, 296.7, 346.4), P = 0.50 [0.20, 0.70];
 # horizon 5 ended at 900.6 on seed 2.
+# Not taken: noise_dt 1 (OU noise at full strength within a few steps of a reset and mixing
+# over ~7 steps, where dt 0.01 starts each episode near 0 and drifts over ~667) ended at 732.6
+# and 1000.0 on seeds 2 and 6 (the preset: 910.1 and 242.7); both learnt faster (807.1 and
+# 523.1 at 5000 steps, against 293.1 and 51.3), but seed 2 ended lower.
 base: pendulum-short
 normalise: true
 model_train_every: 1
