@@ -65,7 +65,7 @@ class MVCConfig:
     adam_fused: bool = False
     """Step the networks' Adam optimisers with PyTorch's fused kernel (`fused=True`) instead of
     the multi-tensor one (`foreach=True`). The same update, rounded differently (1e-6 apart after
-    50 steps): 2.0-2.9x faster per Adam step and 1.13x more env steps/s with the `pendulum`
+    50 steps): 2.0-2.8x faster per Adam step and 1.16x more env steps/s with the `pendulum`
     preset on one CPU thread (`benchmarks/train_speed.py --adam`). Off by default, so that runs
     repeat the figures in docs/RESULTS.md to the digit."""
     normalise: bool = False
