@@ -19,5 +19,8 @@
 # TD3 is at 9318-9325 by then. The target of >= 9000 is met by one seed of three. The diagnosis
 # of 1e-3's seed 1 puts the fault in the value: bias +141 and correlation 0.39 with the returns,
 # with regret 0.04 of the spread.
+# Not taken: value_updates_per_step 4 (the value lagged on seed 0: bias -240 at 30000 steps)
+# ended at 7627.2, 3218.2 and 2384.2 on seeds 0-2 (seed 0 at 9297.6 by 20000 steps, seed 2 at
+# 5608.2, both falling back), mean 4409.9 against 7548.7, P = 0.11 [0.00, 0.44].
 base: invertedpendulum
 noise_decay_steps: 8000
