@@ -68,7 +68,7 @@ def layer_gemms(repeats: int) -> None:
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
     sa = [w.shape for w, _ in folded_layers(nets.transition.net)]
     sa[0] = (sa[0][0], ACT_DIM)  # the action's part of the first layer; the state's is done once
-    sa[-1] = (max(OBS_DIM, 1), sa[-1][1])  # f_T and f_R stacked, outputs padded to the widest
+    sa[-1] = (OBS_DIM, sa[-1][1])  # f_T and f_R stacked: f_R's 1 output padded to f_T's
     value = [w.shape for w, _ in folded_layers(nets.value)]
     # (name, G, K, N, bias): forward h (G, M, K) @ (G, K, N); backward grad (G, M, N) @ (G, N, K).
     gemms = [(f"f_T/f_R {k}->{n} fwd", 2, k, n, True) for n, k in sa]

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import time
 from dataclasses import replace
 
@@ -84,7 +85,7 @@ def adam_steps(preset: str, repeats: int = 7, calls: int = 200) -> None:
                 for _ in range(calls):
                     opt.step()
                 times.append((time.thread_time() - start) / calls * 1e6)
-            cells[kind] = sorted(times)[repeats // 2]
+            cells[kind] = statistics.median(times)
         drift = max((a - b).abs().max().item()
                     for a, b in zip(ends["foreach"], ends["fused"], strict=True))
         size = sum(p.numel() for p in params)
@@ -110,8 +111,9 @@ def main() -> None:
             for fused in rates:
                 rates[fused].append(mvc_rate(0, args.steps, 1, args.config, adam_fused=fused))
         runs = {fused: ", ".join(f"{r:.1f}" for r in sorted(rates[fused])) for fused in rates}
+        gain = statistics.median(rates[True]) / statistics.median(rates[False])
         print(f"MVC k=0 steps/s, {args.steps} steps, 3 interleaved rounds: foreach {runs[False]}; "
-              f"fused {runs[True]}; medians {sorted(rates[True])[1] / sorted(rates[False])[1]:.2f}x")
+              f"fused {runs[True]}; medians {gain:.2f}x")
     td3 = td3_rate(args.steps)
     rows = [(f"MVC k={k} n_envs={n}", mvc_rate(k, args.steps, n, args.config))
             for n in args.n_envs for k in (0, 10)] + [("SB3 TD3", td3)]
