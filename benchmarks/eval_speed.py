@@ -7,7 +7,8 @@ against one after the other, measured in the same run, with the returns of both.
 The agent is an untrained one of the paper's sizes, or a checkpoint's. Episodes are cut at
 ``--max-steps`` so that a round takes seconds; the ratio, not the absolute time, is the figure.
 Side by side and sequential alternate within each round, so load on a shared machine hits both
-alike; the medians over rounds are printed. Threads: 1.
+alike; the medians over rounds are printed. Threads: 1. The planner runs in bf16 where
+`planner_bf16: auto` picks it (a CPU with AMX), in fp32 elsewhere or with ``--no-bf16``.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import torch
 
 import mvc_envs  # noqa: F401  (registers the ids)
 from mvc_agent import MVC, MVCConfig
+from mvc_agent.config import resolve_bf16
 from mvc_agent.loop import evaluate
 from mvc_envs.evaluation import side_by_side
 
@@ -43,7 +45,7 @@ def main() -> None:
         agent = MVC.load(args.checkpoint).agent
     else:
         agent = MVC(make(), seed=0, config=MVCConfig()).agent
-    agent.config.planner_bf16 = agent.planner.bf16 = not args.no_bf16
+    agent.config.planner_bf16 = agent.planner.bf16 = resolve_bf16("auto") and not args.no_bf16
     agent.phase = "transfer"  # k is then config.transfer_k, set per row below
     alone, together = make(), side_by_side(make(), args.episodes)
     print(f"{args.env}, {args.episodes} episodes of {args.max_steps} steps, "

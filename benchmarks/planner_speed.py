@@ -9,7 +9,17 @@ run also prints how much CPU time a hypervisor took meanwhile, which skews timin
         [--gemm] [--batch] [--layers]
 
 `--batch` also prints the CPU time per state of one planner call on 1, 4, 10, 25 and 100 states
-(bf16 and fp32, 1 thread), as a ratio to one state per call.
+(1 thread), as a ratio to one state per call and to the GEMM floor.
+
+The GEMM floor is what the four widest GEMMs of every Adam step (the forward and backward
+512 -> 512 layers of f_T and f_R, 200 rows each) cost for the 10 steps of one decision, timed
+in the same run at the planner's dtype: no planner built on these GEMMs can be faster. Every
+planner time is also printed as a ratio to it ("x floor").
+
+`--bf16 auto` (the default) times bf16 only where `planner_bf16: auto` would pick it (a CPU with
+AMX): on other CPUs PyTorch's bf16 GEMM has no fast kernel (it measured 1 GFLOP/s against 64 in
+fp32 on an AMD EPYC with AVX2 only), and timing its planner would take hours. `--bf16 both`
+times it anyway.
 
 `--gemm` also prints the throughput of the planner's widest GEMM (M x 512 by 512 x 512) in fp32
 and bf16 for M = 50 ... 3200, the floor under any planner on this CPU.
@@ -34,11 +44,30 @@ import time
 
 import torch
 
-from mvc_agent.config import MVCConfig
+from mvc_agent.config import MVCConfig, resolve_bf16
 from mvc_agent.networks import MVCNetworks, folded_layers
 from mvc_agent.planner import Planner, objective, plan_reference
 
 OBS_DIM, ACT_DIM, STARTS, K, GAMMA = 17, 6, 200, 10, 0.99
+
+
+def gemm_ms(m: int, dtype: torch.dtype, repeats: int) -> float:
+    """Median wall ms of one (m, 512) x (512, 512) GEMM in `dtype` on the current threads."""
+    a, w = torch.randn(m, 512).to(dtype), torch.randn(512, 512).to(dtype)
+    for _ in range(3):
+        a @ w
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        a @ w
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e3
+
+
+def gemm_floor_ms(bf16: bool, repeats: int) -> float:
+    """The GEMM floor of one decision: 4 widest GEMMs (200 rows) x K Adam steps, 1 thread."""
+    torch.set_num_threads(1)
+    return 4 * K * gemm_ms(STARTS, torch.bfloat16 if bf16 else torch.float32, repeats)
 
 
 def gemm_throughput(repeats: int) -> None:
@@ -48,15 +77,7 @@ def gemm_throughput(repeats: int) -> None:
     for m in (50, 200, 800, 3200):
         cells = []
         for dtype in (torch.float32, torch.bfloat16):
-            a, w = torch.randn(m, 512).to(dtype), torch.randn(512, 512).to(dtype)
-            for _ in range(3):
-                a @ w
-            times = []
-            for _ in range(repeats):
-                start = time.perf_counter()
-                a @ w
-                times.append(time.perf_counter() - start)
-            seconds = statistics.median(times)
+            seconds = gemm_ms(m, dtype, repeats) / 1e3
             cells.append(f"{str(dtype).split('.')[1]} {seconds * 1e3:7.3f} ms "
                          f"{2 * m * 512 * 512 / seconds / 1e9:6.0f} GFLOP/s")
         print(f"  M = {m:4d}: " + "   ".join(cells))
@@ -104,7 +125,7 @@ def layer_gemms(repeats: int) -> None:
           f"({totals['best'] / totals['bf16']:.2f} of all bf16)")
 
 
-def batch_speed(repeats: int) -> None:
+def batch_speed(repeats: int, dtypes: tuple[bool, ...]) -> None:
     """CPU time per state of a plan on n states, n = 1 ... 100, against one state per call.
 
     Interleaved: every round plans once at each n, so a change of load hits all alike."""
@@ -113,8 +134,9 @@ def batch_speed(repeats: int) -> None:
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
     sizes = (1, 2, 4, 10, 25, 100)
     print(f"states per planner call, {STARTS} starts x {K} Adam steps, 1 thread, medians of "
-          f"{repeats} interleaved rounds (CPU ms per state, and its ratio to 1 state per call):")
-    for bf16 in (True, False):
+          f"{repeats} interleaved rounds (CPU ms per state, its ratio to 1 state per call, "
+          f"and to the GEMM floor):")
+    for bf16 in dtypes:
         planner = Planner(nets, STARTS, 0.1, bf16)
         obs = {n: torch.randn(n, OBS_DIM) for n in sizes}
         generator = torch.Generator().manual_seed(0)
@@ -126,9 +148,10 @@ def batch_speed(repeats: int) -> None:
                 if round_:  # the first round warms up
                     times[n].append((time.thread_time() - start) * 1e3 / n)
         one = statistics.median(times[1])
-        cells = [f"{n}: {statistics.median(times[n]):5.1f} ({statistics.median(times[n]) / one:.2f})"
-                 for n in sizes]
-        print(f"  {'bf16' if bf16 else 'fp32'}  " + "  ".join(cells))
+        floor = gemm_floor_ms(bf16, repeats)
+        cells = [f"{n}: {statistics.median(times[n]):5.1f} ({statistics.median(times[n]) / one:.2f}, "
+                 f"{statistics.median(times[n]) / floor:.2f}x)" for n in sizes]
+        print(f"  {'bf16' if bf16 else 'fp32'} (floor {floor:.1f} ms)  " + "  ".join(cells))
 
 
 def visited_states(path: str, n: int) -> tuple[MVCNetworks, torch.Tensor, str]:
@@ -176,7 +199,7 @@ def steal_ticks() -> int:
         return 0
 
 
-def planners(nets: MVCNetworks, compile_too: bool) -> dict:
+def planners(nets: MVCNetworks, compile_too: bool, dtypes: tuple[bool, ...]) -> dict:
     """The planners to compare, each as fn(obs, seed) -> (action, objective)."""
     def seeded(plan):
         return lambda obs, seed: plan(obs, K, GAMMA, generator=torch.Generator().manual_seed(seed))
@@ -184,11 +207,13 @@ def planners(nets: MVCNetworks, compile_too: bool) -> dict:
     variants = {
         "eager autograd (fp32)": seeded(lambda obs, k, gamma, generator: plan_reference(
             nets, obs, k, gamma, starts=STARTS, generator=generator)),
-        "fast fp32": seeded(Planner(nets, STARTS, bf16=False).plan),
-        "fast bf16 (default)": seeded(Planner(nets, STARTS, bf16=True).plan),
     }
+    default = resolve_bf16("auto")
+    for bf16 in sorted(dtypes):
+        label = f"fast {'bf16' if bf16 else 'fp32'}" + (" (default)" if bf16 == default else "")
+        variants[label] = seeded(Planner(nets, STARTS, bf16=bf16).plan)
     if compile_too:
-        for bf16, label in ((False, "fp32"), (True, "bf16")):
+        for bf16, label in ((b, "bf16" if b else "fp32") for b in sorted(dtypes)):
             planner = Planner(nets, STARTS, bf16=bf16)
             # One graph per input shape and flag: 200 starts, the 8 rescored, with and without
             # the gradient, fp32 and bf16 weights.
@@ -198,8 +223,9 @@ def planners(nets: MVCNetworks, compile_too: bool) -> dict:
     return variants
 
 
-def print_quality(title: str, nets: MVCNetworks, states: torch.Tensor, compile_too: bool) -> None:
-    variants = planners(nets, compile_too)
+def print_quality(title: str, nets: MVCNetworks, states: torch.Tensor, compile_too: bool,
+                  dtypes: tuple[bool, ...]) -> None:
+    variants = planners(nets, compile_too, dtypes)
     reference = variants["eager autograd (fp32)"]
     # The eager planner from other random starts: how much the choice varies by itself.
     variants["eager, other starts"] = lambda obs, seed: reference(obs, seed + 1_000_000)
@@ -220,18 +246,23 @@ def main() -> None:
     parser.add_argument("--batch", action="store_true", help="Also time plans of many states.")
     parser.add_argument("--layers", action="store_true",
                         help="Also time each GEMM of one Adam step, bf16 against fp32.")
+    parser.add_argument("--bf16", choices=("auto", "both"), default="auto",
+                        help="auto: time the bf16 planner only where planner_bf16 'auto' picks "
+                             "it (a CPU with AMX); both: on any CPU.")
     args = parser.parse_args()
+    dtypes = (True, False) if args.bf16 == "both" or resolve_bf16("auto") else (False,)
     torch.set_flush_denormal(True)
     if args.gemm:
         gemm_throughput(args.repeats)
     if args.batch:
-        batch_speed(args.repeats)
+        batch_speed(args.repeats, dtypes)
     if args.layers:
         layer_gemms(args.repeats)
     torch.manual_seed(0)
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
-    variants = planners(nets, args.compile)
+    variants = planners(nets, args.compile, dtypes)
     obs = torch.randn(1, OBS_DIM)
+    floor = {bf16: gemm_floor_ms(bf16, args.repeats) for bf16 in (True, False) if bf16 in dtypes}
 
     print(f"planner speed: {STARTS} starts x {K} Adam steps, obs {OBS_DIM}, act {ACT_DIM}, "
           f"paper sizes (f_T, f_R 2x512; f_V 256-256-128-128); torch {torch.__version__}, "
@@ -258,20 +289,24 @@ def main() -> None:
         steal[threads] = (steal_ticks() - ticks) / ticks_per_s / (time.perf_counter() - start_all)
     print(f"medians of {args.repeats} interleaved rounds; CPU time stolen by the hypervisor "
           f"meanwhile: {steal[1] * 100:.0f} % (1 thread), {steal[2] * 100:.0f} % (2 threads)")
+    print("  GEMM floor per decision (1 thread): " + ", ".join(
+        f"{'bf16' if bf16 else 'fp32'} {ms:.1f} ms" for bf16, ms in floor.items()))
     print(f"  {'variant':28s} {'1 thread ms':>12s} {'(CPU ms)':>9s} {'2 threads ms':>13s} "
-          f"{'x eager (1 thread CPU)':>23s}")
+          f"{'x eager (1 thread CPU)':>23s} {'x floor':>8s}")
     eager = statistics.median(cpu["eager autograd (fp32)"])
     for name in variants:
         ms = [statistics.median(wall[name, threads]) for threads in (1, 2)]
         cpu_ms = statistics.median(cpu[name])
-        print(f"  {name:28s} {ms[0]:12.1f} {cpu_ms:9.1f} {ms[1]:13.1f} {eager / cpu_ms:22.2f}x")
+        own = floor[True] if "bf16" in name and True in floor else floor[False]
+        print(f"  {name:28s} {ms[0]:12.1f} {cpu_ms:9.1f} {ms[1]:13.1f} {eager / cpu_ms:22.2f}x "
+              f"{cpu_ms / own:7.2f}x")
 
     torch.set_num_threads(1)
     print_quality("untrained networks (objectives near 0)", nets,
-                  torch.randn(args.states, 1, OBS_DIM), args.compile)
+                  torch.randn(args.states, 1, OBS_DIM), args.compile, dtypes)
     if args.checkpoint:
         trained, states, title = visited_states(args.checkpoint, args.states)
-        print_quality(title, trained, states, args.compile)
+        print_quality(title, trained, states, args.compile, dtypes)
 
 
 if __name__ == "__main__":

@@ -35,6 +35,16 @@ RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost"
 and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
 
 
+def expectile_loss(prediction: torch.Tensor, target: torch.Tensor, expectile: float) -> torch.Tensor:
+    """Mean of 2 * |expectile - 1(u < 0)| * u^2 over u = target - prediction: the mean squared
+    error at 0.5 (computed as `F.mse_loss`, to the bit), an upper expectile above it."""
+    if expectile == 0.5:
+        return F.mse_loss(prediction, target)
+    u = target - prediction
+    weight = torch.where(u > 0, 2.0 * expectile, 2.0 * (1.0 - expectile))
+    return (weight * u.square()).mean()
+
+
 def resolve_device(device: str) -> torch.device:
     """'auto' -> CUDA when available else CPU; 'cpu'; 'cuda' (ValueError if unavailable)."""
     if device == "auto":
@@ -252,7 +262,7 @@ class MVCAgent:
             else:
                 bootstrap = self.nets.value_target(b["next_obs"])[:, 0]
                 target = b["reward"] + self.config.gamma * (1.0 - b["terminated"]) * bootstrap
-        loss = F.mse_loss(self.nets.value(b["obs"])[:, 0], target)
+        loss = expectile_loss(self.nets.value(b["obs"])[:, 0], target, self.config.value_expectile)
         self._step("value", loss)
         soft_update(self.nets.value_target, self.nets.value, self.config.tau)
         return loss.item()

@@ -53,6 +53,13 @@ class MVCConfig:
     """Minibatch size of value TD when value_td is 'replay' or 'cvi'."""
     cvi_actions: int = 16
     """Random actions per state scored by the model in a 'cvi' target, besides the stored one."""
+    value_expectile: float = 0.5
+    """The expectile f_V is fit to: the TD error u = target - f_V(s) is weighed by this where
+    u > 0 and by 1 minus it elsewhere, twice that squared being the loss. 0.5 is the mean
+    squared error of Eq. 5. Above 0.5, on replay TD, f_V leans toward the better of the stored
+    actions' returns from each state, the value of the best behaviour in the buffer rather than
+    of its average, as in IQL's value (Kostrikov et al., 2022); in a deterministic env the
+    target r + gamma * V'(s') is that action's exact one-step return (not in the paper)."""
 
     model_train_every: int = 40
     """Env steps between two rounds of model (transition, reward, termination) training."""
@@ -187,6 +194,7 @@ _RANGES: dict[str, str] = {
     "gamma": "[0, 1]",
     "tau": "(0, 1]",
     "termination_threshold": "[0, 1]",
+    "value_expectile": "(0, 1)",
     "noise_final_scale": "[0, 1]",
 }
 """Interval of each number field that needs more than the default rule (finite, >= 0)."""

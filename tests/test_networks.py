@@ -2,12 +2,14 @@
 
 import gymnasium as gym
 import numpy as np
+import pytest
 import torch
+import torch.nn.functional as F
 from gymnasium import spaces
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC
-from mvc_agent.agent import MVCAgent
+from mvc_agent.agent import MVCAgent, expectile_loss
 from mvc_agent.config import MVCConfig
 from mvc_agent.networks import MVCNetworks, affine_ends, folded_layers, linear_layers, mlp, soft_update
 
@@ -99,6 +101,28 @@ def test_td_value_learning_converges_to_v_star_on_a_chain():
     with torch.no_grad():
         v = agent.nets.value(eye[:-1])[:, 0]
     assert torch.allclose(v, v_star, atol=0.02), v
+
+
+def test_expectile_loss_is_the_mse_at_one_half_and_weighs_the_sides_above_it():
+    prediction, target = torch.tensor([1.0, 2.0, 3.0]), torch.tensor([2.0, 0.0, 3.5])
+    # u = 1, -2, 0.5: at 0.8 the weights are 1.6, 0.4, 1.6.
+    assert torch.equal(expectile_loss(prediction, target, 0.5), F.mse_loss(prediction, target))
+    assert expectile_loss(prediction, target, 0.8).item() == pytest.approx(
+        (1.6 * 1 + 0.4 * 4 + 1.6 * 0.25) / 3)
+
+
+@pytest.mark.parametrize("expectile", [0.5, 0.9])
+def test_an_upper_expectile_value_leans_toward_the_better_of_two_outcomes(expectile):
+    # One state, two stored terminating transitions that return 0 and 1: the tau-expectile of
+    # {0, 1} is tau, where tau * (1 - v) = (1 - tau) * v.
+    agent = small_agent(2, 1, value_lr=1e-2, value_expectile=expectile)
+    obs = torch.zeros(2, 2)
+    batch = {"obs": obs, "next_obs": obs, "reward": torch.tensor([0.0, 1.0]),
+             "terminated": torch.tensor([1.0, 1.0])}
+    for _ in range(600):
+        agent.update_value(batch)
+    with torch.no_grad():
+        assert agent.nets.value(obs[:1])[0, 0].item() == pytest.approx(expectile, abs=0.01)
 
 
 def test_time_limit_truncation_bootstraps_and_termination_does_not():
