@@ -262,7 +262,7 @@ def main() -> None:
     nets = MVCNetworks(OBS_DIM, ACT_DIM, MVCConfig())
     variants = planners(nets, args.compile, dtypes)
     obs = torch.randn(1, OBS_DIM)
-    floor = {bf16: gemm_floor_ms(bf16, args.repeats) for bf16 in (True, False) if bf16 in dtypes}
+    floor = {bf16: gemm_floor_ms(bf16, args.repeats) for bf16 in dtypes}
 
     print(f"planner speed: {STARTS} starts x {K} Adam steps, obs {OBS_DIM}, act {ACT_DIM}, "
           f"paper sizes (f_T, f_R 2x512; f_V 256-256-128-128); torch {torch.__version__}, "
@@ -297,7 +297,7 @@ def main() -> None:
     for name in variants:
         ms = [statistics.median(wall[name, threads]) for threads in (1, 2)]
         cpu_ms = statistics.median(cpu[name])
-        own = floor[True] if "bf16" in name and True in floor else floor[False]
+        own = floor["bf16" in name and True in floor]
         print(f"  {name:28s} {ms[0]:12.1f} {cpu_ms:9.1f} {ms[1]:13.1f} {eager / cpu_ms:22.2f}x "
               f"{cpu_ms / own:7.2f}x")
 

@@ -29,7 +29,7 @@ from mvc_agent.replay import ReplayBuffer
 
 PHASES = ("train", "transfer")
 RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_horizon",
-             "planner_bf16", "value_td", "value_batch_size", "cvi_actions",
+             "planner_bf16", "value_td", "value_batch_size", "cvi_actions", "value_expectile",
              "value_updates_per_step", "tau", "n_envs")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""

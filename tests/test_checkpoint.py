@@ -172,7 +172,7 @@ def test_a_loaded_agent_takes_new_planner_and_value_settings_but_not_new_shapes(
     _, path = trained(tmp_path)
     same = MVC.load(path, env=env(), config=TINY)  # the checkpoint's own config: a no-op
     retuned = MVC.load(path, env=env(), config=replace(TINY, transfer_k=5, planner_starts=3,
-                                                       value_td="online"))
+                                                       value_td="online", value_expectile=0.7))
     for m in (same, retuned):
         m.prepare_transfer()
     assert (same.agent.k, same.agent.planner.starts) == (2, 8)
@@ -185,7 +185,8 @@ def test_a_loaded_agent_takes_new_planner_and_value_settings_but_not_new_shapes(
     same.agent.observe(np.zeros(3), np.zeros(1), -1.0, np.zeros(3), False)
     assert not torch.equal(same.agent.generator.get_state(), state)  # value_td replay samples
     saved = retuned.save(tmp_path / "retuned")
-    assert MVC.load(saved).agent.config.transfer_k == 5
+    loaded = MVC.load(saved).agent.config
+    assert (loaded.transfer_k, loaded.value_expectile) == (5, 0.7)
     with pytest.raises(ValueError, match=r"cannot change value_hidden \(agent: \[16\], asked: "
                                          r"\[32\]\); fields it can change: transfer_k"):
         MVC.load(path, env=env(), config=replace(TINY, value_hidden=[32]))
