@@ -30,7 +30,7 @@ from mvc_agent.replay import ReplayBuffer
 PHASES = ("train", "transfer")
 RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_horizon",
              "planner_bf16", "value_td", "value_batch_size", "cvi_actions", "value_expectile",
-             "value_updates_per_step", "tau", "n_envs")
+             "value_n_step", "value_updates_per_step", "tau", "n_envs")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
 
@@ -238,8 +238,13 @@ class MVCAgent:
                 "terminated": torch.as_tensor(np.asarray(terminated), dtype=torch.float32),
             })
         for _ in range(c.value_updates_per_step):
-            batch = (online if c.value_td == "online"
-                     else self.replay.sample(c.value_batch_size, self.generator))
+            if c.value_td == "online":
+                batch = online
+            elif c.value_n_step > 1:
+                batch = self.replay.sample_n_step(c.value_batch_size, c.value_n_step, c.gamma,
+                                                  c.n_envs, self.generator)
+            else:
+                batch = self.replay.sample(c.value_batch_size, self.generator)
             losses["value"] = self.update_value(batch)
         if self.steps // c.model_train_every > before // c.model_train_every:
             if self.moments:
@@ -252,7 +257,8 @@ class MVCAgent:
         return {name: x.to(self.device) for name, x in batch.items()}
 
     def update_value(self, batch: dict) -> float:
-        """One TD step on f_V (Eq. 5; truncations bootstrap, terminations do not) + Eq. 7.
+        """One TD step on f_V (Eq. 5; truncations bootstrap, terminations do not) + Eq. 7, on a
+        1-step batch or an n-step one (`ReplayBuffer.sample_n_step`).
 
         With `value_td: cvi` the target is the model's backup `cvi_target` instead."""
         b = self._to_device(batch)
@@ -261,7 +267,9 @@ class MVCAgent:
                 target = self.cvi_target(b["obs"], b["action"])
             else:
                 bootstrap = self.nets.value_target(b["next_obs"])[:, 0]
-                target = b["reward"] + self.config.gamma * (1.0 - b["terminated"]) * bootstrap
+                # An n-step batch (`value_n_step`) carries gamma to the steps it summed.
+                discount = b.get("discount", self.config.gamma)
+                target = b["reward"] + discount * (1.0 - b["terminated"]) * bootstrap
         loss = expectile_loss(self.nets.value(b["obs"])[:, 0], target, self.config.value_expectile)
         self._step("value", loss)
         soft_update(self.nets.value_target, self.nets.value, self.config.tau)

@@ -60,6 +60,12 @@ class MVCConfig:
     actions' returns from each state, the value of the best behaviour in the buffer rather than
     of its average, as in IQL's value (Kostrikov et al., 2022); in a deterministic env the
     target r + gamma * V'(s') is that action's exact one-step return (not in the paper)."""
+    value_n_step: int = 1
+    """Steps of reward summed in a replay TD target before f_V' bootstraps: r_t + gamma r_{t+1}
+    + ... + gamma^n V'(s_{t+n}), cut short where the episode ends (not in the paper, whose
+    Eq. 5 is the 1-step target). Replay TD fits f_V to the value of the buffer's behaviour in
+    either form; n steps carry a reward, or a fall, n times as far back per update. Only with
+    `value_td: replay`."""
 
     model_train_every: int = 40
     """Env steps between two rounds of model (transition, reward, termination) training."""
@@ -157,6 +163,9 @@ class MVCConfig:
                                      f"sizes, got {value!r}")
             if isinstance(value, (int, float)) and not isinstance(value, bool):
                 _check_range(f, value)
+        if self.value_n_step > 1 and self.value_td != "replay":
+            raise ValueError(f"config field value_n_step > 1 needs value_td 'replay', got "
+                             f"value_n_step {self.value_n_step} with value_td {self.value_td!r}")
         return self
 
     def to_dict(self) -> dict[str, Any]:
@@ -189,6 +198,7 @@ _CHOICES: dict[str, tuple[str, ...]] = {
 _RANGES: dict[str, str] = {
     **dict.fromkeys(["model_train_every", "model_updates", "model_batch_size", "buffer_size",
                      "planner_starts", "planner_horizon", "value_updates_per_step", "value_batch_size",
+                     "value_n_step",
                      "k_increase_every", "noise_decay_steps", "model_lr", "value_lr",
                      "planner_lr", "termination_temperature", "noise_dt", "n_envs"], "(0, inf)"),
     "gamma": "[0, 1]",

@@ -44,6 +44,41 @@ class ReplayBuffer:
             "next_obs": self.next_obs[index], "terminated": self.terminated[index],
         }
 
+    def sample_n_step(
+        self, batch_size: int, n: int, gamma: float, stride: int = 1,
+        generator: torch.Generator | None = None,
+    ) -> dict:
+        """A uniform minibatch (the same draw as `sample`) of n-step transitions: from each drawn
+        row i, the rewards of up to `n` consecutive steps of its episode, discounted and summed,
+        with `next_obs` and `terminated` of the last of them and `discount`, gamma to the number
+        of steps taken. The TD target is then reward + discount * (1 - terminated) * V'(next_obs).
+
+        Rows of one env follow each other `stride` rows apart (a round of `stride` envs adds
+        one row each, in env order). A window stops early at a termination, where the episode
+        ended (the next row of the env does not start at the previous row's `next_obs`, as after a
+        time-limit truncation and reset) and at the newest row stored, so no window crosses from
+        one episode into another nor into overwritten rows."""
+        index = torch.randint(0, self.size, (batch_size,), generator=generator)
+        offsets = torch.arange(n) * stride
+        rows = (index[:, None] + offsets) % self.capacity  # (batch, n)
+        # Rows stored after row i, oldest first: position - 1 - i (mod capacity) of them.
+        newer = (self.position - 1 - index) % self.capacity
+        if self.size < self.capacity:
+            newer = self.size - 1 - index
+        follows = (self.obs[rows[:, 1:]] == self.next_obs[rows[:, :-1]]).all(dim=-1)
+        go_on = (offsets[1:] <= newer[:, None]) & follows & (self.terminated[rows[:, :-1]] == 0)
+        alive = torch.cat([torch.ones(batch_size, 1, dtype=torch.bool),
+                           go_on.long().cumprod(dim=1).bool()], dim=1)
+        steps = alive.sum(dim=1)
+        powers = gamma ** torch.arange(n, dtype=torch.float32)
+        last = rows[torch.arange(batch_size), steps - 1]
+        return {
+            "obs": self.obs[index], "action": self.action[index],
+            "reward": (self.reward[rows] * alive * powers).sum(dim=1),
+            "next_obs": self.next_obs[last], "terminated": self.terminated[last],
+            "discount": gamma ** steps.to(torch.float32),
+        }
+
     def clear(self) -> None:
         """Empty the buffer (transfer starts with an empty B, Algorithm 1 line 2)."""
         self.size = self.position = 0

@@ -9,6 +9,7 @@ from stable_baselines3.common.evaluation import evaluate_policy
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, MVCConfig
+from mvc_agent.networks import linear_layers
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
 from mvc_agent.replay import ReplayBuffer
 
@@ -114,6 +115,76 @@ def test_replay_buffer_is_a_ring():
     other = ReplayBuffer(1, 1, capacity=3)
     other.load_state_dict(state)
     assert torch.equal(other.reward, buffer.reward) and other.position == buffer.position == 2
+
+
+def n_step_rows(buffer, n, gamma, stride=1):
+    """Every stored row's n-step transition, keyed by its obs (row i is drawn from a batch big
+    enough to hold every row)."""
+    batch = buffer.sample_n_step(200, n, gamma, stride, torch.Generator().manual_seed(0))
+    rows = {}
+    for i in range(200):
+        rows[tuple(batch["obs"][i].tolist())] = (
+            batch["reward"][i].item(), tuple(batch["next_obs"][i].tolist()),
+            batch["terminated"][i].item(), batch["discount"][i].item())
+    return rows
+
+
+def fill(buffer, rows):
+    for obs, reward, next_obs, terminated in rows:
+        buffer.add(torch.tensor(obs, dtype=torch.float32), torch.zeros(1), reward,
+                   torch.tensor(next_obs, dtype=torch.float32), terminated)
+
+
+def test_n_step_transitions_sum_rewards_within_an_episode_and_stop_where_it_ends():
+    buffer = ReplayBuffer(1, 1, capacity=10)
+    # An episode that terminates (0 -> 3), one cut by a time limit (3 -> 12: it starts where the
+    # first ended, and the next row starts from a reset state) and the newest rows (20 -> 0),
+    # with unused zero rows after them.
+    fill(buffer, [([0.0], 1.0, [1.0], False), ([1.0], 2.0, [2.0], False), ([2.0], 3.0, [3.0], True),
+                  ([3.0], 4.0, [11.0], False), ([11.0], 5.0, [12.0], False),
+                  ([20.0], 6.0, [21.0], False), ([21.0], 7.0, [0.0], False)])
+    assert n_step_rows(buffer, 3, 0.5) == {
+        (0.0,): (1 + 0.5 * 2 + 0.25 * 3, (3.0,), 1.0, 0.125),
+        (1.0,): (2 + 0.5 * 3, (3.0,), 1.0, 0.25),
+        (2.0,): (3.0, (3.0,), 1.0, 0.5),
+        (3.0,): (4 + 0.5 * 5, (12.0,), 0.0, 0.25),
+        (11.0,): (5.0, (12.0,), 0.0, 0.5),
+        (20.0,): (6 + 0.5 * 7, (0.0,), 0.0, 0.25),
+        # The newest row: the zero row after it is unused, though it starts at its next_obs.
+        (21.0,): (7.0, (0.0,), 0.0, 0.5),
+    }
+    one = n_step_rows(buffer, 1, 0.5)
+    assert one[(0.0,)] == (1.0, (1.0,), 0.0, 0.5) and one[(2.0,)] == (3.0, (3.0,), 1.0, 0.5)
+
+
+def test_n_step_transitions_follow_each_env_in_a_round_and_stop_at_the_newest_row_of_a_ring():
+    # Two envs side by side (stride 2), a ring of 4 rows that has overwritten its two oldest.
+    buffer = ReplayBuffer(1, 1, capacity=4)
+    fill(buffer, [([0.0], 1.0, [1.0], False), ([50.0], 10.0, [51.0], False),
+                  ([1.0], 2.0, [2.0], False), ([51.0], 20.0, [52.0], False),
+                  ([2.0], 3.0, [1.0], False), ([52.0], 30.0, [51.0], False)])
+    # Rows 2.0 and 52.0 are the newest: the rows a round after them are the oldest, which start
+    # at their next_obs (1.0, 51.0) and yet are not their continuation.
+    assert n_step_rows(buffer, 2, 0.5, stride=2) == {
+        (1.0,): (2 + 0.5 * 3, (1.0,), 0.0, 0.25),
+        (51.0,): (20 + 0.5 * 30, (51.0,), 0.0, 0.25),
+        (2.0,): (3.0, (1.0,), 0.0, 0.5),
+        (52.0,): (30.0, (51.0,), 0.0, 0.5),
+    }
+
+
+def test_an_n_step_batch_bootstraps_with_gamma_to_the_steps_it_summed():
+    agent = MVC(short_env(), seed=0, config=MVCConfig(**TINY, value_n_step=3, tau=1.0)).agent
+    with torch.no_grad():
+        for net in (agent.nets.value, agent.nets.value_target):
+            for p in net.parameters():
+                p.zero_()
+            linear_layers(net)[-1].bias.fill_(4.0)
+    obs = torch.zeros(2, 3)
+    # V = 4 everywhere: targets 1.75 + 0.125 * 4 and 3 (terminated), errors -1.75 and -1.
+    batch = {"obs": obs, "next_obs": obs, "reward": torch.tensor([1.75, 3.0]),
+             "terminated": torch.tensor([0.0, 1.0]), "discount": torch.tensor([0.125, 0.5])}
+    assert agent.update_value(batch) == pytest.approx((1.75**2 + 1.0) / 2)
 
 
 def test_predict_takes_single_and_batched_observations_and_sb3_evaluate_policy_runs():

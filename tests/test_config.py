@@ -69,6 +69,9 @@ def test_a_yaml_with_a_wrong_type_is_exit_2_without_a_traceback(field, tmp_path)
     ({"random_steps": -1}, "random_steps must lie in [0, inf), got -1"),
     ({"value_td": "offline"}, "value_td must be one of 'online', 'replay', 'cvi', got 'offline'"),
     ({"termination": "maybe"}, "termination must be one of 'auto', 'on', 'off', got 'maybe'"),
+    ({"value_n_step": 0}, "value_n_step must lie in (0, inf), got 0"),
+    ({"value_n_step": 3, "value_td": "online"},
+     "value_n_step > 1 needs value_td 'replay', got value_n_step 3 with value_td 'online'"),
 ])
 def test_values_out_of_range_are_refused(values, message):
     with pytest.raises(ValueError, match="config field " + __import__("re").escape(message)):

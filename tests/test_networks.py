@@ -103,6 +103,22 @@ def test_td_value_learning_converges_to_v_star_on_a_chain():
     assert torch.allclose(v, v_star, atol=0.02), v
 
 
+def test_n_step_replay_td_converges_to_the_same_v_star_on_the_chain():
+    # The chain above, observed as episodes; 3-step targets from the replay buffer.
+    gamma, n = 0.9, 5
+    eye = torch.eye(n)
+    agent = small_agent(n, 1, gamma=gamma, value_lr=5e-3, tau=0.1, value_td="replay",
+                        value_n_step=3, value_batch_size=64, model_train_every=10_000)
+    for _ in range(200):
+        for i in range(n - 1):
+            agent.observe(eye[i].numpy(), np.zeros(1), float(i == n - 2), eye[i + 1].numpy(),
+                          i == n - 2)
+    v_star = torch.tensor([gamma**3, gamma**2, gamma, 1.0])
+    with torch.no_grad():
+        v = agent.nets.value(eye[:-1])[:, 0]
+    assert torch.allclose(v, v_star, atol=0.02), v
+
+
 def test_expectile_loss_is_the_mse_at_one_half_and_weighs_the_sides_above_it():
     prediction, target = torch.tensor([1.0, 2.0, 3.0]), torch.tensor([2.0, 0.0, 3.5])
     # u = 1, -2, 0.5: at 0.8 the weights are 1.6, 0.4, 1.6.
