@@ -64,8 +64,8 @@ class MVCConfig:
     """Steps of reward summed in a replay TD target before f_V' bootstraps: r_t + gamma r_{t+1}
     + ... + gamma^n V'(s_{t+n}), cut short where the episode ends (not in the paper, whose
     Eq. 5 is the 1-step target). Replay TD fits f_V to the value of the buffer's behaviour in
-    either form; n steps carry a reward, or a fall, n times as far back per update. Only with
-    `value_td: replay`."""
+    either form (for one behaviour policy, to the same fixed point); n steps carry a reward, or
+    a fall, n times as far back per update. Only with `value_td: replay`."""
 
     model_train_every: int = 40
     """Env steps between two rounds of model (transition, reward, termination) training."""

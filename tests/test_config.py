@@ -116,12 +116,12 @@ def test_task_presets_hold_the_levers_they_document():
         termination_hidden=[256, 256], transfer_k=0)
     assert load_config("invertedpendulum") == dataclasses.replace(
         base, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
-        transfer_k=3, value_lr=3e-4, noise_decay_steps=1_000_000)
+        transfer_k=3, value_lr=3e-4, noise_decay_steps=1_000_000, value_n_step=10)
     assert load_config("reacher") == dataclasses.replace(
         load_config("invertedpendulum"), value_td="cvi", value_batch_size=64, cvi_actions=8,
-        value_lr=1e-3, noise_decay_steps=8000)
+        value_lr=1e-3, noise_decay_steps=8000, value_n_step=1)
     assert load_config("inverteddoublependulum") == dataclasses.replace(
-        load_config("invertedpendulum"), noise_decay_steps=8000)
+        load_config("invertedpendulum"), noise_decay_steps=8000, value_n_step=1)
 
 
 def test_planner_bf16_auto_follows_the_cpus_amx(monkeypatch):

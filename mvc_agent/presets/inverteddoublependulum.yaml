@@ -1,7 +1,8 @@
 # InvertedDoublePendulumXi-v0 and its variants (`mvc train InvertedDoublePendulumXi-v0` picks it):
-# the `invertedpendulum` levers but its noise. These are normalise, models trained every step,
-# 1000 random warm-up steps, k = 0 from scratch, transfer_k 3 and value_lr 3e-4; the noise
-# decays over 8000 steps as in `pendulum-short` (noise_decay_steps: 8000). `invertedpendulum`'s
+# the `invertedpendulum` levers but its noise and its 10-step value targets. These are normalise,
+# models trained every step, 1000 random warm-up steps, k = 0 from scratch, transfer_k 3 and
+# value_lr 3e-4; the noise decays over 8000 steps as in `pendulum-short` (noise_decay_steps:
+# 8000), and the value keeps 1-step targets (value_n_step: 1), which every run below had. `invertedpendulum`'s
 # paper decay over 10^6 steps gave 527.7, 9339.4 and 9351.3 at 30000 steps on seeds 0-2, against
 # 4869.2, 9332.2 and 8444.8 (2 of 3 above 9000 against 1, mean 6406.1 against 7548.7, P = 0.67
 # [0.00, 1.00]): not taken on three seeds that split this way. The paper's
@@ -24,3 +25,4 @@
 # 5608.2, both falling back), mean 4409.9 against 7548.7, P = 0.11 [0.00, 0.44].
 base: invertedpendulum
 noise_decay_steps: 8000
+value_n_step: 1

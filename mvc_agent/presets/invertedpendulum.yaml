@@ -1,5 +1,5 @@
 # InvertedPendulumXi-v0 and its variants (`mvc train InvertedPendulumXi-v0` picks it): the
-# `halfcheetah` levers at k = 0, and a slower value. It starts from `pendulum-short` and changes:
+# `halfcheetah` levers at k = 0, and a slower value fit to 10-step targets. It starts from `pendulum-short` and changes:
 # - random_steps: 1000. With `pendulum-short` seed 1 pushed at full force from the first step and
 #   never left the bound (every evaluation 2 steps long); uniform warm-up actions show the models
 #   both directions of force.
@@ -20,6 +20,18 @@
 #   push reaches, lets its small errors pick the push, and the pushes swing from bound to bound
 #   in a growing oscillation (benchmarks/diagnose.py). A value that learns 3.3x slower loses
 #   the balance less often; it still does on some seeds.
+# - value_n_step: 10 (replay TD targets of 10 steps of reward before f_V' bootstraps; the paper's
+#   Eq. 5 is 1 step). Each failure above is a value that does not tell the states that stay up
+#   from those that fall within ~50 steps; a 1-step target carries a fall back one step per
+#   update, 10 steps carry it 10 times as far; both fit the value of the buffer's behaviour. Measured on an AMD EPYC (Zen 3, AVX2; the preset before it ran on the
+#   same CPU, seeds 0-7), at 5000 / 10000 steps: 1000.0 / 1000.0, 1000.0 / 1000.0,
+#   1000.0 / 1000.0, 1000.0 / 861.5, 1000.0 / 1000.0, 281.8 / 1000.0, 141.7 / 918.9,
+#   1000.0 / 1000.0 (6 of 8 at 1000 by 5000 steps, mean 972.5 at 10000, lowest 861.5), against
+#   the 1-step targets' 73.2 / 1000.0, 76.0 / 1000.0, 90.3 / 1000.0, 159.9 / 1000.0,
+#   50.3 / 148.6, 834.8 / 1000.0, 59.4 / 141.3, 60.2 / 1000.0 (none at 1000 by 5000 steps, mean
+#   786.2, lowest 141.3). P(10 > 1) = 0.95 [0.83, 1.00] at 5000 steps, 0.53 [0.31, 0.75] at
+#   10000 (six seeds tie at 1000). 5 steps, on seeds 0, 4, 6: 1000.0 / 151.9, 910.4 / 719.7,
+#   904.0 / 1000.0.
 # Measured with the 8000-step noise decay (benchmarks/learning_check.py --env
 # InvertedPendulumXi-v0 --config invertedpendulum --set noise_decay_steps=8000 --steps 10000
 # --every 2500 --seeds 1 --first-seed N --target 1000, 10 evaluation episodes; docs/RESULTS.md
@@ -52,3 +64,4 @@ random_steps: 1000
 transfer_k: 3
 value_lr: 0.0003
 noise_decay_steps: 1000000
+value_n_step: 10

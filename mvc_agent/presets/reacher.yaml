@@ -9,8 +9,9 @@
 #   TD, f_V valued the greedy policy's states at a mean return of -16.2 where it got -10.5,
 #   and the greedy policy stopped short of the target: -13.0 at 10000 steps (seed 0, 10
 #   episodes), 6.5 below SB3's TD3. With the backup: -6.4 (TD3 -6.5), model and planner alike.
-# - value_lr: 1e-3 and noise_decay_steps: 8000 kept: `invertedpendulum` had them when these runs
-#   were made; its 3e-4 and its noise decay over 10^6 steps have not been measured on this task.
+# - value_lr: 1e-3, noise_decay_steps: 8000 and value_n_step: 1 kept: `invertedpendulum` had
+#   them when these runs were made; its 3e-4, its noise decay over 10^6 steps and its 10-step
+#   targets have not been measured on this task (n-step targets are replay TD's, not cvi's).
 # Measured: benchmarks/learning_check.py --env ReacherXi-v0 --config reacher, docs/RESULTS.md
 # "ReacherXi-v0" (3 seeds beside SB3's TD3 and SAC).
 base: invertedpendulum
@@ -19,3 +20,4 @@ value_batch_size: 64
 cvi_actions: 8
 value_lr: 0.001
 noise_decay_steps: 8000
+value_n_step: 1

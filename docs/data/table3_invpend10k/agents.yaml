@@ -7,6 +7,7 @@
 mvc:
   preset: invertedpendulum
   noise_decay_steps: 8000  # the preset's decay when this bench ran (it now has 10^6)
+  value_n_step: 1  # the preset's 1-step value targets when this bench ran (it now has 10)
 sb3:TD3: &offpolicy
   learning_starts: 1000
   action_noise: {type: normal, sigma: 0.1}
