@@ -173,6 +173,20 @@ def test_n_step_transitions_follow_each_env_in_a_round_and_stop_at_the_newest_ro
     }
 
 
+def test_the_loop_stores_each_envs_rows_n_envs_apart_for_n_step_targets():
+    model = MVC(short_env(), seed=0, config=MVCConfig(**TINY, n_envs=2, value_n_step=3))
+    model.learn(40)  # two envs, episodes of 20 steps
+    gamma, replay = model.config.gamma, model.agent.replay
+
+    def whole_windows(stride):
+        batch = replay.sample_n_step(400, 3, gamma, stride, torch.Generator().manual_seed(1))
+        return torch.isclose(batch["discount"], torch.tensor(gamma**3)).float().mean().item()
+
+    # Every window but those at an episode's last 2 steps is whole (18 of 20 rows); with a
+    # stride of 1 none is, as the next row is the other env's.
+    assert whole_windows(2) > 0.8 and whole_windows(1) == 0.0
+
+
 def test_an_n_step_batch_bootstraps_with_gamma_to_the_steps_it_summed():
     agent = MVC(short_env(), seed=0, config=MVCConfig(**TINY, value_n_step=3, tau=1.0)).agent
     with torch.no_grad():
