@@ -30,7 +30,8 @@
 #   the 1-step targets' 73.2 / 1000.0, 76.0 / 1000.0, 90.3 / 1000.0, 159.9 / 1000.0,
 #   50.3 / 148.6, 834.8 / 1000.0, 59.4 / 141.3, 60.2 / 1000.0 (none at 1000 by 5000 steps, mean
 #   786.2, lowest 141.3). P(10 > 1) = 0.95 [0.83, 1.00] at 5000 steps, 0.53 [0.31, 0.75] at
-#   10000 (six seeds tie at 1000). 5 steps, on seeds 0, 4, 6: 1000.0 / 151.9, 910.4 / 719.7,
+#   10000 (six seeds tie at 1000). Seeds 8 and 9 after the choice: 1000.0 / 1000.0 and
+#   179.1 / 909.0. 5 steps, on seeds 0, 4, 6: 1000.0 / 151.9, 910.4 / 719.7,
 #   904.0 / 1000.0.
 # Measured with the 8000-step noise decay (benchmarks/learning_check.py --env
 # InvertedPendulumXi-v0 --config invertedpendulum --set noise_decay_steps=8000 --steps 10000
