@@ -61,10 +61,8 @@ class ReplayBuffer:
         index = torch.randint(0, self.size, (batch_size,), generator=generator)
         offsets = torch.arange(n) * stride
         rows = (index[:, None] + offsets) % self.capacity  # (batch, n)
-        # Rows stored after row i, oldest first: position - 1 - i (mod capacity) of them.
+        # How many rows were stored after row i (before the ring is full, position is size).
         newer = (self.position - 1 - index) % self.capacity
-        if self.size < self.capacity:
-            newer = self.size - 1 - index
         follows = (self.obs[rows[:, 1:]] == self.next_obs[rows[:, :-1]]).all(dim=-1)
         go_on = (offsets[1:] <= newer[:, None]) & follows & (self.terminated[rows[:, :-1]] == 0)
         alive = torch.cat([torch.ones(batch_size, 1, dtype=torch.bool),
