@@ -23,6 +23,10 @@
 # Not taken: value_updates_per_step 4 (the value lagged on seed 0: bias -240 at 30000 steps)
 # ended at 7627.2, 3218.2 and 2384.2 on seeds 0-2 (seed 0 at 9297.6 by 20000 steps, seed 2 at
 # 5608.2, both falling back), mean 4409.9 against 7548.7, P = 0.11 [0.00, 0.44].
+# Not taken: value_n_step 10, side by side with this preset on an AMD EPYC (Zen 3, no AMX):
+# 4850.2, 838.4, 8309.8 against 3789.8, 1857.0, 4761.0 at 30000 steps on seeds 0-2 (mean 4666.1
+# against 3469.3, P = 0.67 [0.00, 1.00]). On that CPU the preset itself ends lower than on the
+# AMX machine above, on all three seeds: another fp32 rounding order, the same code.
 base: invertedpendulum
 noise_decay_steps: 8000
 value_n_step: 1
