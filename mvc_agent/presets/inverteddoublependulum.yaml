@@ -27,6 +27,9 @@
 # 4850.2, 838.4, 8309.8 against 3789.8, 1857.0, 4761.0 at 30000 steps on seeds 0-2 (mean 4666.1
 # against 3469.3, P = 0.67 [0.00, 1.00]). On that CPU the preset itself ends lower than on the
 # AMX machine above, on all three seeds: another fp32 rounding order, the same code.
+# On that CPU the paper's noise decay gave 5723.1 and 9353.7 on seeds 0 and 1 (the preset 3789.8,
+# 1857.0): over both CPUs 3 of 5 runs above 9000 against 1 of 6 with the 8000-step decay. It is
+# the next change to make here, with the `idp` bench's agents.yaml pinned at 8000.
 base: invertedpendulum
 noise_decay_steps: 8000
 value_n_step: 1
