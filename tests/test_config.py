@@ -121,7 +121,7 @@ def test_task_presets_hold_the_levers_they_document():
         load_config("invertedpendulum"), value_td="cvi", value_batch_size=64, cvi_actions=8,
         value_lr=1e-3, noise_decay_steps=8000, value_n_step=1)
     assert load_config("inverteddoublependulum") == dataclasses.replace(
-        load_config("invertedpendulum"), noise_decay_steps=8000, value_n_step=1)
+        load_config("invertedpendulum"), value_n_step=1)
 
 
 def test_planner_bf16_auto_follows_the_cpus_amx(monkeypatch):

@@ -1,11 +1,13 @@
 # InvertedDoublePendulumXi-v0 and its variants (`mvc train InvertedDoublePendulumXi-v0` picks it):
-# the `invertedpendulum` levers but its noise and its 10-step value targets. These are normalise,
-# models trained every step, 1000 random warm-up steps, k = 0 from scratch, transfer_k 3 and
-# value_lr 3e-4; the noise decays over 8000 steps as in `pendulum-short` (noise_decay_steps:
-# 8000), and the value keeps 1-step targets (value_n_step: 1), which every run below had. `invertedpendulum`'s
-# paper decay over 10^6 steps gave 527.7, 9339.4 and 9351.3 at 30000 steps on seeds 0-2, against
-# 4869.2, 9332.2 and 8444.8 (2 of 3 above 9000 against 1, mean 6406.1 against 7548.7, P = 0.67
-# [0.00, 1.00]): not taken on three seeds that split this way. The paper's
+# the `invertedpendulum` levers but its 10-step value targets. These are normalise, models trained
+# every step, 1000 random warm-up steps, k = 0 from scratch, transfer_k 3, value_lr 3e-4 and the
+# paper's noise decay over 10^6 steps; the value keeps 1-step targets (value_n_step: 1), which
+# every run below had. The runs below that do not name the decay had the 8000-step decay of
+# `pendulum-short` (`--set noise_decay_steps=8000` repeats them). The paper's decay gave 527.7,
+# 9339.4 and 9351.3 at 30000 steps on seeds 0-2 on the AMX machine, against 4869.2, 9332.2 and
+# 8444.8 with the 8000-step decay, and 5723.1 and 9353.7 on seeds 0 and 1 of an AMD EPYC, against
+# 3789.8 and 1857.0: 3 of 5 runs above 9000 against 1 of 6 (mean 6859.0 against 5509.0), higher
+# on 4 of 5 seeds run on the same CPU. The paper's
 # values train the models 2 steps every 40 env steps, which over a 30000-step run is 1500 model
 # updates.
 # Measured (benchmarks/learning_check.py --env InvertedDoublePendulumXi-v0 --config
@@ -23,13 +25,9 @@
 # Not taken: value_updates_per_step 4 (the value lagged on seed 0: bias -240 at 30000 steps)
 # ended at 7627.2, 3218.2 and 2384.2 on seeds 0-2 (seed 0 at 9297.6 by 20000 steps, seed 2 at
 # 5608.2, both falling back), mean 4409.9 against 7548.7, P = 0.11 [0.00, 0.44].
-# Not taken: value_n_step 10, side by side with this preset on an AMD EPYC (Zen 3, no AMX):
+# Not taken: value_n_step 10, side by side with the 8000-step decay on an AMD EPYC (Zen 3, no AMX):
 # 4850.2, 838.4, 8309.8 against 3789.8, 1857.0, 4761.0 at 30000 steps on seeds 0-2 (mean 4666.1
 # against 3469.3, P = 0.67 [0.00, 1.00]). On that CPU the preset itself ends lower than on the
 # AMX machine above, on all three seeds: another fp32 rounding order, the same code.
-# On that CPU the paper's noise decay gave 5723.1 and 9353.7 on seeds 0 and 1 (the preset 3789.8,
-# 1857.0): over both CPUs 3 of 5 runs above 9000 against 1 of 6 with the 8000-step decay. It is
-# the next change to make here, with the `idp` bench's agents.yaml pinned at 8000.
 base: invertedpendulum
-noise_decay_steps: 8000
 value_n_step: 1

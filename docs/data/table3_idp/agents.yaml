@@ -6,6 +6,7 @@
 # (the budgets are multiples of it).
 mvc:
   preset: inverteddoublependulum
+  noise_decay_steps: 8000  # the preset's decay when this bench ran (it now has 10^6)
 sb3:TD3: &offpolicy
   learning_starts: 1000
   action_noise: {type: normal, sigma: 0.1}
