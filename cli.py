@@ -174,7 +174,8 @@ def _kwargs(xi: dict) -> str:
 
 _XI_HELP = ("Physics parameter NAME=VALUE or NAME.ELEMENT=VALUE, e.g. mass=2 or damping.bthigh=12 "
             "(repeatable).")
-_VARIANT_HELP = "Variant of the env (of Table 2; of the dmc suite for dmc/ ids): hard or harder."
+_VARIANT_HELP = ("Variant of the env, a target of its suite: hard or harder (Table 2, dmc/ ids), "
+                 "gravity_half, friction_double, ... (the shift suite); a wrong name lists the valid ones.")
 _DEVICE_HELP = "Where the networks run: auto (CUDA if available), cpu or cuda."
 _THREADS_HELP = "CPU threads for torch (1 is fastest for these network sizes on a busy machine)."
 
@@ -239,18 +240,67 @@ def _check_schedule(steps: int, eval_every: int, eval_episodes: int) -> None:
         fail(f"--eval-every must be >= 0, got {eval_every}")
 
 
+def _check_writable(flag: str, path: Path, directory: bool = True) -> None:
+    """Fail now, before any work, where ``path`` (a directory, or with ``directory=False`` a
+    file) could not be written later: a file where a directory should be or the reverse, or a
+    first existing ancestor that is a file or not writable."""
+    import os
+
+    if path.exists() and path.is_dir() != directory:
+        fail(f"{flag} {path} is {'a file, not a directory' if directory else 'a directory, not a file'}")
+    ancestor = path if path.exists() else path.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        fail(f"{flag} {path}: {ancestor} is a file, so {path} cannot be created")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        fail(f"{flag} {path}: {ancestor} is not writable")
+
+
 def _check_out(out: Path, resume: bool, overwrite: bool) -> None:
     """Refuse to replace an existing run unless --overwrite; --resume needs one."""
     from mvc_agent.checkpoint import is_checkpoint
 
-    if out.exists() and not out.is_dir():
-        fail(f"--out {out} is a file, not a directory")
+    _check_writable("--out", out)
     if resume:
         if not is_checkpoint(out):
             fail(f"--resume: {out} holds no checkpoint to resume from")
         return
     if is_checkpoint(out) and not overwrite:
         fail(f"{out} already holds a run; pass --resume to continue it or --overwrite to replace it")
+
+
+def _check_resumed(model: Any, out: Path, env: Any, phase: str, seed: int | None = None,
+                   config: Any = None) -> None:
+    """--resume continues the run in ``out`` as it was: the same phase, env, physics, seed and
+    config. Naming others is refused (the command that printed "Resume with" names the same)."""
+    from dataclasses import asdict
+
+    from mvc_agent.loop import env_xi
+
+    run = model.run
+    if model.agent.phase != phase:
+        fail(f"--resume: {out} is a {model.agent.phase} run, not a {phase} run")
+    if run.env_id != env.spec.id:
+        fail(f"--resume: {out} runs on {run.env_id}, not on {env.spec.id}")
+    if run.xi != env_xi(env):
+        import mvc_envs
+
+        saved, given = mvc_envs.flatten_xi(run.xi), mvc_envs.flatten_xi(env_xi(env))
+        fail(f"--resume: {out} runs with other physics: {_differences(saved, given)}; "
+             "drop --xi and --variant, or name the run's own")
+    if seed is not None and seed != run.seed:
+        fail(f"--resume: {out} runs with seed {run.seed}, not {seed}; drop --seed")
+    if config is not None and config != model.config:
+        fail(f"--resume: {out} runs with another config: "
+             f"{_differences(asdict(model.config), asdict(config))}; drop --config")
+
+
+def _differences(saved: dict, given: dict) -> str:
+    """The entries where two flat dicts differ: ``name is saved, not given``."""
+    return ", ".join(f"{k} is {_num(saved.get(k))}, not {_num(given.get(k))}"
+                     for k in sorted(set(saved) | set(given), key=list({**saved, **given}).index)
+                     if saved.get(k) != given.get(k))
 
 
 def _load_model(path: Path, env: Any, device: str) -> Any:
@@ -270,6 +320,8 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
     from mvc_bench.tblog import ScalarLog, log_metrics
 
     remaining = steps - model.agent.steps
+    if eval_every == 0:  # --eval-every 0: at the start and the end of the phase only
+        eval_every = steps
     if remaining <= 0:
         console.print(f"{label}: already at {model.agent.steps} of {steps} steps; nothing to do")
         return
@@ -335,12 +387,13 @@ def train(
     out: Annotated[Path, typer.Option(help="Run directory for the checkpoint and metrics.csv.")],
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
-    seed: Annotated[int, typer.Option(help="Random seed of the run.")] = 0,
+    seed: Annotated[int | None, typer.Option(help="Random seed of the run (default 0).")] = None,
     config: Annotated[str | None, typer.Option(
         help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file; default: the "
              "env's task preset (presets/<task>.yaml) if there is one, else the paper's values.")] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
-    eval_every: Annotated[int, typer.Option(help="Evaluate every N steps (0: only at the end).")] = 5000,
+    eval_every: Annotated[int, typer.Option(
+        help="Evaluate every N steps (0: at the start and the end only).")] = 5000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
     save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
     resume: Annotated[bool, typer.Option("--resume", help="Continue the run saved in --out.")] = False,
@@ -368,12 +421,11 @@ def train(
         fail(str(exc))
     if resume:
         model = _load_model(out, env, device)
-        if model.run.env_id != env.spec.id or model.agent.phase != "train":
-            fail(f"--resume: {out} is a {model.agent.phase} run on {model.run.env_id}, "
-                 f"not a training run on {env.spec.id}")
+        _check_resumed(model, out, env, "train", seed, cfg if config is not None else None)
     else:
         try:
-            model = MVC(env, seed=seed, config=cfg, device=device, save_replay=save_buffer)
+            model = MVC(env, seed=0 if seed is None else seed, config=cfg, device=device,
+                        save_replay=save_buffer)
         except ValueError as exc:
             fail(str(exc))
     model.save_replay = model.save_replay or save_buffer
@@ -433,8 +485,7 @@ def transfer(
     env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
     if resume:
         model = _load_model(out, env, device)
-        if model.agent.phase != "transfer":
-            fail(f"--resume: {out} is not a transfer run")
+        _check_resumed(model, out, env, "transfer", seed)
     else:
         model = _load_model(checkpoint, env, device)
         if seed is not None:
@@ -559,13 +610,15 @@ def demo(
     from mvc_agent import load_config
     from mvc_agent.demo import run_demo
 
-    root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
-    for d in (root / "source", root / "transfer"):
-        _check_out(d, False, overwrite)
+    if out is not None:
+        _check_writable("--out", out)
+        for d in (out / "source", out / "transfer"):
+            _check_out(d, False, overwrite)
     try:
         cfg = load_config(config)
     except ValueError as exc:
         fail(str(exc))
+    root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
     result = run_demo(root, steps=steps, transfer_steps=transfer_steps, seed=seed,
                       episodes=episodes, config=cfg, learn=_learn_with_progress)
     table = Table(title=f"MVC on Pendulum, seed {seed}: mean return over {episodes} episodes")
@@ -620,6 +673,7 @@ def bench(
         fail(f"--backend must be local or ray, not {backend!r}")
     if seeds < 1:
         fail(f"--seeds must be at least 1, got {seeds}")
+    _check_writable("--out", out)
     _torch_setup(threads)
     if source_from is None and source_steps < 1:
         fail(f"--source-steps must be positive, got {source_steps}")
@@ -722,13 +776,15 @@ def plot(
     if metric not in stats.METRICS:
         fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {metric!r}")
     _check_positive("--reps", reps)
+    directory = out if out is not None else results
+    if out is not None:
+        _check_writable("--out", out)
     try:
         records = load_records(results)
     except ValueError as exc:
         fail(str(exc))
     if not records:
         fail(f"no finished runs under {results}")
-    directory = out if out is not None else results
     paths = plot_results(records, directory)
     paths += plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
     for path in paths:
@@ -770,6 +826,9 @@ def report(
         if name not in stats.METRICS:
             fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {name!r}")
     _check_positive("--reps", reps)
+    path = out if out is not None else results / "report.md"
+    if out is not None:
+        _check_writable("--out", out, directory=False)
     try:
         records = load_records(results)
     except ValueError as exc:
@@ -783,7 +842,7 @@ def report(
     rows, sources = summarize(records, threshold), summarize_source(records)
     for table in [*stats_tables(summaries), *rich_tables(rows, sources)]:
         console.print(table)
-    path = out if out is not None else results / "report.md"
+    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources))
     console.print(f"wrote {path}", soft_wrap=True)
 
@@ -814,8 +873,7 @@ def toy(
         if value < 1:
             fail(f"{name} must be at least 1, got {value}")
     out_dir = Path(out)
-    if out_dir.exists() and not out_dir.is_dir():
-        fail(f"--out {out} is a file, not a folder")
+    _check_writable("--out", out_dir)
 
     from rich.table import Table
 

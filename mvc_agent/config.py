@@ -318,10 +318,22 @@ def load_config(name_or_path: str | None = None) -> MVCConfig:
     """Config from a preset name, a YAML file path, or the paper defaults when None.
 
     A YAML file may set `base: <preset>` to start from that preset; its other keys override
-    fields. Raises ValueError for an unknown preset, a missing file or a bad field.
+    fields. Raises ValueError for an unknown preset, a missing file, a bad field or a chain of
+    bases that comes back to itself.
     """
     if name_or_path is None:
         return MVCConfig().validate()
+    return _load_config(name_or_path, ())
+
+
+def _link(name_or_path: str) -> str:
+    """What names one link of a chain of bases: a file's resolved path, or a preset's name."""
+    path = Path(name_or_path)
+    return str(path.resolve()) if path.suffix in (".yaml", ".yml") or path.exists() else name_or_path
+
+
+def _load_config(name_or_path: str, chain: tuple[str, ...]) -> MVCConfig:
+    """`load_config` of one link of a chain of bases; `chain` holds the links that led here."""
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml") or path.exists():
         if not path.is_file():
@@ -339,5 +351,11 @@ def load_config(name_or_path: str | None = None) -> MVCConfig:
     base_name = values.pop("base", None)
     if base_name is not None and not isinstance(base_name, str):
         raise ValueError(f"{name_or_path}: base must be a preset name or a YAML path, got {base_name!r}")
-    base = load_config(base_name) if base_name is not None else None
+    if base_name is None:
+        return MVCConfig.from_dict(values, None)
+    chain = (*chain, _link(name_or_path))
+    if _link(base_name) in chain:
+        raise ValueError(f"{name_or_path}: base {base_name!r} leads back to itself "
+                         f"({' -> '.join((*chain, _link(base_name)))})")
+    base = _load_config(base_name, chain)
     return MVCConfig.from_dict(values, base)

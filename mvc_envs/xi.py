@@ -159,7 +159,8 @@ def parse_xi(assignments: Iterable[str]) -> dict[str, Any]:
     """Parse command-line assignments into a request: ``["mass=2", "damping.bthigh=12"]``.
 
     ``name=value`` sets a scalar form, ``name.element=value`` one entry of the mapping form,
-    ``gravity=0,0,-9.81`` a vector. Values are not range-checked here; the env does that.
+    ``gravity=0,0,-9.81`` a vector. Names must be physics parameters (``PARAMETERS``); values
+    are not range-checked here, nor the names against one env's schema: the env does that.
     """
     flat: dict[str, Any] = {}
     for text in assignments:
@@ -174,6 +175,11 @@ def parse_xi(assignments: Iterable[str]) -> dict[str, Any]:
             value: Any = [float(v) for v in raw.split(",")] if "," in raw else float(raw)
         except ValueError:
             raise ValueError(f"bad xi value in {text!r}: {raw!r} is not a number") from None
+        if key.partition(".")[0] not in PARAMETERS:
+            raise ValueError(
+                f"unknown physics parameter {key.partition('.')[0]!r} in {text!r}; "
+                f"parameters: {', '.join(PARAMETERS)}"
+            )
         flat[key] = value
     return unflatten_xi(flat)
 

@@ -112,6 +112,29 @@ def test_report_numbers_equal_those_computed_by_hand(results_dir: Path, tmp_path
                    f"{np.mean(aucs):.1f} ± {np.std(aucs):.1f}", ", ".join(f"{v:.1f}" for v in finals)]
 
 
+def test_an_out_that_cannot_be_written_is_refused_before_any_work(results_dir: Path,
+                                                                  tmp_path: Path):
+    a_file = tmp_path / "a_file"
+    a_file.write_text("kept")
+    for args, message in [
+        (["bench", "--agent", TINY, *SMALL_RUN, "--out", str(a_file)], "is a file, not a directory"),
+        (["bench", "--agent", TINY, *SMALL_RUN, "--out", str(a_file / "x")], "a_file is a file, so"),
+        (["plot", str(results_dir), "--out", str(a_file)], "is a file, not a directory"),
+        (["report", str(results_dir), "--out", str(tmp_path)], "is a directory, not a file"),
+        (["report", str(results_dir), "--out", str(a_file / "r.md")], "a_file is a file, so"),
+    ]:
+        result = runner.invoke(app, args)
+        assert result.exit_code == 2, (args, result.output)
+        assert result.stderr.count("error:") == 1 and "Traceback" not in result.stderr
+        assert message in " ".join(result.stderr.split()), (args, result.stderr)
+        assert result.stdout == ""  # refused before any table or progress was drawn
+    assert a_file.read_text() == "kept"
+    # A report into a directory that does not exist yet is made there.
+    result = runner.invoke(app, ["report", str(results_dir), "--out", str(tmp_path / "new" / "r.md")])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "new" / "r.md").read_text().startswith("#")
+
+
 def test_plot_and_report_refuse_a_missing_directory(tmp_path: Path):
     for command in ("plot", "report"):
         result = runner.invoke(app, [command, str(tmp_path / "none")])

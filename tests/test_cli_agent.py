@@ -177,8 +177,19 @@ def bad_inputs(source, tiny, tmp_path):
     (garbage / "checkpoint.json").write_text("{oops")
     foreign = tmp_path / "foreign"
     foreign.mkdir()
+    a_file = tmp_path / "a_file"
+    a_file.write_text("kept")
     train = ["train", "PendulumXi-v0", "--steps", 5, "--config", tiny]
+    resume = ["train", "PendulumXi-v0", "--steps", 300, "--out", source, "--resume"]
     return [
+        ([*train, "--out", a_file / "run"], "a_file is a file, so"),
+        ([*train, "--xi", "render_mode=1", "--out", tmp_path / "n"],
+         "unknown physics parameter 'render_mode'"),
+        ([*resume, "--xi", "mass=3"], "runs with other physics: mass.rod is 1, not 3"),
+        ([*resume, "--variant", "harder"], "runs on PendulumXi-v0, not on PendulumXi-Harder-v0"),
+        ([*resume, "--seed", 7], "runs with seed 1, not 7; drop --seed"),
+        ([*resume, "--config", "pendulum"], "runs with another config: transition_hidden is [16]"),
+        (["demo", "--out", a_file / "demo", "--steps", 6000], "a_file is a file, so"),
         (["train", "Nope-v0", "--steps", 5, "--out", tmp_path / "a"], "Nope-v0"),
         ([*train, "--variant", "hardest", "--out", tmp_path / "b"], "hardest"),
         ([*train, "--xi", "mass", "--out", tmp_path / "c"], "bad xi assignment"),
@@ -211,6 +222,32 @@ def test_every_bad_input_is_one_red_line_and_exit_code_2(source, tiny, tmp_path)
         assert "Traceback" not in result.output, args
         assert message in result.output.replace("\n", " "), (args, result.output)
     assert read_manifest(source)["counters"]["steps"] == 220  # nothing was replaced
+    assert (tmp_path / "a_file").read_text() == "kept"
+
+
+def test_resume_goes_on_with_the_runs_own_seed_config_and_target(source, tiny, tmp_path):
+    # The command that printed "Resume with" names them all again: the same ones are taken.
+    out = tmp_path / "target"
+    result = mvc("transfer", source, "--variant", "harder", "--steps", 3, "--out", out,
+                 "--eval-every", 0, "--eval-episodes", 1)
+    assert result.exit_code == 0, result.output
+    refused = mvc("transfer", source, "--variant", "hard", "--steps", 5, "--out", out, "--resume")
+    assert refused.exit_code == 2
+    assert "runs on PendulumXi-Harder-v0, not on PendulumXi-Hard-v0" in " ".join(refused.output.split())
+    result = mvc("transfer", source, "--variant", "harder", "--steps", 5, "--out", out, "--resume",
+                 "--seed", 1, "--eval-every", 0, "--eval-episodes", 1)
+    assert result.exit_code == 0, result.output
+    manifest = read_manifest(out)
+    assert manifest["env_id"] == "PendulumXi-Harder-v0" and manifest["counters"]["steps"] == 5
+    # --eval-every 0: the zero-shot evaluation and one at the end of each call, no others.
+    rows = [line.split(",") for line in (out / "metrics.csv").read_text().splitlines()[1:]]
+    assert [int(r[2]) for r in rows if r[0] == "eval"] == [0, 3, 5]
+    train = ["train", "PendulumXi-v0", "--config", tiny, "--seed", 4, "--out", tmp_path / "run",
+             "--eval-every", 0, "--eval-episodes", 1]
+    assert mvc(*train, "--steps", 3).exit_code == 0
+    result = mvc(*train, "--steps", 4, "--resume")
+    assert result.exit_code == 0, result.output
+    assert read_manifest(tmp_path / "run")["counters"]["steps"] == 4
 
 
 def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):

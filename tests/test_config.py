@@ -101,6 +101,21 @@ def test_a_field_added_later_is_validated_from_its_annotation():
         Extended(offset=float("inf")).validate()
 
 
+def test_a_chain_of_bases_that_comes_back_is_a_value_error(tmp_path):
+    (tmp_path / "a.yaml").write_text(f"base: {tmp_path / 'b.yaml'}\ntau: 0.01\n")
+    (tmp_path / "b.yaml").write_text(f"base: {tmp_path / 'a.yaml'}\n")
+    (tmp_path / "self.yaml").write_text(f"base: {tmp_path / 'self.yaml'}\n")
+    with pytest.raises(ValueError, match="leads back to itself .*a.yaml -> .*b.yaml -> .*a.yaml"):
+        load_config(str(tmp_path / "a.yaml"))
+    with pytest.raises(ValueError, match="leads back to itself"):
+        load_config(str(tmp_path / "self.yaml"))
+    # A chain that does not come back loads: a file on a file on a preset.
+    (tmp_path / "c.yaml").write_text("base: pendulum\ntau: 0.02\n")
+    (tmp_path / "d.yaml").write_text(f"base: {tmp_path / 'c.yaml'}\nvalue_lr: 0.002\n")
+    cfg = load_config(str(tmp_path / "d.yaml"))
+    assert (cfg.tau, cfg.value_lr, cfg.value_td) == (0.02, 0.002, load_config("pendulum").value_td)
+
+
 def test_a_bad_base_is_a_value_error(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text("base: 5\n")

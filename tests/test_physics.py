@@ -136,7 +136,9 @@ def test_parse_xi():
     assert parse_xi(["mass=2", "damping.bthigh=12", "gravity=0,0,-9"]) == {
         "mass": 2.0, "damping": {"bthigh": 12.0}, "gravity": [0.0, 0.0, -9.0]}
     for bad, message in [("mass", "expected NAME=VALUE"), ("mass=x", "'x' is not a number"),
-                         ("=2", "expected NAME=VALUE")]:
+                         ("=2", "expected NAME=VALUE"),
+                         ("render_mode=1", "unknown physics parameter 'render_mode'.*gravity, mass"),
+                         ("max_episode_steps=5", "unknown physics parameter")]:
         with pytest.raises(ValueError, match=message):
             parse_xi([bad])
     with pytest.raises(ValueError, match="both as a scalar and per element"):
