@@ -115,18 +115,25 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         "length": tuple(schema.links),
     }
     gravity_xy = (float(model.opt.gravity[0]), float(model.opt.gravity[1]))
-    index = {
-        "mass": {b: model.body(b).id for b in names["mass"]},
-        "density": {b: model.body(b).id for b in names["density"]},
-        "damping": {j: int(model.joint(j).dofadr[0]) for j in names["damping"]},
-        "friction": {g: model.geom(g).id for g in names["friction"]},
-        "length": {k: model.geom(schema.links[k]).id for k in names["length"]},
-    }
-    passive = {model.body(b).id for b in schema.passive_bodies}
-    scalar_mass_ids = tuple(
-        [model.body(b).id for b in schema.mass_bodies] if schema.mass_bodies
-        else [i for i in range(1, model.nbody) if i not in passive and model.body_mass[i] > 0]
-    )
+    try:
+        index = {
+            "mass": {b: model.body(b).id for b in names["mass"]},
+            "density": {b: model.body(b).id for b in names["density"]},
+            "damping": {j: int(model.joint(j).dofadr[0]) for j in names["damping"]},
+            "friction": {g: model.geom(g).id for g in names["friction"]},
+            "length": {k: model.geom(schema.links[k]).id for k in names["length"]},
+        }
+        passive = {model.body(b).id for b in schema.passive_bodies}
+        scalar_mass_ids = tuple(
+            [model.body(b).id for b in schema.mass_bodies] if schema.mass_bodies
+            else [i for i in range(1, model.nbody) if i not in passive and model.body_mass[i] > 0]
+        )
+    except KeyError as exc:  # an xml_file without the elements the physics parameters name
+        raise ValueError(
+            f"the model {path} lacks an element that this env's physics parameters name "
+            f"({exc.args[0].split('.')[0]}): an xml_file must keep the names of the env's own "
+            "model (its bodies, joints and geoms)"
+        ) from None
     return ModelFacts(
         names=names,
         body_masses=model.body_mass.copy(),
@@ -349,7 +356,12 @@ def build_model(
         set_density(spec, request["density"])
     if "mass" in request:
         scale_mass(_mass_factors(spec, schema, facts, request))
-    model = compile_spec(spec)
+    try:
+        model = compile_spec(spec)
+    except ValueError as exc:  # a value in range that MuJoCo still cannot build a model from
+        reason = " ".join(str(exc).removeprefix("Error: ").split())
+        asked = ", ".join(f"{k}={v}" for k, v in request.items())
+        raise ValueError(f"{env} with {asked} does not compile in MuJoCo: {reason}") from None
     return spec, model, read_xi(model, schema, facts.index, facts.gravity_xy)
 
 

@@ -26,6 +26,10 @@ import numpy as np
 from mvc_envs.physics import LIVE_PARAMS
 from mvc_envs.xi import flatten_xi, merge_xi, unflatten_xi
 
+XI_STREAM = 3
+"""The random stream of the physics draws: ``default_rng([seed, XI_STREAM])`` at ``reset(seed)``.
+Not the reset seed's own stream, which the env's start state comes from (``EVAL_STREAM`` is 1)."""
+
 
 @dataclass(frozen=True)
 class Uniform:
@@ -160,7 +164,23 @@ class _Draw:
         return self.distribution.sample(rng), direction
 
 
-class ScheduledXi(gym.Wrapper):
+def _is_scalar(value: Any) -> bool:
+    return isinstance(value, Real) and not isinstance(value, bool)
+
+
+def _over_base(base: Mapping[str, Any], resolved: Mapping[str, Any], keys: Sequence[str]
+               ) -> dict[str, Any]:
+    """The request ``base`` with every parameter that ``keys`` names per element (``mass.torso``)
+    in its mapping form, as the env resolved it, so that an element's new value leaves the
+    others where ``base`` put them (``mass=20`` keeps the other bodies' share of 20 kg)."""
+    out = dict(base)
+    for param in {key.partition(".")[0] for key in keys if "." in key}:
+        if param in out and not isinstance(out[param], Mapping):
+            out[param] = dict(resolved[param])
+    return out
+
+
+class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """Physics that changes over time: each parameter follows its schedule, across episodes and,
     optionally, within them.
 
@@ -185,6 +205,8 @@ class ScheduledXi(gym.Wrapper):
         period: int = 1,
         every_steps: int | None = None,
     ) -> None:
+        gym.utils.RecordConstructorArgs.__init__(
+            self, schedules=schedules, period=period, every_steps=every_steps)
         super().__init__(env)
         if not hasattr(env.unwrapped, "update_xi"):
             raise ValueError(f"{env.unwrapped} has no settable physics (not an mvc_envs Xi env)")
@@ -201,12 +223,16 @@ class ScheduledXi(gym.Wrapper):
                     f"{', '.join(slow)} cannot change within an episode (the model would be "
                     f"recompiled); live-editable: {', '.join(LIVE_PARAMS)}"
                 )
+        # A distribution is a schedule that draws afresh at every change.
+        schedules = {key: _Draw(s) if hasattr(s, "sample") and not hasattr(s, "first") else s
+                     for key, s in schedules.items()}
         for key, schedule in schedules.items():
             if not (hasattr(schedule, "first") and hasattr(schedule, "advance")):
-                raise ValueError(f"schedule for {key!r} must be a Schedule, got {schedule!r}")
-        self.schedules = dict(schedules)
+                raise ValueError(f"schedule for {key!r} must be a Schedule or a distribution "
+                                 f"(with .sample(rng)), got {schedule!r}")
+        self.schedules = schedules
         self.period, self.every_steps = period, every_steps
-        self.base_xi = env.unwrapped.xi_request
+        self.base_xi = _over_base(env.unwrapped.xi_request, env.unwrapped.xi, list(schedules))
         self._rng = np.random.default_rng()
         self._episode = self._steps = 0
         # Fail now, not at the first reset, if the keys do not fit the env; this also builds the
@@ -230,12 +256,16 @@ class ScheduledXi(gym.Wrapper):
                 self._values[key], self._directions[key], self._rng)
 
     def _apply(self) -> bool:
-        return self.env.unwrapped.update_xi(merge_xi(self.base_xi, unflatten_xi(self._values)))
+        update = unflatten_xi(self._values)
+        gravity = self.base_xi.get("gravity")
+        if isinstance(gravity, list) and _is_scalar(update.get("gravity")):
+            update["gravity"] = [*gravity[:2], update["gravity"]]  # a scalar is the z-component
+        return self.env.unwrapped.update_xi(merge_xi(self.base_xi, update))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Take the schedules' values for this episode, apply them, then reset the env."""
         if seed is not None:
-            self._rng = np.random.default_rng(seed)
+            self._rng = np.random.default_rng([seed, XI_STREAM])
             self._episode = 0
         if self._episode == 0:
             self._restart()
@@ -275,11 +305,12 @@ class RandomizedXi(ScheduledXi):
         for key, dist in distributions.items():
             if not hasattr(dist, "sample"):
                 raise ValueError(f"distribution for {key!r} must have .sample(rng), got {dist!r}")
+        gym.utils.RecordConstructorArgs.__init__(self, distributions=distributions)
         self.distributions = dict(distributions)
-        super().__init__(env, {key: _Draw(dist) for key, dist in distributions.items()})
+        super().__init__(env, self.distributions)
 
 
-class XiObservation(gym.ObservationWrapper):
+class XiObservation(gym.ObservationWrapper, gym.utils.RecordConstructorArgs):
     """Append the env's physics parameters, each divided by its default, to the observation.
 
     ``keys`` picks dotted entries of the resolved xi (``"mass.rod"``, ``"gravity"``) or whole
@@ -291,6 +322,7 @@ class XiObservation(gym.ObservationWrapper):
     """
 
     def __init__(self, env: gym.Env, keys: Sequence[str] | None = None) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self, keys=keys)
         super().__init__(env)
         base = env.observation_space
         if not isinstance(base, gym.spaces.Box) or len(base.shape) != 1:

@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 from numbers import Real
 from typing import Any
 
+import numpy as np
+
 PARAMETERS: dict[str, str] = {
     "gravity": "m/s^2",
     "mass": "kg",
@@ -82,7 +84,8 @@ SCALAR_DOC = {
 def _is_number(value: Any) -> bool:
     # float and int first: the abstract Real check costs a microsecond a call.
     kind = type(value)
-    return kind is float or kind is int or (isinstance(value, Real) and kind is not bool)
+    return kind is float or kind is int or (isinstance(value, Real) and kind is not bool) or (
+        kind is np.ndarray and value.ndim == 0 and value.dtype.kind in "iuf")
 
 
 def _check_value(param: str, value: Any, where: str) -> float:
@@ -147,7 +150,11 @@ def normalize_request(
         else:
             clean[param] = _check_value(param, value, param)
     if "mass" in clean and "density" in clean:
-        raise ValueError("mass and density both set the bodies' masses; pass one of them, not both")
+        raise ValueError(
+            "mass and density both set the bodies' masses; pass one of them, not both (where a "
+            "variant id sets one, e.g. ReacherXi-Hard-v0's density, pass the other as None: "
+            "gym.make(id, mass=..., density=None))"
+        )
     return clean
 
 

@@ -275,3 +275,22 @@ def test_density_is_read_per_body_as_mass_over_volume(tmp_path):
     box = (cart_mass - 3000 * sphere) / 1000
     assert env.xi["density"]["cart"] == pytest.approx(cart_mass / (box + sphere), rel=1e-12)
     assert 1000 < env.xi["density"]["cart"] < 3000
+
+
+def test_inputs_mujoco_cannot_build_are_value_errors_that_name_them():
+    for env_id, kwargs, message in [
+        ("HalfCheetahXi-v0", {"density": 1e-12}, "HalfCheetahXi-v0 with density=1e-12 does not "
+         "compile in MuJoCo: mass and inertia of moving bodies must be larger than mjMINVAL"),
+        ("PendulumXi-v0", {"length": 1e-9}, "PendulumXi-v0 with length=1e-09 does not compile in "
+         "MuJoCo: fromto points too close"),
+        ("HalfCheetahXi-v0", {"xml_file": "hopper.xml"}, "hopper.xml lacks an element that this "
+         "env's physics parameters name (Invalid name 'bthigh'): an xml_file must keep"),
+        ("ReacherXi-Hard-v0", {"mass": 0.1}, "pass the other as None"),
+    ]:
+        with pytest.raises(ValueError) as info:
+            gym.make(env_id, **kwargs)
+        assert message in str(info.value), str(info.value)
+    # A 0-d array is a number, as a float is.
+    assert gym.make("PendulumXi-v0", gravity=np.array(-5.0)).unwrapped.model.opt.gravity[2] == -5.0
+    assert gym.make("ReacherXi-Hard-v0", mass=0.1, density=None).unwrapped.xi["mass"] == \
+        gym.make("ReacherXi-v0", mass=0.1).unwrapped.xi["mass"]

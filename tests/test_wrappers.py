@@ -4,7 +4,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from mvc_envs import Choice, LogUniform, RandomizedXi, Uniform, XiObservation, make_vec
+from mvc_envs import Choice, LogUniform, RandomizedXi, ScheduledXi, Uniform, XiObservation, make_vec
+from mvc_envs.wrappers import XI_STREAM
 
 
 def test_same_seed_same_draws_and_the_draw_reaches_the_model():
@@ -77,3 +78,56 @@ def test_make_vec_one_xi_per_sub_env():
     assert obs.shape == (3, 4)
     with pytest.raises(ValueError, match="mass must be > 0"):
         make_vec("PendulumXi-v0", xis=[{"mass": -1.0}])
+
+
+def test_the_draw_is_not_the_start_states_random_number():
+    # The env's start state comes from the reset seed's own stream; the draw from another one.
+    env = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.5, 2.0)})
+    plain = gym.make("PendulumXi-v0")
+    masses, angles = [], []
+    for seed in range(100):
+        obs, info = env.reset(seed=seed)
+        np.testing.assert_array_equal(obs, plain.reset(seed=seed)[0])  # the start state is kept
+        assert info["xi"]["mass"] == Uniform(0.5, 2.0).sample(np.random.default_rng([seed, XI_STREAM]))
+        masses.append(info["xi"]["mass"])
+        angles.append(np.arctan2(obs[1], obs[0]))
+    # Before, mass and angle were one uniform number twice: a correlation of 1 - 1e-14.
+    assert abs(np.corrcoef(masses, angles)[0, 1]) < 0.3
+
+
+@pytest.mark.parametrize(("env_id", "kwargs", "key", "check"), [
+    # A variant's scalar damping (2 on every joint) stays on the joints the draw does not name.
+    ("InvertedPendulumXi-Harder-v0", {}, "damping.hinge",
+     lambda xi, d: xi["damping"] == {"slider": 2.0, "hinge": d}),
+    # mass=20 is a total: the other bodies keep their share of it, the torso takes the draw.
+    ("HalfCheetahXi-v0", {"mass": 20.0}, "mass.torso",
+     lambda xi, d: {k: v for k, v in xi["mass"].items() if k != "torso"} == {
+         k: v for k, v in gym.make("HalfCheetahXi-v0", mass=20.0).unwrapped.xi["mass"].items()
+         if k != "torso"} and xi["mass"]["torso"] == pytest.approx(d, rel=1e-12)),
+    # A scalar gravity is the z-component: a vector's x and y stay.
+    ("HalfCheetahXi-v0", {"gravity": [2.0, 0.0, -9.81]}, "gravity",
+     lambda xi, d: xi["gravity"] == [2.0, 0.0, d]),
+])
+def test_a_draw_changes_only_what_it_names(env_id, kwargs, key, check):
+    env = RandomizedXi(gym.make(env_id, **kwargs), {key: Uniform(3.0, 4.0) if key != "gravity"
+                                                    else Uniform(-5.0, -4.0)})
+    for seed in (0, 1):
+        _, info = env.reset(seed=seed)
+        assert check(env.unwrapped.xi, info["xi"][key]), (env.unwrapped.xi, info["xi"])
+
+
+def test_a_wrapped_env_is_remade_from_its_spec():
+    env = XiObservation(ScheduledXi(
+        RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.5, 2.0)}),
+        {"damping.hinge": Uniform(0.1, 0.2)}, period=2))
+    remade = gym.make(env.spec)
+    assert [type(w).__name__ for w in (remade, remade.env, remade.env.env)] == [
+        "XiObservation", "ScheduledXi", "RandomizedXi"]
+    assert remade.env.period == 2
+    for seed in (3, 4):
+        obs, info = env.reset(seed=seed)
+        obs_r, info_r = remade.reset(seed=seed)
+        np.testing.assert_array_equal(obs, obs_r)
+        assert info["xi"] == info_r["xi"]
+        action = env.action_space.sample()
+        np.testing.assert_array_equal(env.step(action)[0], remade.step(action)[0])
