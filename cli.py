@@ -552,8 +552,14 @@ def eval_(
             manifest = read_manifest(checkpoint)
         except CheckpointError as exc:
             fail(str(exc))
-    target = _agent_env(target_env_id(manifest, env, variant, xi) or manifest["env_id"],
-                        variant, xi)
+    named = target_env_id(manifest, env, variant, xi)
+    target = _agent_env(named or manifest["env_id"], variant, xi)
+    if phase is not None and named is None:
+        from mvc_bench.stats import registered_physics
+
+        if not registered_physics(manifest["env_id"], metrics.get("xi")):
+            fail(f"{checkpoint} ran on {manifest['env_id']} with other physics than its registered "
+                 f"ones (a custom suite's target): give them with --xi, or name an env with --env")
     if spec is None:
         model = _load_model(checkpoint, target, device)
     else:

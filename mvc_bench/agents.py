@@ -28,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 
 KINDS = ("mvc", "sb3", "sb3-contrib", "module")
+DUCK_TYPE = ("learn", "predict", "save", "load", "set_env")
 
 
 @runtime_checkable
@@ -42,6 +43,9 @@ class Agent(Protocol):
 
     def save(self, path: str) -> None:
         """Write a checkpoint to ``path``."""
+
+    def load(self, path: str, env: gym.Env | None = None) -> Any:
+        """Read a checkpoint of ``save`` (SB3: a classmethod returning the agent)."""
 
     def set_env(self, env: gym.Env) -> None:
         """Make ``env`` the env the next ``learn`` interacts with."""
@@ -217,7 +221,11 @@ def load_agent(spec: AgentSpec, path: str, env: gym.Env, seed: int) -> Agent:
     a fresh agent is built by its factory and loads the file into itself.
     """
     if spec.kind in ("sb3", "sb3-contrib"):
-        return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
+        # The spec's hyper-parameters apply to what follows, as MVC's fields do below: SB3's
+        # load sets them on the model before it is set up (policy_kwargs must match the file's).
+        kwargs = {k: v for k, v in _sb3_kwargs(spec, env.action_space).items()
+                  if k not in ("policy", "device")}
+        return spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"), **kwargs)
     if spec.kind == "mvc":
         model = spec.factory.load(path, env=env, device=spec.kwargs.get("device", "cpu"))
         # The fields the spec sets explicitly apply to what follows: a no-op on the bench's own
@@ -241,6 +249,10 @@ def check_agent_fits(spec: AgentSpec, env: gym.Env, seed: int = 0) -> None:
     except (AssertionError, ValueError, TypeError) as exc:
         message = " ".join(str(exc).split()) or type(exc).__name__
         raise ValueError(f"agent {spec.text!r} does not fit {_env_name(env)}: {message}") from exc
+    missing = [name for name in DUCK_TYPE if not callable(getattr(agent, name, None))]
+    if missing:
+        raise ValueError(f"agent {spec.text!r} has no {', '.join(missing)}: a benchmarked agent "
+                         f"needs {', '.join(DUCK_TYPE)} (Stable-Baselines3's surface)")
     for attr in ("observation_space", "action_space"):
         space = getattr(agent, attr, None)
         if space is not None and space != getattr(env, attr):
@@ -263,22 +275,48 @@ def _env_name(env: gym.Env) -> str:
 
 def validate_schedule(spec: AgentSpec, eval_every: int, source_steps: int,
                       target_steps: int) -> None:
-    """On-policy SB3 agents learn in whole rollouts: the evaluation interval and both step
-    budgets must be multiples of one, or a chunk would overrun and the agent learn more steps."""
+    """Agents that step in chunks (an on-policy SB3 agent's rollout of ``n_steps``, an
+    off-policy one's ``train_freq``, MVC's round of ``n_envs``) would overrun a chunk that ends
+    mid-way and learn more steps than the curve says: the evaluation interval and both step
+    budgets must be multiples of the chunk."""
+    chunk = _chunk(spec)
+    if chunk is None:
+        return
+    size, what, field_name = chunk
+    for name, option, value in (("evaluation interval", "--eval-every", eval_every),
+                                ("source budget", "--source-steps", source_steps),
+                                ("target budget", "--target-steps", target_steps)):
+        if value % size:
+            raise ValueError(
+                f"agent {spec.text!r} {what}, so the {name} ({value}) must be a multiple of it; "
+                f"set {field_name} in the agent config or change {option}"
+            )
+
+
+def _chunk(spec: AgentSpec) -> tuple[int, str, str] | None:
+    """(env steps per chunk, what the chunk is, the setting) of an agent that steps in chunks."""
+    if spec.kind == "mvc":
+        n_envs = mvc_config(spec.kwargs).n_envs
+        return (n_envs, f"steps {n_envs} envs per round (n_envs={n_envs})", "n_envs") \
+            if n_envs > 1 else None
+    if spec.kind not in ("sb3", "sb3-contrib"):
+        return None
+    from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
     from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 
-    if spec.kind in ("sb3", "sb3-contrib") and issubclass(spec.factory, OnPolicyAlgorithm):
-        n_steps = int(spec.kwargs.get("n_steps", inspect.signature(spec.factory).parameters[
-            "n_steps"].default))
-        for name, option, value in (("evaluation interval", "--eval-every", eval_every),
-                                    ("source budget", "--source-steps", source_steps),
-                                    ("target budget", "--target-steps", target_steps)):
-            if value % n_steps:
-                raise ValueError(
-                    f"agent {spec.text!r} collects n_steps={n_steps} env steps per update, so "
-                    f"the {name} ({value}) must be a multiple of it; set n_steps in the agent "
-                    f"config or change {option}"
-                )
+    defaults = inspect.signature(spec.factory).parameters
+    if issubclass(spec.factory, OnPolicyAlgorithm):
+        n_steps = int(spec.kwargs.get("n_steps", defaults["n_steps"].default))
+        return n_steps, f"collects n_steps={n_steps} env steps per update", "n_steps"
+    if issubclass(spec.factory, OffPolicyAlgorithm):
+        freq = spec.kwargs.get("train_freq", defaults["train_freq"].default)
+        n, unit = (freq, "step") if isinstance(freq, int) else tuple(freq)
+        if unit != "step":
+            raise ValueError(f"agent {spec.text!r}: train_freq {freq!r} counts episodes, which "
+                             "overrun any step budget; give it in steps")
+        return (int(n), f"collects train_freq={n} env steps per update", "train_freq") \
+            if int(n) > 1 else None
+    return None
 
 
 def prepare_transfer(

@@ -157,9 +157,35 @@ def _xi(env: gym.Env) -> dict[str, Any] | None:
 
 
 def _env_id(task: Any, variant: str | None, env: gym.Env) -> str:
+    """The id a phase's env is recorded (and normalised) under: a target's registered variant id
+    where the registry holds one with the target's physics, else the id the env was made from."""
     if variant is not None and hasattr(task, "variant_id"):
-        return task.variant_id(variant)
+        registered = task.variant_id(variant)
+        spec = gym.registry.get(registered)
+        if spec is not None and spec.entry_point == gym.spec(task.env_id).entry_point and (
+                dict(spec.kwargs) == task.xi(variant)):
+            return registered
     return env.spec.id if env.spec is not None else task.env_id
+
+
+def _check_reusable(run: RunSpec, phase: str, pdir: Path, metrics: dict[str, Any]) -> None:
+    """A finished phase is reused only for the same agent, env, physics and source checkpoint;
+    ``ValueError`` naming what differs otherwise."""
+    if metrics["agent"] != run.agent.to_record():
+        raise ValueError(f"{pdir} was run with agent settings {metrics['agent']}, not "
+                         f"{run.agent.to_record()}; use another --out directory")
+    variant = None if phase == SOURCE else phase
+    env = run.task.make(variant)
+    try:
+        now = {"env_id": _env_id(run.task, variant, env), "xi": _xi(env)}
+    finally:
+        env.close()
+    if phase == SOURCE:
+        now["source_from"] = None if run.source_from is None else str(source_checkpoint(run))
+    for key, value in now.items():
+        if metrics.get(key) != value:
+            raise ValueError(f"{pdir} was run with {key} {metrics.get(key)!r}, not {value!r}; "
+                             "use another --out directory")
 
 
 def policy_of(agent: Agent, seed: int) -> Callable[[np.ndarray], Any]:
@@ -280,11 +306,7 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
 
         if store.phase_done(pdir):
             metrics = store.read_json(pdir / "metrics.json")
-            if metrics["agent"] != run.agent.to_record():
-                raise ValueError(
-                    f"{pdir} was run with agent settings {metrics['agent']}, not "
-                    f"{run.agent.to_record()}; use another --out directory"
-                )
+            _check_reusable(run, phase, pdir, metrics)
             phases[phase] = metrics
             outcome.reused.append(phase)
             report(total, "reused")
@@ -299,8 +321,15 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
         store.write_json(pdir / "metrics.json", metrics)
         phases[phase] = metrics
         outcome.computed.append(phase)
+    # Phases finished by earlier calls with other targets belong to the run's record too.
+    for pdir in sorted(p for p in directory.iterdir() if p.is_dir()):
+        if pdir.name not in phases and store.phase_done(pdir):
+            metrics = store.read_json(pdir / "metrics.json")
+            if metrics["agent"] == run.agent.to_record():
+                phases[pdir.name] = metrics
     results = directory / "results.json"
-    if outcome.computed or not results.is_file():
+    if (outcome.computed or not results.is_file()
+            or set(store.read_json(results)["phases"]) != set(phases)):
         record = {
             "schema_version": store.SCHEMA_VERSION,
             "suite": run.suite,
@@ -419,15 +448,15 @@ def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: l
     specs = [parse_agent_spec(text, agent_config.get(text)) for text in agents]
     if len({spec.slug for spec in specs}) < len(specs):
         raise ValueError(f"an agent is named twice: {', '.join(agents)}")
-    runs = plan_runs(tasks, specs, seeds, config, variants=variants or None,
-                     suite=loaded.name, source_from=source_from)
-    for spec in specs:
+    for spec in specs:  # an agent that cannot act on the env: said before its schedule
         for task in tasks:
             env = task.make(None)
             try:
                 check_agent_fits(spec, env)
             finally:
                 env.close()
+    runs = plan_runs(tasks, specs, seeds, config, variants=variants or None,
+                     suite=loaded.name, source_from=source_from)
     _check_source_checkpoints(runs)
     return runs
 

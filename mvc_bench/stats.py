@@ -73,6 +73,38 @@ def normaliser(env_id: str, base_id: str) -> tuple[float, float] | None:
     return None if random is None or reference is None else (random, reference)
 
 
+def registered_physics(env_id: str, xi: dict[str, Any] | None) -> bool:
+    """Whether a phase ran ``env_id`` with the physics it is registered with (to 1e-9), which its
+    random score was measured on; a phase of another physics (a custom suite's target) is not
+    normalised by it."""
+    if xi is None:
+        return True
+    registered = _default_xi(env_id)
+    if registered is None:
+        return True
+    import mvc_envs
+
+    a, b = mvc_envs.flatten_xi(xi), mvc_envs.flatten_xi(registered)
+    return a.keys() == b.keys() and all(
+        np.allclose(a[k], b[k], rtol=1e-9, atol=0.0) for k in a)
+
+
+@cache
+def _default_xi(env_id: str) -> dict[str, Any] | None:
+    import gymnasium as gym
+
+    import mvc_envs  # noqa: F401 - registers the Xi ids
+
+    try:
+        env = gym.make(env_id)
+    except gym.error.Error:  # an id this process does not register
+        return None
+    try:
+        return getattr(env.unwrapped, "xi", None)
+    finally:
+        env.close()
+
+
 def normalise(score: float, env_id: str, base_id: str | None = None) -> float:
     """``score`` on ``env_id`` on the 0 (random) .. 100 (reference) scale; ``ValueError`` if the
     env has no stated scores."""
@@ -111,7 +143,8 @@ def task_scores(records: list[dict[str, Any]], metric: str = "final", targets: b
                 continue
             score = _run_score(data, metric)
             if normalised:
-                if normaliser(data["env_id"], rec["env_id"]) is None:
+                if normaliser(data["env_id"], rec["env_id"]) is None or not registered_physics(
+                        data["env_id"], data.get("xi")):
                     continue
                 score = normalise(score, data["env_id"], rec["env_id"])
             agent, task = rec["agent"]["spec"], task_name(rec["env_id"], phase)

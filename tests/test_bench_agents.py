@@ -209,3 +209,58 @@ def test_a_factory_in_the_working_directory_is_found_as_python_m_would(tmp_path:
     assert result.returncode == 2
     said = " ".join(result.stderr.split())
     assert f"looked in the working directory {tmp_path} and on sys.path" in said
+
+
+class NoLoad(TinyAgent):
+    load = None
+
+
+def make_agent_without_load(env: gym.Env, seed: int) -> NoLoad:
+    """An agent that cannot be fine-tuned: it has no load."""
+    return NoLoad(env, seed)
+
+
+def test_an_agent_without_the_whole_duck_type_is_refused_before_it_trains():
+    from mvc_bench.agents import check_agent_fits
+
+    env = gym.make("PendulumXi-v0")
+    with pytest.raises(ValueError, match="has no load: a benchmarked agent needs learn, predict, "
+                                         "save, load, set_env"):
+        check_agent_fits(parse_agent_spec("test_bench_agents:make_agent_without_load"), env)
+
+
+@pytest.mark.parametrize(("text", "kwargs", "message", "valid"), [
+    ("sb3:TD3", {"train_freq": 4}, "collects train_freq=4 env steps per update, so the "
+     "evaluation interval (50) must be a multiple of it; set train_freq", 100),
+    ("sb3:TD3", {"train_freq": [1, "episode"]}, "counts episodes", None),
+    ("mvc", {"preset": "pendulum-short", "n_envs": 4}, "steps 4 envs per round (n_envs=4), so "
+     "the evaluation interval (50)", 100),
+    ("sb3:PPO", {}, "collects n_steps=2048", 2048),
+])
+def test_agents_that_step_in_chunks_need_budgets_that_are_multiples(text, kwargs, message, valid):
+    import re
+
+    from mvc_bench.agents import validate_schedule
+
+    spec = parse_agent_spec(text, kwargs)
+    with pytest.raises(ValueError, match=re.escape(message)):
+        validate_schedule(spec, 50, 100, 100)
+    if valid is not None:
+        validate_schedule(spec, valid, 2 * valid, 4 * valid)  # multiples: accepted
+
+
+def test_an_sb3_agent_is_loaded_with_its_specs_hyper_parameters(tmp_path: Path):
+    # --source-from fine-tunes a given source with the spec's settings, as it does MVC's.
+    import torch
+
+    from mvc_bench.agents import load_agent, make_agent
+
+    env = gym.make("PendulumXi-v0")
+    small = {"policy_kwargs": {"net_arch": [16, 16]}}
+    source = make_agent(parse_agent_spec("sb3:TD3", small), env, 0)
+    source.save(str(tmp_path / "model.zip"))
+    spec = parse_agent_spec("sb3:TD3", {**small, "train_freq": 4, "learning_rate": 3e-4})
+    loaded = load_agent(spec, str(tmp_path / "model.zip"), env, 0)
+    assert (loaded.train_freq.frequency, loaded.learning_rate) == (4, 3e-4)
+    for a, b in zip(source.policy.parameters(), loaded.policy.parameters(), strict=True):
+        assert torch.equal(a, b)

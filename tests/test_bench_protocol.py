@@ -91,7 +91,9 @@ def test_td3_after_the_switch_acts_with_its_policy_on_the_target(tmp_path: Path)
     spec = parse_agent_spec("sb3:TD3", kwargs)
     source_ckpt = str(tmp_path / "PendulumXi-v0" / "sb3-TD3" / "seed_0" / "source" / "model")
     model = load_agent(spec, source_ckpt, TASK.make("harder"), seed=0)
-    assert model.learning_starts == 150 and np.any(model.action_noise.noise_prev != 0)
+    # Loaded with the spec's settings (its noise among them); then the switch resets the noise.
+    assert model.learning_starts == 150 and model.action_noise._sigma == pytest.approx([0.1])
+    model.action_noise.noise_prev[:] = 0.7  # as after some steps
     prepare_transfer(model, spec, TASK.make("harder"), 0, None)
     assert model.get_env().get_attr("xi")[0] == _xi("harder") != _xi(None)
     assert model.learning_starts == 0 and model.replay_buffer.size() == 0

@@ -110,3 +110,39 @@ def test_a_bench_under_umask_022_writes_every_result_file_0o644(tmp_path: Path):
                        "PendulumXi-v0/test_bench_agents-make_tiny_agent/seed_0/source/metrics.json",
                        "bench.json"]
     assert {oct(p.stat().st_mode & 0o777) for p in tmp_path.rglob("*.json")} == {"0o644"}
+
+
+def test_the_record_holds_every_finished_phase_whatever_the_call_named(tmp_path: Path):
+    # One call per target into the same directory, then one with both: the record of each run
+    # lists every finished phase, so report and plot see them all.
+    for variants, phases in ((["harder"], ["source", "harder"]),
+                             (["hard"], ["source", "hard", "harder"]),
+                             (None, ["source", "hard", "harder"])):
+        results = run_transfer(SPEC, TASK, seeds=1, source_steps=100, target_steps=100,
+                               eval_every=50, eval_episodes=1, out=tmp_path, variants=variants)
+        assert sorted(results.records[0]["phases"]) == sorted(phases)
+    assert results.computed == [] and len(results.reused) == 3
+
+
+def test_a_finished_phase_is_not_reused_for_other_physics(tmp_path: Path):
+    _bench(tmp_path)
+    heavier = mvc_envs.suites.parse({"name": "heavier", "tasks": {"PendulumXi-v0": {
+        "source": {"mass": 1.5}, "targets": {"hard": {"mass": 5.0}}}}})
+    with pytest.raises(ValueError, match=r"source was run with xi .*not .*'rod': 1.5"):
+        run_transfer(SPEC, heavier.task("PendulumXi-v0"), seeds=2, source_steps=100,
+                     target_steps=100, eval_every=50, eval_episodes=1, out=tmp_path)
+
+
+def test_a_custom_targets_phase_is_recorded_under_its_own_physics(tmp_path: Path):
+    heavier = mvc_envs.suites.parse({"name": "heavier", "tasks": {"PendulumXi-v0": {
+        "targets": {"hard": {"mass": 5.0}, "harder": {"mass": 2.0, "length": 2.0}}}}})
+    record = run_transfer(SPEC, heavier.task("PendulumXi-v0"), seeds=1, source_steps=100,
+                          target_steps=100, eval_every=50, eval_episodes=1, out=tmp_path).records[0]
+    # "hard" of this suite is not PendulumXi-Hard-v0 (mass 2): it is not recorded as that id,
+    # nor normalised by that id's random score; "harder" has Harder's physics and is.
+    assert record["phases"]["hard"]["env_id"] == "PendulumXi-v0"
+    assert record["phases"]["hard"]["xi"]["mass"] == {"rod": 5.0}
+    assert record["phases"]["harder"]["env_id"] == "PendulumXi-Harder-v0"
+    from mvc_bench.stats import task_scores
+
+    assert set(task_scores([record])[SPEC]) == {"PendulumXi-v0 → harder"}
