@@ -303,6 +303,13 @@ def _differences(saved: dict, given: dict) -> str:
                      if saved.get(k) != given.get(k))
 
 
+def _warn_without_buffer(model: Any, out: Path) -> None:
+    if not model.save_replay:
+        err_console.print(f"[yellow]note:[/] {out} was saved without its replay buffer "
+                          "(--save-buffer): the run goes on from an empty one, so it will not "
+                          "repeat an uninterrupted run", highlight=False)
+
+
 def _load_model(path: Path, env: Any, device: str) -> Any:
     from mvc_agent import MVC, CheckpointError
 
@@ -428,6 +435,8 @@ def train(
                         save_replay=save_buffer)
         except ValueError as exc:
             fail(str(exc))
+    if resume:
+        _warn_without_buffer(model, out)
     model.save_replay = model.save_replay or save_buffer
     _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes, f"train {env.spec.id}",
                          logdir=out / "tensorboard")
@@ -489,11 +498,13 @@ def transfer(
     else:
         model = _load_model(checkpoint, env, device)
         if seed is not None:
-            model.seed = model.run.seed = seed
+            model.set_random_seed(seed)
         model.prepare_transfer(keep_replay=keep_buffer)
         model.save_replay = save_buffer
         # A fresh run: the source's episodes stay in its own checkpoint.
         model.run.metrics, model.run.episodes = [], 0
+    if resume:
+        _warn_without_buffer(model, out)
     model.save_replay = model.save_replay or save_buffer
     _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes,
                          f"transfer {env.spec.id}", logdir=out / "tensorboard")

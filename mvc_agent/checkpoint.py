@@ -156,9 +156,11 @@ def save_checkpoint(
     }
     text = json.dumps(manifest, indent=2, sort_keys=True).encode()
     _write_atomic(directory / MANIFEST, lambda handle: handle.write(text))
-    for old in directory.glob("*.pt"):
-        if old.name not in hashes:
-            old.unlink(missing_ok=True)
+    # The files of earlier saves, and of saves a crash cut short; no other file is touched.
+    for pattern in ("state-*.pt", "replay-*.pt", ".state-*.pt.*.tmp", ".replay-*.pt.*.tmp"):
+        for old in directory.glob(pattern):
+            if old.name not in hashes:
+                old.unlink(missing_ok=True)
     write_metrics_csv(directory / METRICS, run.metrics)
     return directory
 

@@ -13,8 +13,10 @@
 
 `learn` also takes `eval_env`, `eval_every` and `eval_episodes`; every episode and evaluation
 goes into `model.metrics`, which the checkpoint stores and writes to `metrics.csv`.
-Episodes are reset with seeds derived from (seed, episode index), so a run continued from a
-checkpoint taken at an episode boundary repeats the uninterrupted run exactly. A first Ctrl-C
+Episodes are reset with seeds derived from (seed, episode index), so a run saved with its replay
+buffer (`save_replay=True`, the CLI's `--save-buffer`, and always on Ctrl-C) at an episode
+boundary and continued from that checkpoint repeats the uninterrupted run exactly; without the
+buffer it goes on from an empty one. A first Ctrl-C
 during `learn` finishes the current episode and returns (`model.interrupted` is then True); a
 second one stops after the current step.
 """
@@ -84,6 +86,12 @@ def env_xi(env: gym.Env) -> dict[str, Any]:
     """The resolved physics parameters of an `mvc_envs` env, or {} for other envs."""
     xi = getattr(env.unwrapped, "xi", None)
     return dict(xi) if isinstance(xi, dict) else {}
+
+
+def _check_one_env(env: Any) -> None:
+    if not isinstance(env, gym.Env):
+        raise ValueError(f"MVC trains on one gymnasium.Env, not a {type(env).__name__}; for several "
+                         "envs side by side, set n_envs in the config")
 
 
 def derived_seed(seed: int, stream: int, index: int) -> int:
@@ -202,6 +210,7 @@ class MVC:
 
         `transfer=True` also calls `prepare_transfer`, for SB3-style code that only knows set_env.
         """
+        _check_one_env(env)
         check_spaces(self._manifest_spaces(), env)
         if transfer:
             self.prepare_transfer()
@@ -232,6 +241,8 @@ class MVC:
         self,
         total_timesteps: int,
         callback: Callable[[StepInfo], bool | None] | None = None,
+        log_interval: int = 100,
+        tb_log_name: str = "MVC",
         reset_num_timesteps: bool = True,
         progress_bar: bool = False,
         *,
@@ -241,13 +252,23 @@ class MVC:
     ) -> MVC:
         """Run `total_timesteps` more env steps of Algorithm 1 on the current env.
 
-        `callback(info)` is called after every step; returning False stops. With
-        `eval_every > 0` the agent is evaluated at every multiple of it (step 0 included:
-        the zero-shot score of a transfer) and at the end. `progress_bar` is accepted for
-        SB3 compatibility; the CLI draws its own bar through `callback`.
+        SB3's signature: `callback(info)` is a function called after every step with a
+        `StepInfo`; returning False stops (SB3's `BaseCallback` objects are refused).
+        `log_interval`, `tb_log_name` and `progress_bar` are accepted and unused (metrics go
+        to `model.metrics`; the CLI draws its own bar and TensorBoard log through `callback`).
+        With `eval_every > 0` the agent is evaluated at every multiple of it (step 0 included:
+        the zero-shot score of a transfer) and at the end, on `eval_env`, which must not be the
+        env it trains on.
         """
         if total_timesteps < 0:
             raise ValueError(f"total_timesteps must be >= 0, got {total_timesteps}")
+        if callback is not None and not callable(callback):
+            raise ValueError(f"callback must be a function of a StepInfo, got {type(callback).__name__} "
+                             "(SB3's BaseCallback objects are not supported)")
+        if eval_env is not None and any(eval_env is e or eval_env.unwrapped is e.unwrapped
+                                        for e in self.envs):
+            raise ValueError("eval_env is the env MVC trains on: evaluating on it would cut its "
+                             "training episodes; pass another instance, e.g. gym.make of its id")
         if reset_num_timesteps:
             self.num_timesteps = 0
         if self.env is None:
@@ -307,18 +328,23 @@ class MVC:
         observation: np.ndarray,
         state: Any = None,
         episode_start: Any = None,
-        deterministic: bool = True,
+        deterministic: bool = False,
     ) -> tuple[np.ndarray, None]:
         """Actions for one observation (obs_dim,) or a batch (n, obs_dim), as SB3's `predict`.
 
-        `deterministic=False` adds exploration noise as training would now (same sigma, theta
-        and decay scale) from an OU process of its own, one per batch row, so predicting never
-        changes what training does next.
+        `deterministic=True` is the greedy policy the evaluations play
+        (`evaluation_policy(self.seed)`): a function of the observation, alone or in a batch.
+        `deterministic=False` (SB3's default) adds exploration noise as training would now (same
+        sigma, theta and decay scale) from an OU process of its own, one per batch row, so
+        predicting never changes what training does next.
         """
         obs = np.asarray(observation, dtype=np.float32)
         batch = obs[None] if obs.ndim == 1 else obs
-        action = self.agent.plan(batch, self._predict_generator).cpu()
-        if not deterministic:
+        if deterministic:  # a function of the observation: `evaluation_policy(self.seed)`'s
+            key = derived_seed(self.seed, PLAN_STREAM, 0)
+            action = self.agent.plan(batch, state_generators(key, batch)).cpu()
+        else:
+            action = self.agent.plan(batch, self._predict_generator).cpu()
             action = (action + self._predict_noise(len(batch))).clamp(-1.0, 1.0)
         env_action = self.agent.to_env_action(action)
         return (env_action[0] if obs.ndim == 1 else env_action), None
@@ -340,6 +366,14 @@ class MVC:
             process.steps = train.steps  # the training noise's current decay scale
             samples.append(process.sample(self._predict_generator))
         return torch.stack(samples)
+
+    def set_random_seed(self, seed: int) -> None:
+        """Reseed the run (SB3's method): the resets of its next episodes, the agent's generator
+        (noise, planner starts, minibatches, random warm-up) and `predict`'s, as a new run with
+        `seed` would have them."""
+        self.seed = self.run.seed = seed
+        self.agent.generator.manual_seed(seed)
+        self._predict_generator.manual_seed(derived_seed(seed, PLAN_STREAM, 1))
 
     def save_replay_buffer(self, path: str | Path) -> Path:
         """Save the replay buffer alone to the file `path` (Stable-Baselines3's method)."""
@@ -379,6 +413,7 @@ class MVC:
         model._start_time = time.time()
         model.env = None
         if env is not None:
+            _check_one_env(env)
             check_spaces(manifest, env)
             model.env = env
         model._make_envs()

@@ -300,3 +300,52 @@ def test_the_agent_plans_with_its_horizon_and_a_trained_agent_can_change_it():
     agent.reconfigure(MVCConfig(**{**vars(config), "planner_horizon": 1, "planner_bf16": False}))
     assert torch.allclose(agent.plan(obs, torch.Generator().manual_seed(5)), reference(1),
                           atol=1e-5)
+
+
+def test_greedy_predict_is_a_function_of_the_observation():
+    from mvc_agent.loop import evaluation_policy
+
+    model = MVC(short_env(), seed=3, config=MVCConfig(**TINY))
+    model.learn(40)
+    rng = np.random.default_rng(0)
+    o1, o2 = rng.normal(size=(2, 3)).astype(np.float32)
+    alone = [model.predict(o1, deterministic=True)[0] for _ in range(2)]
+    beside = model.predict(np.stack([o2, o1]), deterministic=True)[0][1]
+    np.testing.assert_allclose(alone[0], alone[1], rtol=0, atol=0)
+    np.testing.assert_allclose(beside, alone[0], rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(alone[0], evaluation_policy(model.agent, 3)(o1[None])[0], atol=1e-6)
+    # SB3's default is deterministic=False: exploration noise, which greedy calls do not see.
+    noisy = model.predict(o1)[0]
+    assert not np.allclose(noisy, alone[0])
+    np.testing.assert_allclose(model.predict(o1, deterministic=True)[0], alone[0], atol=0)
+
+
+def test_learn_takes_sb3s_signature_and_refuses_what_it_cannot_do():
+    from stable_baselines3.common.callbacks import CheckpointCallback
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    model = MVC(short_env(), seed=0, config=MVCConfig(**TINY))
+    model.learn(10, None, 4, "run", False)  # SB3's positional order, log_interval and name unused
+    assert model.agent.steps == 10
+    with pytest.raises(ValueError, match="SB3's BaseCallback objects are not supported"):
+        model.learn(5, callback=CheckpointCallback(10, "/tmp"))
+    with pytest.raises(ValueError, match="eval_env is the env MVC trains on"):
+        model.learn(5, eval_env=model.get_env(), eval_every=5, eval_episodes=1)
+    with pytest.raises(ValueError, match="one gymnasium.Env, not a DummyVecEnv; .*n_envs"):
+        model.set_env(DummyVecEnv([short_env]))
+    assert model.agent.steps == 10  # nothing ran
+
+
+def test_set_random_seed_reseeds_everything_a_new_run_would_draw():
+    # The noise, the planner's starts and the minibatches all come from the agent's generator:
+    # after set_random_seed(2), a seed-1 run draws the noise a seed-2 run draws.
+    def noise_after(model):
+        model.learn(5)
+        return model.agent.noises[0].x.clone()
+
+    reseeded = MVC(short_env(), seed=1, config=MVCConfig(**TINY))
+    reseeded.set_random_seed(2)
+    assert reseeded.seed == reseeded.run.seed == 2
+    seed_1 = noise_after(MVC(short_env(), seed=1, config=MVCConfig(**TINY)))
+    seed_2 = noise_after(MVC(short_env(), seed=2, config=MVCConfig(**TINY)))
+    assert torch.equal(noise_after(reseeded), seed_2) and not torch.equal(seed_1, seed_2)

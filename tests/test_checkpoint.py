@@ -43,7 +43,9 @@ def test_save_then_load_gives_identical_parameters_and_actions(tmp_path):
     state = torch.Generator().manual_seed(11).get_state()
     for m in (model, loaded):
         m._predict_generator.set_state(state)
-    assert np.array_equal(model.predict(obs)[0], loaded.predict(obs)[0])
+    assert np.array_equal(model.predict(obs)[0], loaded.predict(obs)[0])  # with noise
+    assert np.array_equal(model.predict(obs, deterministic=True)[0],
+                          loaded.predict(obs, deterministic=True)[0])
     assert loaded.agent.steps == 30 and loaded.run.episodes == 1
     assert len(loaded.agent.replay) == 30
     assert torch.equal(loaded.agent.replay.obs[:30], model.agent.replay.obs[:30])
@@ -217,3 +219,24 @@ def test_a_replay_buffer_file_that_does_not_fit_is_refused(tmp_path):
     with pytest.raises(CheckpointError, match="is not an MVC replay buffer"):
         cart.load_replay_buffer(tmp_path / "foreign.pt")
     assert len(cart.agent.replay) == 0
+
+
+def test_a_save_removes_only_the_files_of_earlier_saves(tmp_path):
+    model = MVC(gym.make("PendulumXi-v0", max_episode_steps=20), seed=0, config=TINY)
+    model.learn(20)
+    run = tmp_path / "run"
+    run.mkdir()
+    mine = [run / "replay_buffer.pt", run / "notes.pt", run / ".state-cut.pt.0123abcd.tmp.keep"]
+    for path in mine:
+        path.write_bytes(b"mine")
+    model.save_replay = True
+    model.save(run)
+    first = set(p.name for p in run.iterdir())
+    (run / ".state-0000000020-deadbeef.pt.0a1b2c3d.tmp").write_bytes(b"cut short")  # a crash
+    model.learn(20)
+    model.save(run)
+    after = set(p.name for p in run.iterdir())
+    assert all(path.read_bytes() == b"mine" for path in mine)  # not ours: kept
+    assert not any(name.endswith(".tmp") for name in after)
+    ours = {n for n in after if n.startswith(("state-", "replay-"))}
+    assert len(ours) == 2 and ours.isdisjoint(first)  # the earlier save's files are gone

@@ -248,6 +248,8 @@ def test_resume_goes_on_with_the_runs_own_seed_config_and_target(source, tiny, t
     result = mvc(*train, "--steps", 4, "--resume")
     assert result.exit_code == 0, result.output
     assert read_manifest(tmp_path / "run")["counters"]["steps"] == 4
+    # Saved without --save-buffer: it goes on, and says it will not repeat an uninterrupted run.
+    assert "saved without its replay buffer" in " ".join(result.output.split())
 
 
 def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
