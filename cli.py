@@ -205,6 +205,9 @@ def _agent_env(env_id: str, variant: str | None, xi: list[str] | None) -> Any:
         params = {}
     except ValueError as exc:
         fail(str(exc))
+    if env_id not in gym.registry:
+        fail(f"unknown env id {env_id!r}; `mvc envs` lists the Xi ids (any registered Gymnasium "
+             "id works too)")
     try:
         env = make_env(env_id, variant, params)
     except (ValueError, gym.error.Error) as exc:
@@ -690,6 +693,10 @@ def bench(
         fail(f"--backend must be local or ray, not {backend!r}")
     if seeds < 1:
         fail(f"--seeds must be at least 1, got {seeds}")
+    _check_positive("--target-steps", target_steps)
+    _check_positive("--eval-episodes", eval_episodes)
+    if eval_every is not None:
+        _check_positive("--eval-every", eval_every)
     _check_writable("--out", out)
     _torch_setup(threads)
     if source_from is None and source_steps < 1:

@@ -32,6 +32,9 @@ SMALL_RUN = ["--env", "PendulumXi-v0", "--source-steps", "100", "--target-steps"
     (["--agent", "sb3:PPO", "--eval-every", "2048", "--source-steps", "2048", "--target-steps",
       "3000"], "the target budget (3000) must be a multiple of it"),
     (["--agent", TINY, "--backend", "spark"], "--backend must be local or ray"),
+    (["--agent", TINY, "--target-steps", "0"], "--target-steps must be a positive number, got 0"),
+    (["--agent", TINY, "--eval-every", "0"], "--eval-every must be a positive number, got 0"),
+    (["--agent", TINY, "--eval-episodes", "0"], "--eval-episodes must be a positive number"),
     (["--agent", TINY, "--source-from", "nowhere"], "--source-from: no checkpoint in nowhere"),
 ])
 def test_bad_input_is_one_clear_line_exit_2_and_nothing_written(tmp_path: Path, args, message):
