@@ -5,9 +5,9 @@
 # every run below had. The runs below that do not name the decay had the 8000-step decay of
 # `pendulum-short` (`--set noise_decay_steps=8000` repeats them). The paper's decay gave 527.7,
 # 9339.4 and 9351.3 at 30000 steps on seeds 0-2 on the AMX machine, against 4869.2, 9332.2 and
-# 8444.8 with the 8000-step decay, and 5723.1 and 9353.7 on seeds 0 and 1 of an AMD EPYC, against
-# 3789.8 and 1857.0: 3 of 5 runs above 9000 against 1 of 6 (mean 6859.0 against 5509.0), higher
-# on 4 of 5 seeds run on the same CPU. The paper's
+# 8444.8 with the 8000-step decay, and 5723.1, 9353.7 and 9345.6 on seeds 0-2 of an AMD EPYC,
+# against 3789.8, 1857.0 and 4761.0: 4 of 6 runs above 9000 against 1 of 6, higher on 5 of 6
+# seeds run on the same CPU. The paper's
 # values train the models 2 steps every 40 env steps, which over a 30000-step run is 1500 model
 # updates.
 # Measured (benchmarks/learning_check.py --env InvertedDoublePendulumXi-v0 --config
@@ -29,5 +29,7 @@
 # 4850.2, 838.4, 8309.8 against 3789.8, 1857.0, 4761.0 at 30000 steps on seeds 0-2 (mean 4666.1
 # against 3469.3, P = 0.67 [0.00, 1.00]). On that CPU the preset itself ends lower than on the
 # AMX machine above, on all three seeds: another fp32 rounding order, the same code.
+# Not taken: value_n_step 10 with the paper's decay (the `invertedpendulum` preset as it is), on
+# the AMD EPYC: 5791.4, 290.2, 9002.9 on seeds 0-2 against 5723.1, 9353.7, 9345.6 (P = 0.22).
 base: invertedpendulum
 value_n_step: 1
