@@ -146,3 +146,17 @@ def test_a_custom_targets_phase_is_recorded_under_its_own_physics(tmp_path: Path
     from mvc_bench.stats import task_scores
 
     assert set(task_scores([record])[SPEC]) == {"PendulumXi-v0 → harder"}
+
+
+def test_a_finished_phase_is_not_reused_for_other_agent_settings_or_another_source(tmp_path):
+    _bench(tmp_path / "a")
+    with pytest.raises(ValueError, match="was run with agent settings .*'kwargs': {}.*'sigma': 0.5"):
+        run_transfer(SPEC, TASK, seeds=2, source_steps=100, target_steps=100, eval_every=50,
+                     eval_episodes=1, out=tmp_path / "a", agent_kwargs={"sigma": 0.5})
+    run_transfer(SPEC, TASK, seeds=1, source_steps=100, target_steps=100, eval_every=50,
+                 eval_episodes=1, out=tmp_path / "b", agent_kwargs=None)
+    given = {"seeds": 1, "source_steps": 0, "target_steps": 100, "eval_every": 50,
+             "eval_episodes": 1}
+    run_transfer(SPEC, TASK, out=tmp_path / "g", source_from=tmp_path / "a", **given)
+    with pytest.raises(ValueError, match=r"source was run with source_from .*a/.*not .*b/"):
+        run_transfer(SPEC, TASK, out=tmp_path / "g", source_from=tmp_path / "b", **given)

@@ -94,6 +94,11 @@ def test_transfer_to_a_variant_then_eval_as_json(source, tmp_path):
     report = json.loads(result.output)
     assert report["env_id"] == "PendulumXi-Harder-v0" and len(report["returns"]) == 2
     assert report["mean"] == pytest.approx(sum(report["returns"]) / 2)
+    # The same protocol as learn's evaluations: the run's seed and one episode give the return
+    # the run recorded after its last step.
+    result = mvc("eval", out, "--episodes", 1, "--seed", 1, "--json")
+    last = float(lines[-1].split(",")[7])
+    assert json.loads(result.output)["returns"] == [pytest.approx(last, rel=1e-12)]
     # The variant is relative to the env the run started from.
     result = mvc("eval", out, "--variant", "hard", "--episodes", 1, "--json")
     assert json.loads(result.output)["env_id"] == "PendulumXi-Hard-v0"

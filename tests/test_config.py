@@ -30,6 +30,32 @@ def test_defaults_and_presets_validate():
         load_config(name)
 
 
+def test_the_paper_preset_is_the_defaults_and_holds_the_papers_values():
+    paper = load_config("paper")
+    assert paper == MVCConfig()
+    expected = {
+        "gamma": 0.99, "transition_hidden": [512, 512], "reward_hidden": [512, 512],
+        "termination_hidden": [512, 512], "value_hidden": [256, 256, 128, 128],
+        "model_lr": 1e-3, "value_lr": 1e-4, "tau": 0.001, "value_td": "online",
+        "value_updates_per_step": 2, "model_train_every": 40, "model_updates": 2,
+        "model_batch_size": 512, "buffer_size": 1_000_000, "planner_starts": 200,
+        "planner_lr": 0.1, "k_initial": 0, "k_increase_every": 150_000, "k_max": 10,
+        "transfer_k": 10, "termination": "auto", "noise_sigma": 0.15,
+        "noise_decay_steps": 1_000_000, "planner_horizon": 1, "value_n_step": 1,
+        "value_expectile": 0.5, "normalise": False, "n_envs": 1}
+    assert {name: getattr(paper, name) for name in expected} == expected
+
+
+def test_the_short_run_presets_change_only_what_they_document():
+    paper = load_config("paper")
+    short = dataclasses.replace(paper, value_td="replay", value_batch_size=256, value_lr=1e-3,
+                                tau=0.005, noise_decay_steps=8000, buffer_size=100_000)
+    assert load_config("pendulum-short") == short
+    assert load_config("halfcheetah") == dataclasses.replace(
+        short, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
+        k_initial=3, transfer_k=3, noise_decay_steps=20000)
+
+
 @pytest.mark.parametrize("field", FIELDS, ids=[f.name for f in FIELDS])
 def test_a_wrong_type_names_the_field_the_type_and_the_value(field):
     value = wrong_type(HINTS[field.name])

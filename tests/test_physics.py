@@ -294,3 +294,22 @@ def test_inputs_mujoco_cannot_build_are_value_errors_that_name_them():
     assert gym.make("PendulumXi-v0", gravity=np.array(-5.0)).unwrapped.model.opt.gravity[2] == -5.0
     assert gym.make("ReacherXi-Hard-v0", mass=0.1, density=None).unwrapped.xi["mass"] == \
         gym.make("ReacherXi-v0", mass=0.1).unwrapped.xi["mass"]
+
+
+def test_a_geoms_friction_at_its_own_value_keeps_its_contacts_as_they_were():
+    # Hopper's foot has condim 1 and friction 2, the floor condim 3: their contact has condim 3.
+    # A per-geom friction raises the foot's priority, so its condim must rise with it; at the
+    # foot's own friction the contacts, and so the rollout, are then the default ones exactly.
+    def rollout(env):
+        env.reset(seed=0)
+        rng = np.random.default_rng(0)
+        return np.array([env.step(rng.uniform(-1, 1, 3).astype(np.float32))[0] for _ in range(100)])
+
+    default = gym.make("HopperXi-v0")
+    edited = gym.make("HopperXi-v0", friction={"foot_geom": 2.0})
+    assert default.unwrapped.model.geom("foot_geom").condim[0] == 1
+    assert edited.unwrapped.model.geom("foot_geom").condim[0] == 3
+    assert edited.unwrapped.model.geom("foot_geom").priority[0] > 0
+    np.testing.assert_array_equal(rollout(default), rollout(edited))
+    lower = rollout(gym.make("HopperXi-v0", friction={"foot_geom": 0.2}))
+    assert not np.array_equal(rollout(default), lower)

@@ -24,6 +24,8 @@ def test_schedule_kinds():
     assert run(Schedule("constant", 1.0, 0.0, 2.0, std=0.5), 5) == [1.0] * 6
     walk = run(Schedule("random_walk", 1.0, 0.0, 2.0, std=0.3), 50)
     assert min(walk) >= 0.0 and max(walk) <= 2.0 and len(set(walk)) > 10
+    steps = np.diff(walk)  # a walk: small steps of both signs, not fresh uniform draws
+    assert np.abs(steps).max() < 4 * 0.3 and (steps > 0).sum() > 10 and (steps < 0).sum() > 10
     up = run(Schedule("drift_pos", 0.0, -1.0, 1.0, std=0.2), 40)
     assert all(b >= a for a, b in itertools.pairwise(up)) and up[-1] == 1.0
     down = run(Schedule("drift_neg", 0.0, -1.0, 1.0, std=0.2), 40)
@@ -32,7 +34,9 @@ def test_schedule_kinds():
     drops = [i for i, (a, b) in enumerate(itertools.pairwise(cyc)) if b < a]
     assert drops and all(cyc[i + 1] == 0.0 for i in drops)  # back to start, never below it
     cneg = run(Schedule("cyclic_neg", 0.0, -1.0, 1.0, std=0.3), 60)
-    assert max(cneg) == 0.0 and min(cneg) > -1.0
+    rises = [i for i, (a, b) in enumerate(itertools.pairwise(cneg)) if b > a]
+    assert len(rises) >= 3 and all(cneg[i + 1] == 0.0 for i in rises)  # back to start, never above
+    assert max(cneg) == 0.0 and -1.0 <= min(cneg) < -0.5
     uni = run(Schedule("uniform", 0.0, -1.0, 1.0), 50)
     assert -1.0 <= min(uni[1:]) and max(uni[1:]) <= 1.0 and len(set(uni)) == 51
     # Same generator state, same values.

@@ -53,8 +53,10 @@ def test_normalised_scores_put_random_at_0_and_the_reference_at_100():
     assert stats.normalise(refs["random"]["HalfCheetahXi-v0"], "HalfCheetahXi-v0") == 0.0
     with pytest.raises(ValueError, match="no random and reference scores for CartPole-v1"):
         stats.normalise(1.0, "CartPole-v1")
-    assert set(refs["reference"]) == {"PendulumXi-v0", "ReacherXi-v0", "InvertedPendulumXi-v0",
-                                      "InvertedDoublePendulumXi-v0", "HalfCheetahXi-v0"}
+    # The best source score of MVC, DDPG and TRPO per env in the paper's Table 3, typed in.
+    assert refs["reference"] == {"PendulumXi-v0": -110.9, "ReacherXi-v0": -14.1,
+                                 "InvertedPendulumXi-v0": 1000.0,
+                                 "InvertedDoublePendulumXi-v0": 9354.3, "HalfCheetahXi-v0": 4273.4}
     assert len(refs["random"]) == 15
 
 
