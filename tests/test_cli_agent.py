@@ -146,6 +146,16 @@ def test_demo_prints_what_the_library_pipeline_measures(tmp_path, tiny):
     for name, env_id, steps, value in demo.rows():
         row = next(line for line in lines if f" {name} " in line)
         assert [c.strip() for c in row.split("│")[1:5]] == [name, env_id, str(steps), f"{value:.1f}"]
+    # And each number is the evaluation its run recorded: the source's at steps 0 and 40 on
+    # the source env, the target's at steps 0 (zero-shot) and 20 on the Harder variant.
+    recorded = []
+    for phase, env_id, last in (("source", "PendulumXi-v0", "40"),
+                                ("transfer", "PendulumXi-Harder-v0", "20")):
+        rows = [line.split(",") for line in (tmp_path / "cli" / phase / "metrics.csv")
+                .read_text().splitlines()[1:] if line.startswith("eval,")]
+        assert [(r[2], r[9]) for r in rows] == [("0", env_id), (last, env_id)]
+        recorded += [float(r[7]) for r in rows]
+    assert [f"{v:.1f}" for v in recorded] == [f"{row[3]:.1f}" for row in demo.rows()]
 
 
 def test_help_shows_every_option_with_its_whole_text_and_default_at_80_columns():

@@ -187,10 +187,14 @@ def test_randomized_xi_edits_the_live_model_when_it_can():
         assert model.body("pole").mass[0] == pytest.approx(draw["mass.pole"], rel=1e-12)
     stretched = RandomizedXi(gym.make("InvertedPendulumXi-v0"), {"length": Uniform(0.4, 0.8)})
     model = stretched.unwrapped.model
-    stretched.reset(seed=0)
-    assert stretched.unwrapped.model is not model  # a length needs a recompile
-    data = mujoco.MjData(stretched.unwrapped.model)
-    assert data.qpos.shape == (2,)
+    for seed in (0, 1):
+        draw = stretched.reset(seed=seed)[1]["xi"]["length"]
+        assert stretched.unwrapped.model is not model  # a length needs a recompile
+        model = stretched.unwrapped.model
+        # The rebuilt pole is the drawn length: a capsule of half-length draw / 2.
+        assert stretched.unwrapped.xi["length"]["pole"] == pytest.approx(draw, rel=1e-9)
+        assert model.geom("cpole").size[1] == pytest.approx(draw / 2, rel=1e-9)
+    assert mujoco.MjData(model).qpos.shape == (2,)
 
 
 def test_xi_observation_follows_changes_within_an_episode():
