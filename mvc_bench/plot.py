@@ -18,6 +18,24 @@ def _phases(records: list[dict[str, Any]]) -> list[str]:
     return ["source", *targets]
 
 
+def curve_bands(records: list[dict[str, Any]], phase: str
+                ) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
+    """What a phase's panel draws per agent: (steps, mean, std over seeds, seeds) of the
+    evaluation curves of the records that ran it."""
+    bands = {}
+    for agent in sorted({rec["agent"]["spec"] for rec in records}):
+        curves = [rec["phases"][phase]["curve"] for rec in records
+                  if rec["agent"]["spec"] == agent and phase in rec["phases"]]
+        if not curves:
+            continue
+        # Seeds share the schedule; cut to the shortest in case a schedule changed.
+        length = min(len(c) for c in curves)
+        steps = np.array([p["step"] for p in curves[0][:length]])
+        values = np.array([[p["mean"] for p in c[:length]] for c in curves])
+        bands[agent] = (steps, values.mean(axis=0), values.std(axis=0), len(curves))
+    return bands
+
+
 def plot_env(records: list[dict[str, Any]], path: Path) -> Path:
     """Draw the curves of one env's run records to the PNG ``path``."""
     import matplotlib
@@ -30,18 +48,13 @@ def plot_env(records: list[dict[str, Any]], path: Path) -> Path:
                                                        PANEL_INCHES[1]), dpi=DPI, squeeze=False)
     agents = sorted({rec["agent"]["spec"] for rec in records})
     for ax, phase in zip(axes[0], phases, strict=True):
+        bands = curve_bands(records, phase)
         for index, agent in enumerate(agents):
-            curves = [rec["phases"][phase]["curve"] for rec in records
-                      if rec["agent"]["spec"] == agent and phase in rec["phases"]]
-            if not curves:
+            if agent not in bands:
                 continue
-            # Seeds share the schedule; cut to the shortest in case a schedule changed.
-            length = min(len(c) for c in curves)
-            steps = np.array([p["step"] for p in curves[0][:length]])
-            values = np.array([[p["mean"] for p in c[:length]] for c in curves])
-            mean, std = values.mean(axis=0), values.std(axis=0)
+            steps, mean, std, n = bands[agent]
             color = f"C{index}"
-            ax.plot(steps, mean, color=color, label=f"{agent} (n={len(curves)})")
+            ax.plot(steps, mean, color=color, label=f"{agent} (n={n})")
             ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
         ax.set_title(phase)
         ax.set_xlabel("env steps")

@@ -68,6 +68,20 @@ def test_plot_writes_one_panel_per_phase(results_dir: Path, tmp_path: Path):
     assert result.exit_code == 0, result.output
     # Three panels (source, hard, harder) of 450 x 350 pixels each.
     assert _png_size(tmp_path / "PendulumXi-v0.png") == (1350, 350)
+    # What each panel draws: the mean and std over both seeds of each evaluation, by hand.
+    from mvc_bench.plot import curve_bands
+    from mvc_bench.store import load_records
+
+    records = load_records(results_dir)
+    for phase in ("source", "hard", "harder"):
+        steps, mean, std, n = curve_bands(records, phase)[TINY]
+        curves = [store.read_json(results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent"
+                                  / f"seed_{seed}" / phase / "metrics.json")["curve"]
+                  for seed in (0, 1)]
+        values = np.array([[p["mean"] for p in c] for c in curves])
+        assert n == 2 and list(steps) == [p["step"] for p in curves[0]]
+        np.testing.assert_array_equal(mean, values.mean(axis=0))
+        np.testing.assert_array_equal(std, values.std(axis=0))
 
 
 def _by_hand(results_dir: Path, variant: str, fraction: float) -> list[str]:
