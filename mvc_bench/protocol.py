@@ -182,8 +182,12 @@ def _check_reusable(run: RunSpec, phase: str, pdir: Path, metrics: dict[str, Any
         env.close()
     if phase == SOURCE:
         now["source_from"] = None if run.source_from is None else str(source_checkpoint(run))
+    import mvc_envs
+
     for key, value in now.items():
-        if metrics.get(key) != value:
+        agree = (mvc_envs.same_physics(metrics.get(key), value) if key == "xi"
+                 else metrics.get(key) == value)
+        if not agree:
             raise ValueError(f"{pdir} was run with {key} {metrics.get(key)!r}, not {value!r}; "
                              "use another --out directory")
 

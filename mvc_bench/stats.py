@@ -74,19 +74,12 @@ def normaliser(env_id: str, base_id: str) -> tuple[float, float] | None:
 
 
 def registered_physics(env_id: str, xi: dict[str, Any] | None) -> bool:
-    """Whether a phase ran ``env_id`` with the physics it is registered with (to 1e-9), which its
-    random score was measured on; a phase of another physics (a custom suite's target) is not
-    normalised by it."""
-    if xi is None:
-        return True
-    registered = _default_xi(env_id)
-    if registered is None:
-        return True
+    """Whether a phase ran ``env_id`` with the physics it is registered with
+    (``mvc_envs.same_physics``), which its random score was measured on; a phase of another
+    physics (a custom suite's target) is not normalised by it."""
     import mvc_envs
 
-    a, b = mvc_envs.flatten_xi(xi), mvc_envs.flatten_xi(registered)
-    return a.keys() == b.keys() and all(
-        np.allclose(a[k], b[k], rtol=1e-9, atol=0.0) for k in a)
+    return mvc_envs.same_physics(xi, _default_xi(env_id))
 
 
 @cache

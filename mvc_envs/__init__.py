@@ -35,7 +35,7 @@ from mvc_envs.wrappers import (
     XiObservation,
     make_vec,
 )
-from mvc_envs.xi import PARAMETERS, flatten_xi, parse_xi, unflatten_xi
+from mvc_envs.xi import PARAMETERS, flatten_xi, parse_xi, same_physics, unflatten_xi
 
 __all__ = [
     "ENVS",
@@ -50,6 +50,7 @@ __all__ = [
     "flatten_xi",
     "make_vec",
     "parse_xi",
+    "same_physics",
     "reference_id",
     "register_envs",
     "suites",

@@ -219,6 +219,17 @@ def flatten_xi(xi: Mapping[str, Any]) -> dict[str, Any]:
     return flat
 
 
+def same_physics(a: Mapping[str, Any] | None, b: Mapping[str, Any] | None,
+                 rtol: float = 1e-9) -> bool:
+    """Whether two resolved xi agree on every entry both hold (to ``rtol``). Entries only one
+    holds (a parameter one version reads back and another refuses) say nothing of the physics;
+    ``None`` (an env without settable physics) agrees with anything."""
+    if a is None or b is None:
+        return True
+    a, b = flatten_xi(a), flatten_xi(b)
+    return all(np.allclose(a[k], b[k], rtol=rtol, atol=0.0) for k in a.keys() & b.keys())
+
+
 def merge_xi(base: Mapping[str, Any], update: Mapping[str, Any]) -> dict[str, Any]:
     """Combine two requests; ``update`` wins, entry by entry for mapping forms."""
     merged = {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in base.items()}

@@ -313,3 +313,15 @@ def test_a_geoms_friction_at_its_own_value_keeps_its_contacts_as_they_were():
     np.testing.assert_array_equal(rollout(default), rollout(edited))
     lower = rollout(gym.make("HopperXi-v0", friction={"foot_geom": 0.2}))
     assert not np.array_equal(rollout(default), lower)
+
+
+def test_same_physics_compares_the_entries_both_hold():
+    from mvc_envs import same_physics
+
+    pend = gym.make("PendulumXi-v0").unwrapped.xi
+    assert same_physics(pend, {**pend, "mass": {"rod": 1.0 + 1e-12}})
+    assert not same_physics(pend, {**pend, "mass": {"rod": 1.0 + 1e-6}})
+    assert not same_physics(pend, gym.make("PendulumXi-Hard-v0").unwrapped.xi)
+    # An entry one side lacks (a parameter an older version read back) is not a difference.
+    assert same_physics({**pend, "friction": {"rod": 1.0}}, pend)
+    assert same_physics(None, pend) and same_physics(pend, None)
