@@ -239,8 +239,6 @@ def _check_positive(name: str, value: int) -> None:
 def _check_schedule(steps: int, eval_every: int, eval_episodes: int) -> None:
     _check_positive("--steps", steps)
     _check_positive("--eval-episodes", eval_episodes)
-    if eval_every < 0:
-        fail(f"--eval-every must be >= 0, got {eval_every}")
 
 
 def _check_writable(flag: str, path: Path, directory: bool = True) -> None:
@@ -332,6 +330,8 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
     remaining = steps - model.agent.steps
     if eval_every == 0:  # --eval-every 0: at the start and the end of the phase only
         eval_every = steps
+    elif eval_every < 0:  # as RL Zoo's --eval-freq -1: no evaluation
+        eval_every = 0
     if remaining <= 0:
         console.print(f"{label}: already at {model.agent.steps} of {steps} steps; nothing to do")
         return
@@ -403,7 +403,7 @@ def train(
              "env's task preset (presets/<task>.yaml) if there is one, else the paper's values.")] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(
-        help="Evaluate every N steps (0: at the start and the end only).")] = 5000,
+        help="Evaluate every N steps (0: at the start and the end only; -1: never).")] = 5000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
     save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
     resume: Annotated[bool, typer.Option("--resume", help="Continue the run saved in --out.")] = False,
@@ -458,7 +458,8 @@ def transfer(
     seed: Annotated[int | None, typer.Option(help="Random seed; default: the checkpoint's.")] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(
-        help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only).")] = 1000,
+        help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only; "
+             "-1: never).")] = 1000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
     save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
     keep_buffer: Annotated[bool, typer.Option(

@@ -66,7 +66,7 @@ def test_train_progress_keeps_steps_rate_and_eta_at_80_columns(tiny, tmp_path):
     import re
 
     result = runner.invoke(app, ["train", "PendulumXi-v0", "--steps", 30, "--config", str(tiny),
-                                 "--out", str(tmp_path / "run"), "--eval-every", 0,
+                                 "--out", str(tmp_path / "run"), "--eval-every", -1,
                                  "--eval-episodes", 1], env={**ENV, "COLUMNS": "80"})
     assert result.exit_code == 0, result.output
     lines = result.output.splitlines()
@@ -110,7 +110,7 @@ def test_transfer_keeps_the_source_buffer_only_with_keep_buffer(source, tmp_path
 
     out = tmp_path / "hard"
     result = mvc("transfer", source, "--variant", "hard", "--steps", 30, "--out", out,
-                 "--eval-every", 0, "--eval-episodes", 1, "--save-buffer",
+                 "--eval-every", -1, "--eval-episodes", 1, "--save-buffer",
                  *(["--keep-buffer"] if keep else []))
     assert result.exit_code == 0, result.output
     assert len(MVC.load(out).agent.replay) == (220 + 30 if keep else 30)
@@ -118,7 +118,7 @@ def test_transfer_keeps_the_source_buffer_only_with_keep_buffer(source, tmp_path
 
 def test_keep_buffer_from_a_checkpoint_saved_without_one_is_refused(tiny, tmp_path):
     result = mvc("train", "PendulumXi-v0", "--steps", 10, "--config", tiny, "--out",
-                 tmp_path / "bare", "--eval-every", 0, "--eval-episodes", 1)
+                 tmp_path / "bare", "--eval-every", -1, "--eval-episodes", 1)
     assert result.exit_code == 0, result.output
     result = mvc("transfer", tmp_path / "bare", "--variant", "hard", "--steps", 10, "--out",
                  tmp_path / "t", "--keep-buffer")
@@ -128,7 +128,7 @@ def test_keep_buffer_from_a_checkpoint_saved_without_one_is_refused(tiny, tmp_pa
 
 def test_transfer_by_env_id_and_xi(source, tmp_path):
     result = mvc("transfer", source, "PendulumXi-v0", "--xi", "mass=1.5", "--steps", 10,
-                 "--out", tmp_path / "xi", "--eval-every", 0, "--eval-episodes", 1)
+                 "--out", tmp_path / "xi", "--eval-every", -1, "--eval-episodes", 1)
     assert result.exit_code == 0, result.output
     assert read_manifest(tmp_path / "xi")["xi"]["mass"] == {"rod": 1.5}
 
@@ -271,7 +271,7 @@ def test_resume_goes_on_with_the_runs_own_seed_config_and_target(source, tiny, t
 def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     out = tmp_path / "run"
     cmd = [sys.executable, "-m", "cli", "train", "PendulumXi-v0", "--steps", "100000",
-           "--config", str(tiny), "--out", str(out), "--eval-every", "0", "--eval-episodes", "1"]
+           "--config", str(tiny), "--out", str(out), "--eval-every", "-1", "--eval-episodes", "1"]
     env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, cwd=Path(__file__).parents[1])
@@ -288,7 +288,7 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     assert manifest["has_replay"]  # needed to resume exactly
     assert steps > 0 and steps % 200 == 0  # the episode in progress was finished first
     result = mvc("train", "PendulumXi-v0", "--steps", steps + 30, "--config", tiny, "--out", out,
-                 "--resume", "--eval-every", "0", "--eval-episodes", "1")
+                 "--resume", "--eval-every", "-1", "--eval-episodes", "1")
     assert result.exit_code == 0, result.output
     assert read_manifest(out)["counters"]["steps"] == steps + 30
 
@@ -370,11 +370,11 @@ def test_target_env_rule():
 def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
     harder = tmp_path / "harder"
     assert mvc("transfer", source, "--variant", "harder", "--steps", 5, "--out", harder,
-               "--eval-every", 0, "--eval-episodes", 1).exit_code == 0
+               "--eval-every", -1, "--eval-episodes", 1).exit_code == 0
     # --xi without ENV_ID perturbs the env the run started from, for both commands.
     again = tmp_path / "again"
     result = mvc("transfer", harder, "--xi", "mass=1.5", "--steps", 5, "--out", again,
-                 "--eval-every", 0, "--eval-episodes", 1)
+                 "--eval-every", -1, "--eval-episodes", 1)
     assert result.exit_code == 0, result.output
     manifest = read_manifest(again)
     assert (manifest["env_id"], manifest["xi"]["mass"], manifest["xi"]["length"]) == (
@@ -407,12 +407,15 @@ def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
 def test_train_without_config_takes_the_tasks_preset_and_says_which(tmp_path, env_id, preset):
     from mvc_agent import load_config
 
-    result = mvc("train", env_id, "--steps", 3, "--eval-every", 0, "--eval-episodes", 1,
+    result = mvc("train", env_id, "--steps", 3, "--eval-every", -1, "--eval-episodes", 1,
                  "--out", tmp_path / "run")
     assert result.exit_code == 0, result.output
     said = f"the {preset} preset for {env_id}" if preset else f"the paper's values (no preset for {env_id})"
     assert said in " ".join(result.output.split())
     assert read_manifest(tmp_path / "run")["config"] == load_config(preset).to_dict()
+    # --eval-every -1: no evaluation at all (an episode of HalfCheetah takes a minute to plan).
+    assert not any(line.startswith("eval,") for line in
+                   (tmp_path / "run" / "metrics.csv").read_text().splitlines())
 
 
 def _scalars(logdir: Path) -> dict[str, list[tuple[int, float]]]:
