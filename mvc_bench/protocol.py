@@ -171,6 +171,8 @@ def _env_id(task: Any, variant: str | None, env: gym.Env) -> str:
 def _check_reusable(run: RunSpec, phase: str, pdir: Path, metrics: dict[str, Any]) -> None:
     """A finished phase is reused only for the same agent, env, physics and source checkpoint;
     ``ValueError`` naming what differs otherwise."""
+    import mvc_envs
+
     if metrics["agent"] != run.agent.to_record():
         raise ValueError(f"{pdir} was run with agent settings {metrics['agent']}, not "
                          f"{run.agent.to_record()}; use another --out directory")
@@ -182,8 +184,6 @@ def _check_reusable(run: RunSpec, phase: str, pdir: Path, metrics: dict[str, Any
         env.close()
     if phase == SOURCE:
         now["source_from"] = None if run.source_from is None else str(source_checkpoint(run))
-    import mvc_envs
-
     for key, value in now.items():
         agree = (mvc_envs.same_physics(metrics.get(key), value) if key == "xi"
                  else metrics.get(key) == value)
