@@ -284,9 +284,9 @@ def _check_resumed(model: Any, out: Path, env: Any, phase: str, seed: int | None
         fail(f"--resume: {out} is a {model.agent.phase} run, not a {phase} run")
     if run.env_id != env.spec.id:
         fail(f"--resume: {out} runs on {run.env_id}, not on {env.spec.id}")
-    if run.xi != env_xi(env):
-        import mvc_envs
+    import mvc_envs
 
+    if not mvc_envs.same_physics(run.xi, env_xi(env)):
         saved, given = mvc_envs.flatten_xi(run.xi), mvc_envs.flatten_xi(env_xi(env))
         fail(f"--resume: {out} runs with other physics: {_differences(saved, given)}; "
              "drop --xi and --variant, or name the run's own")
@@ -300,8 +300,7 @@ def _check_resumed(model: Any, out: Path, env: Any, phase: str, seed: int | None
 def _differences(saved: dict, given: dict) -> str:
     """The entries where two flat dicts differ: ``name is saved, not given``."""
     return ", ".join(f"{k} is {_num(saved.get(k))}, not {_num(given.get(k))}"
-                     for k in sorted(set(saved) | set(given), key=list({**saved, **given}).index)
-                     if saved.get(k) != given.get(k))
+                     for k in {**saved, **given} if saved.get(k) != given.get(k))
 
 
 def _warn_without_buffer(model: Any, out: Path) -> None:
@@ -632,7 +631,6 @@ def demo(
     from mvc_agent.demo import run_demo
 
     if out is not None:
-        _check_writable("--out", out)
         for d in (out / "source", out / "transfer"):
             _check_out(d, False, overwrite)
     try:
