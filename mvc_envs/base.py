@@ -77,7 +77,7 @@ class XiParameters:
 
     def _compile(self, request: dict[str, Any]) -> mujoco.MjModel:
         self.mj_spec, model, self._xi = build_model(self.fullpath, self.physics, request, self.env_id)
-        self._xi_stale = ()
+        self._xi_stale: set[str] = set()
         self.xi_version += 1
         self._xi_checked = self._check(request)
         self.adapt_task(model)
@@ -94,12 +94,12 @@ class XiParameters:
     @property
     def xi(self) -> dict[str, Any]:
         """The full, resolved physics parameters this env simulates (JSON-serialisable)."""
-        stale = getattr(self, "_xi_stale", ())
+        stale = self._xi_stale
         if stale:  # live edits since the last read: read those parameters back from the model
             facts = model_facts(self.fullpath, self.physics)
             self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
                                     params=stale, volumes=self._volumes))
-            self._xi_stale = ()
+            self._xi_stale = set()
         return _copy(self._xi)
 
     @property
@@ -133,10 +133,10 @@ class XiParameters:
         editor.apply(checked)
         # ``xi`` reads back, when next asked, what a live edit can change (a mass changes the
         # density too): a change within an episode does not pay for a read nobody makes.
-        stale = set(getattr(self, "_xi_stale", ())).union(p for p in checked if p in LIVE_PARAMS)
+        stale = self._xi_stale.union(checked.keys() & LIVE_PARAMS)
         if "mass" in stale and "density" in self.physics.params:
             stale.add("density")
-        self._xi_stale = tuple(stale)
+        self._xi_stale = stale
         self._xi_checked = checked
         self.xi_version += 1
         self._remember(request)

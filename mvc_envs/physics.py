@@ -509,8 +509,12 @@ class LiveEditor:
         self.gravity, self.damping, self.friction = model.opt.gravity, model.dof_damping, model.geom_friction
         self.robot_dofs = list(facts.index.get("damping", {}).values())
         self.body_mass, self.inertia, self.dof_M0 = model.body_mass, model.body_inertia, model.dof_M0
-        self.scalar_mass = facts.scalar_mass_index
-        self.stat, self.nbody, self.nv = model.stat, model.nbody, model.nv
+        ids = facts.scalar_mass_index
+        # A scalar mass scales these in place: views where the bodies are consecutive (a slice).
+        self.scalar_mass, self.scalar_inertia = self.body_mass[ids], self.inertia[ids]
+        self.scalar_is_view = isinstance(ids, slice)
+        self.scalar_ids = ids
+        self.stat, self.bodies, self.nv = model.stat, model.body_mass[1:], model.nv
 
     def apply(self, request: Mapping[str, Any]) -> None:
         """Edit the model to the checked ``request`` (``normalize_request``: plain dicts, lists and
@@ -544,14 +548,18 @@ class LiveEditor:
                     factor = value / body_mass[body]
                     body_mass[body] *= factor
                     inertia[body] *= factor
-            else:
-                ids = self.scalar_mass
+            elif self.scalar_is_view:
                 # Python's sum over a list: for a few bodies, faster than numpy's reduce.
+                factor = mass / sum(self.scalar_mass.tolist())
+                self.scalar_mass *= factor
+                self.scalar_inertia *= factor
+            else:
+                ids = self.scalar_ids
                 factor = mass / sum(body_mass[ids].tolist())
                 body_mass[ids] *= factor
                 inertia[ids] *= factor
             mujoco.mj_setConst(self.model, self.scratch)
             # The compiler's statistics over bodies and dofs, summed in order as it does.
             stat = self.stat
-            stat.meanmass = sum(body_mass[1:].tolist()) / (self.nbody - 1)
+            stat.meanmass = sum(self.bodies.tolist()) / len(self.bodies)
             stat.meaninertia = sum(self.dof_M0.tolist()) / self.nv
