@@ -4,14 +4,20 @@ than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
         [--config pendulum] [--threads 1] [--json out.json]
+        [--sources DIR] [--transfer-set FIELD=VALUE ...]
 
-Each run is `mvc_agent.demo.run_demo` with the demo's defaults (6000 source steps, 2000 on
-PendulumXi-Harder-v0, 5 evaluation episodes), checkpoints in a temporary directory. The bf16
-setting only acts where the planner takes Adam steps (k > 0: the fine-tuning phase with
-`transfer_k` > 0; the `pendulum` preset fine-tunes at k = 0, where both settings give the same
-numbers), so with both settings asked for, each seed trains once with the first and
-fine-tunes its saved source checkpoint again with the second (`mvc_agent.demo.fine_tune`).
-Threads: 1, or `--threads`.
+Each seed runs the two phases of `mvc_agent.demo` with the demo's defaults (6000 source steps,
+2000 on PendulumXi-Harder-v0, 5 evaluation episodes): `train_source` saves the source
+checkpoint, and `fine_tune` fine-tunes it, loaded, once per bf16 setting. The bf16 setting
+only acts where the planner takes Adam steps (k > 0: the fine-tuning phase with `transfer_k` >
+0; the `pendulum` preset fine-tunes at k = 0, where both settings give the same numbers), so
+the source trains with the first setting asked for. Threads: 1, or `--threads`.
+
+Levers of the fine-tuning: `--sources DIR` keeps each seed's source in DIR/seed_N/source and
+reuses one found there, so several fine-tunings can start from the same sources; and
+`--transfer-set FIELD=VALUE` fine-tunes with other values of the fields a trained agent can
+change (`mvc_agent.agent.RETUNABLE`: the planner's, and the value's and the models' update
+schedules).
 """
 
 from __future__ import annotations
@@ -25,9 +31,10 @@ import time
 from pathlib import Path
 
 import torch
+from learning_check import _cpu, config_with
 
-from mvc_agent import MVC, load_config
-from mvc_agent.demo import CONFIG, SOURCE_ENV, fine_tune, run_demo
+from mvc_agent import MVC
+from mvc_agent.demo import CONFIG, SOURCE_ENV, fine_tune, train_source
 from mvc_agent.loop import make_env
 
 
@@ -40,47 +47,60 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=6000, help="source steps (a third more on the target)")
     parser.add_argument("--json", default=None)
     parser.add_argument("--threads", type=int, default=1, help="torch threads (as mvc demo --threads)")
+    parser.add_argument("--sources", default=None,
+                        help="keep (and reuse) each seed's source checkpoint in DIR/seed_N/source")
+    parser.add_argument("--transfer-set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="fine-tune with this value of a retunable field (YAML value)")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
     rows = []
-    base = load_config(args.config)
+    base, tuned = config_with(args.config, []), config_with(args.config, args.transfer_set)
     for seed in range(args.first_seed, args.first_seed + args.seeds):
-        with tempfile.TemporaryDirectory() as root:
-            for i, bf16 in enumerate(args.bf16):
-                config = dataclasses.replace(base, planner_bf16=bf16 == "on")
+        with tempfile.TemporaryDirectory() as tmp:
+            root = Path(args.sources) / f"seed_{seed}" if args.sources else Path(tmp)
+            source, source_s = root / "source", None
+            if source.exists():
+                trained = MVC.load(source).metrics[-1]["eval_mean"]
+            else:
                 tic = time.perf_counter()
-                if i == 0:
-                    r = run_demo(root, steps=args.steps, seed=seed, config=config)
-                    trained, zero_shot, fine_tuned = r.trained, r.zero_shot, r.fine_tuned
-                else:
-                    model = MVC.load(r.source_dir, env=make_env(SOURCE_ENV), config=config)
-                    zero_shot, fine_tuned = fine_tune(model, Path(root) / f"transfer-{bf16}",
-                                                      r.transfer_steps, r.episodes)
+                config = dataclasses.replace(base, planner_bf16=args.bf16[0] == "on")
+                _, _, trained = train_source(source, args.steps, seed, 5, config)
+                source_s = time.perf_counter() - tic
+            for bf16 in args.bf16:
+                config = dataclasses.replace(tuned, planner_bf16=bf16 == "on")
+                tic = time.perf_counter()
+                model = MVC.load(source, env=make_env(SOURCE_ENV), config=config)
+                zero_shot, fine_tuned = fine_tune(model, Path(tmp) / f"transfer-{bf16}",
+                                                  args.steps // 3, 5)
                 rows.append({"bf16": bf16, "seed": seed, "trained": trained,
                              "zero_shot": zero_shot, "fine_tuned": fine_tuned,
-                             "wall_s": time.perf_counter() - tic})
+                             "source_s": source_s, "transfer_s": time.perf_counter() - tic})
                 print(" ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}"
                                for k, v in rows[-1].items()), flush=True)
-    print(f"mvc demo ({args.config} preset), {args.steps} + {args.steps // 3} steps, 5 evaluation "
-          "episodes")
-    print("wall s: the whole demo for the first bf16 setting, the fine-tuning phase for the other")
+    print(f"mvc demo ({args.config} preset"
+          f"{', fine-tuned with ' + ' '.join(args.transfer_set) if args.transfer_set else ''}), "
+          f"{args.steps} + {args.steps // 3} steps, 5 evaluation episodes")
+    print("source s: the source's training (- where a saved source was reused); transfer s: "
+          "the fine-tuning phase")
     print(f"{'bf16':>4} {'seed':>4} {'trained':>8} {'zero-shot':>10} {'fine-tuned':>11} "
-          f"{'gain':>7} {'wall s':>7}")
+          f"{'gain':>7} {'source s':>9} {'transfer s':>11}")
     for r in rows:
+        source_s = "-" if r["source_s"] is None else f"{r['source_s']:.0f}"
         print(f"{r['bf16']:>4} {r['seed']:>4} {r['trained']:>8.1f} {r['zero_shot']:>10.1f} "
               f"{r['fine_tuned']:>11.1f} {r['fine_tuned'] - r['zero_shot']:>7.1f} "
-              f"{r['wall_s']:>7.0f}")
+              f"{source_s:>9} {r['transfer_s']:>11.0f}")
     for bf16 in args.bf16:
         mine = [r for r in rows if r["bf16"] == bf16]
         trained = sum(r["trained"] >= -200 for r in mine)
         gained = sum(r["fine_tuned"] - r["zero_shot"] >= 150 for r in mine)
         print(f"bf16 {bf16}: trained >= -200 on {trained}/{len(mine)} seeds; fine-tuned >= "
-              f"zero-shot + 150 on {gained}/{len(mine)}; median wall "
-              f"{statistics.median(r['wall_s'] for r in mine):.0f} s")
+              f"zero-shot + 150 on {gained}/{len(mine)}; median fine-tuning wall "
+              f"{statistics.median(r['transfer_s'] for r in mine):.0f} s")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump(rows, f, indent=1)
+            json.dump({"config": args.config, "transfer_set": args.transfer_set, "cpu": _cpu(),
+                       "rows": rows}, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -30,9 +30,11 @@ from mvc_agent.replay import ReplayBuffer
 PHASES = ("train", "transfer")
 RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_horizon",
              "planner_bf16", "value_td", "value_batch_size", "cvi_actions", "value_expectile",
-             "value_n_step", "value_updates_per_step", "tau", "n_envs")
+             "value_n_step", "value_updates_per_step", "tau", "n_envs", "model_train_every",
+             "model_updates")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
-and the value update's settings. The others fix network shapes, optimisers, buffer or noise."""
+settings and the value's and the models' update schedules. The others fix network shapes,
+optimisers, buffer or noise."""
 
 
 def expectile_loss(prediction: torch.Tensor, target: torch.Tensor, expectile: float) -> torch.Tensor:

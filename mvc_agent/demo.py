@@ -70,20 +70,26 @@ def run_demo(root: Path, steps: int = 6000, transfer_steps: int | None = None, s
                         ("episodes", episodes)):
         if value <= 0:
             raise ValueError(f"{name} must be a positive number, got {value}")
-    cfg = load_config(config) if not isinstance(config, MVCConfig) else config.validate()
-    learn = learn or _plain_learn
     root = Path(root)
     source_dir, target_dir = root / "source", root / "transfer"
-
-    model = MVC(make_env(SOURCE_ENV), seed=seed, config=cfg)
-    learn(model, steps, make_env(SOURCE_ENV), steps, episodes, f"train {SOURCE_ENV}")
-    model.save(source_dir)
-    untrained, trained = model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
-
+    model, untrained, trained = train_source(source_dir, steps, seed, episodes, config, learn)
     zero_shot, fine_tuned = fine_tune(model, target_dir, transfer_steps, episodes, learn)
     return DemoResult(seed=seed, steps=steps, transfer_steps=transfer_steps, episodes=episodes,
                       untrained=untrained, trained=trained, zero_shot=zero_shot,
                       fine_tuned=fine_tuned, source_dir=source_dir, target_dir=target_dir)
+
+
+def train_source(source_dir: Path, steps: int, seed: int = 0, episodes: int = 5,
+                 config: str | MVCConfig = CONFIG,
+                 learn: Learn | None = None) -> tuple[MVC, float, float]:
+    """The demo's first phase: train on the source for ``steps``, save ``source_dir``; returns
+    the model and its evaluations before and after (untrained, trained)."""
+    cfg = load_config(config) if not isinstance(config, MVCConfig) else config.validate()
+    learn = learn or _plain_learn
+    model = MVC(make_env(SOURCE_ENV), seed=seed, config=cfg)
+    learn(model, steps, make_env(SOURCE_ENV), steps, episodes, f"train {SOURCE_ENV}")
+    model.save(source_dir)
+    return model, model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
 
 
 def fine_tune(model: MVC, target_dir: Path, transfer_steps: int, episodes: int,

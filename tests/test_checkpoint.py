@@ -194,6 +194,23 @@ def test_a_loaded_agent_takes_new_planner_and_value_settings_but_not_new_shapes(
         MVC.load(path, env=env(), config=replace(TINY, value_hidden=[32]))
 
 
+def test_a_loaded_agent_takes_a_new_model_training_schedule(tmp_path):
+    from dataclasses import replace
+
+    def model_steps(model):
+        state = model.agent.optimizers["transition"].state
+        return int(next(iter(state.values()))["step"])
+
+    _, path = trained(tmp_path)  # TINY: 1 model update every 10 env steps
+    retuned = MVC.load(path, env=env(), config=replace(TINY, model_train_every=1, model_updates=3))
+    same = MVC.load(path, env=env())
+    for m, expected in ((retuned, 3), (same, 0)):
+        before = model_steps(m)
+        m.agent.steps = 1  # the next step crosses a multiple of 1, not of 10
+        m.agent.observe(np.zeros(3), np.zeros(1), -1.0, np.zeros(3), False)
+        assert model_steps(m) - before == expected
+
+
 def test_the_replay_buffer_alone_round_trips_into_a_transferred_agent(tmp_path):
     model, _ = trained(tmp_path, steps=30, save_replay=False)
     model.save_replay_buffer(tmp_path / "buffer.pt")
