@@ -3,7 +3,7 @@ seed, its wall time, and the demo's targets (trained >= -200; fine-tuned at leas
 than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
-        [--config pendulum] [--threads 1] [--json out.json]
+        [--steps 6000] [--config pendulum] [--threads 1] [--json out.json]
         [--sources DIR] [--transfer-set FIELD=VALUE ...]
 
 Each seed runs the two phases of `mvc_agent.demo` with the demo's defaults (6000 source steps,
@@ -14,7 +14,9 @@ only acts where the planner takes Adam steps (k > 0: the fine-tuning phase with 
 the source trains with the first setting asked for. Threads: 1, or `--threads`.
 
 Levers of the fine-tuning: `--sources DIR` keeps each seed's source in DIR/seed_N/source and
-reuses one found there, so several fine-tunings can start from the same sources; and
+reuses one found there, so several fine-tunings can start from the same sources (each
+fine-tuned checkpoint is kept beside it, in DIR/seed_N/transfer-BF16[-FIELD=VALUE...], for
+`benchmarks/diagnose.py`); and
 `--transfer-set FIELD=VALUE` fine-tunes with other values of the fields a trained agent can
 change (`mvc_agent.agent.RETUNABLE`: the planner's, and the value's and the models' update
 schedules).
@@ -44,7 +46,8 @@ def main() -> None:
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--bf16", nargs="+", choices=["on", "off"], default=["on", "off"])
     parser.add_argument("--config", default=CONFIG)
-    parser.add_argument("--steps", type=int, default=6000, help="source steps (a third more on the target)")
+    parser.add_argument("--steps", type=int, default=6000,
+                        help="source steps (a third of that on the target)")
     parser.add_argument("--json", default=None)
     parser.add_argument("--threads", type=int, default=1, help="torch threads (as mvc demo --threads)")
     parser.add_argument("--sources", default=None,
@@ -61,19 +64,21 @@ def main() -> None:
             root = Path(args.sources) / f"seed_{seed}" if args.sources else Path(tmp)
             source, source_s = root / "source", None
             if source.exists():
-                trained = MVC.load(source).metrics[-1]["eval_mean"]
+                metrics = MVC.load(source).metrics
+                untrained, trained = metrics[0]["eval_mean"], metrics[-1]["eval_mean"]
             else:
                 tic = time.perf_counter()
                 config = dataclasses.replace(base, planner_bf16=args.bf16[0] == "on")
-                _, _, trained = train_source(source, args.steps, seed, 5, config)
+                _, untrained, trained = train_source(source, args.steps, seed, 5, config)
                 source_s = time.perf_counter() - tic
             for bf16 in args.bf16:
                 config = dataclasses.replace(tuned, planner_bf16=bf16 == "on")
                 tic = time.perf_counter()
                 model = MVC.load(source, env=make_env(SOURCE_ENV), config=config)
-                zero_shot, fine_tuned = fine_tune(model, Path(tmp) / f"transfer-{bf16}",
+                label = "".join(f"-{item}" for item in args.transfer_set)
+                zero_shot, fine_tuned = fine_tune(model, root / f"transfer-{bf16}{label}",
                                                   args.steps // 3, 5)
-                rows.append({"bf16": bf16, "seed": seed, "trained": trained,
+                rows.append({"bf16": bf16, "seed": seed, "untrained": untrained, "trained": trained,
                              "zero_shot": zero_shot, "fine_tuned": fine_tuned,
                              "source_s": source_s, "transfer_s": time.perf_counter() - tic})
                 print(" ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}"

@@ -15,7 +15,7 @@ order (medians over rounds; ratios are Xi / reference). Times are the CPU time o
   The perturbation is Table 2 Harder where the env has it, else the ``shift`` suite's
   GravityDouble; the Swimmer and the Pusher have neither and get no such column.
 
-Construction is ``gym.make`` + ``reset``, median of ``--rounds * 3`` builds, at default and at
+Construction is ``gym.make`` + ``reset``, the median over rounds of the median of 3 builds, at default and at
 the perturbed physics, against the reference's ``gym.make``.
 
 ``ref/ref`` is the control: a second instance of the reference, stepped the same way, against

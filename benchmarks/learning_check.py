@@ -1,7 +1,7 @@
 """MVC from scratch on one env: mean evaluation return against env steps, per seed.
 
     python benchmarks/learning_check.py [--env PendulumXi-v0] [--steps 10000] [--seeds 10]
-        [--every 2000] [--episodes 10] [--config pendulum-short] [--set field=value ...]
+        [--first-seed 0] [--every 2000] [--episodes 10] [--config pendulum-short] [--set field=value ...]
         [--target -200] [--json out.json] [--save DIR]
 
 Every ``--every`` steps the greedy policy (no noise) is evaluated on ``--episodes`` episodes of a

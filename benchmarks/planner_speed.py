@@ -6,9 +6,9 @@ faster path is only worth keeping if it chooses as well (see "Choice quality" be
 run also prints how much CPU time a hypervisor took meanwhile, which skews timings on a VM.
 
     .venv/bin/python benchmarks/planner_speed.py [--repeats 30] [--compile] [--checkpoint DIR]
-        [--gemm] [--batch] [--layers]
+        [--gemm] [--batch] [--layers] [--states 20] [--bf16 auto|both]
 
-`--batch` also prints the CPU time per state of one planner call on 1, 4, 10, 25 and 100 states
+`--batch` also prints the CPU time per state of one planner call on 1, 2, 4, 10, 25 and 100 states
 (1 thread), as a ratio to one state per call and to the GEMM floor.
 
 The GEMM floor is what the four widest GEMMs of every Adam step (the forward and backward
@@ -30,7 +30,7 @@ and in fp32, and what one Adam step's GEMMs would cost with each layer in its fa
 
 Choice quality: the objective of each planner's choices, rescored in fp32, against the eager
 planner's from the same random starts, as a relative gap of the mean and the share of states
-within 1 %. The eager planner from other starts shows how much the choice varies by itself.
+within 1 % (on `--states` random states). The eager planner from other starts shows how much the choice varies by itself.
 Untrained networks give objectives near 0, where a relative gap is large for a tiny absolute
 one; `--checkpoint DIR` also compares on a trained run's networks, at states its env visits.
 """

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Create .venv and install the project with its tested working set.
-# torch goes first, explicitly: a bare `torch` requirement would pull a multi-GB CUDA build.
-# TORCH_INDEX_URL (e.g. https://download.pytorch.org/whl/cpu) picks the index it comes from.
+# torch goes first, pinned, so that the requirements after it find it installed and pull no other
+# build. From PyPI on Linux x86-64, torch is a CUDA build of several GB; TORCH_INDEX_URL
+# (https://download.pytorch.org/whl/cpu) takes the CPU build instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m venv .venv
