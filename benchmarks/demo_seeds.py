@@ -3,7 +3,7 @@ seed, its wall time, and the demo's targets (trained >= -200; fine-tuned at leas
 than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
-        [--steps 6000] [--config pendulum] [--threads 1] [--json out.json]
+        [--steps 6000] [--transfer-steps 2000] [--config pendulum] [--threads 1] [--json out.json]
         [--sources DIR] [--transfer-set FIELD=VALUE ...]
 
 Each seed runs the two phases of `mvc_agent.demo` with the demo's defaults (6000 source steps,
@@ -48,6 +48,8 @@ def main() -> None:
     parser.add_argument("--config", default=CONFIG)
     parser.add_argument("--steps", type=int, default=6000,
                         help="source steps (a third of that on the target)")
+    parser.add_argument("--transfer-steps", type=int, default=None,
+                        help="fine-tuning steps (default: a third of --steps, as mvc demo)")
     parser.add_argument("--json", default=None)
     parser.add_argument("--threads", type=int, default=1, help="torch threads (as mvc demo --threads)")
     parser.add_argument("--sources", default=None,
@@ -57,7 +59,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
-    rows = []
+    rows, transfer_steps = [], args.transfer_steps or args.steps // 3
     base, tuned = config_with(args.config, []), config_with(args.config, args.transfer_set)
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         with tempfile.TemporaryDirectory() as tmp:
@@ -76,8 +78,9 @@ def main() -> None:
                 tic = time.perf_counter()
                 model = MVC.load(source, env=make_env(SOURCE_ENV), config=config)
                 label = "".join(f"-{item}" for item in args.transfer_set)
+                label += f"-{transfer_steps}" if args.transfer_steps else ""
                 zero_shot, fine_tuned = fine_tune(model, root / f"transfer-{bf16}{label}",
-                                                  args.steps // 3, 5)
+                                                  transfer_steps, 5)
                 rows.append({"bf16": bf16, "seed": seed, "untrained": untrained, "trained": trained,
                              "zero_shot": zero_shot, "fine_tuned": fine_tuned,
                              "source_s": source_s, "transfer_s": time.perf_counter() - tic})
@@ -85,7 +88,7 @@ def main() -> None:
                                for k, v in rows[-1].items()), flush=True)
     print(f"mvc demo ({args.config} preset"
           f"{', fine-tuned with ' + ' '.join(args.transfer_set) if args.transfer_set else ''}), "
-          f"{args.steps} + {args.steps // 3} steps, 5 evaluation episodes")
+          f"{args.steps} + {transfer_steps} steps, 5 evaluation episodes")
     print("source s: the source's training (- where a saved source was reused); transfer s: "
           "the fine-tuning phase")
     print(f"{'bf16':>4} {'seed':>4} {'trained':>8} {'zero-shot':>10} {'fine-tuned':>11} "
@@ -105,7 +108,8 @@ def main() -> None:
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"config": args.config, "transfer_set": args.transfer_set, "cpu": _cpu(),
-                       "rows": rows}, f, indent=1)
+                       "steps": args.steps, "transfer_steps": transfer_steps, "rows": rows},
+                      f, indent=1)
 
 
 if __name__ == "__main__":
