@@ -32,7 +32,8 @@ Choice quality: the objective of each planner's choices, rescored in fp32, again
 planner's from the same random starts, as a relative gap of the mean and the share of states
 within 1 % (on `--states` random states). The eager planner from other starts shows how much
 the choice varies by itself. Untrained networks give objectives near 0, where a relative gap
-is large for a tiny absolute one; `--checkpoint DIR` also compares on a trained run's networks, at states its env visits.
+is large for a tiny absolute one; `--checkpoint DIR` also compares on a trained run's
+networks, at states its env visits.
 """
 
 from __future__ import annotations
