@@ -606,9 +606,9 @@ def _parse_xi(xi: list[str]) -> dict:
 
 @app.command()
 def demo(
-    steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 6000,
+    steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 5000,
     transfer_steps: Annotated[int | None, typer.Option(
-        help="Fine-tuning steps on PendulumXi-Harder-v0; default: a third of --steps.")] = None,
+        help="Fine-tuning steps on PendulumXi-Harder-v0; default: three fifths of --steps.")] = None,
     seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
     episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 5,
     out: Annotated[Path | None, typer.Option(
@@ -624,11 +624,12 @@ def demo(
 
     _check_positive("--steps", steps)
     _check_positive("--episodes", episodes)
-    transfer_steps = steps // 3 if transfer_steps is None else transfer_steps
+    from mvc_agent.demo import default_transfer_steps, run_demo
+
+    transfer_steps = default_transfer_steps(steps) if transfer_steps is None else transfer_steps
     _check_positive("--transfer-steps", transfer_steps)
     _torch_setup(threads)
     from mvc_agent import load_config
-    from mvc_agent.demo import run_demo
 
     if out is not None:
         for d in (out / "source", out / "transfer"):

@@ -3,11 +3,11 @@ seed, its wall time, and the demo's targets (trained >= -200; fine-tuned at leas
 than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
-        [--steps 6000] [--transfer-steps 2000] [--config pendulum] [--threads 1] [--json out.json]
+        [--steps 5000] [--transfer-steps 3000] [--config pendulum] [--threads 1] [--json out.json]
         [--sources DIR] [--transfer-set FIELD=VALUE ...]
 
-Each seed runs the two phases of `mvc_agent.demo` with the demo's defaults (6000 source steps,
-2000 on PendulumXi-Harder-v0, 5 evaluation episodes): `train_source` saves the source
+Each seed runs the two phases of `mvc_agent.demo` with the demo's defaults (5000 source steps,
+3000 on PendulumXi-Harder-v0, 5 evaluation episodes): `train_source` saves the source
 checkpoint, and `fine_tune` fine-tunes it, loaded, once per bf16 setting. The bf16 setting
 only acts where the planner takes Adam steps (k > 0: the fine-tuning phase with `transfer_k` >
 0; the `pendulum` preset fine-tunes at k = 0, where both settings give the same numbers), so
@@ -36,7 +36,7 @@ import torch
 from learning_check import _cpu, config_with
 
 from mvc_agent import MVC
-from mvc_agent.demo import CONFIG, SOURCE_ENV, fine_tune, train_source
+from mvc_agent.demo import CONFIG, SOURCE_ENV, STEPS, default_transfer_steps, fine_tune, train_source
 from mvc_agent.loop import make_env
 
 
@@ -46,10 +46,9 @@ def main() -> None:
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--bf16", nargs="+", choices=["on", "off"], default=["on", "off"])
     parser.add_argument("--config", default=CONFIG)
-    parser.add_argument("--steps", type=int, default=6000,
-                        help="source steps (a third of that on the target)")
+    parser.add_argument("--steps", type=int, default=STEPS, help="source steps")
     parser.add_argument("--transfer-steps", type=int, default=None,
-                        help="fine-tuning steps (default: a third of --steps, as mvc demo)")
+                        help="fine-tuning steps (default: three fifths of --steps, as mvc demo)")
     parser.add_argument("--json", default=None)
     parser.add_argument("--threads", type=int, default=1, help="torch threads (as mvc demo --threads)")
     parser.add_argument("--sources", default=None,
@@ -59,7 +58,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
-    rows, transfer_steps = [], args.transfer_steps or args.steps // 3
+    rows, transfer_steps = [], args.transfer_steps or default_transfer_steps(args.steps)
     base, tuned = config_with(args.config, []), config_with(args.config, args.transfer_set)
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         with tempfile.TemporaryDirectory() as tmp:

@@ -1,6 +1,6 @@
 """The demo pipeline of `mvc demo`: train MVC on PendulumXi-v0, transfer to PendulumXi-Harder-v0.
 
-    result = run_demo(Path("runs/demo"), steps=6000)
+    result = run_demo(Path("runs/demo"), steps=5000)
     print(result.trained, result.zero_shot, result.fine_tuned)
 
 Four numbers, each a mean return over deterministic episodes: before and after training on the
@@ -21,6 +21,13 @@ SOURCE_ENV = "PendulumXi-v0"
 TARGET_ENV = "PendulumXi-Harder-v0"
 CONFIG = "pendulum"
 """The demo's default preset."""
+STEPS = 5000
+"""The demo's default training steps on the source."""
+
+
+def default_transfer_steps(steps: int) -> int:
+    """The demo's fine-tuning steps for ``steps`` on the source: three fifths (3000 for 5000)."""
+    return steps * 3 // 5
 
 
 @dataclass
@@ -56,16 +63,17 @@ def _plain_learn(model: MVC, steps: int, eval_env: Any, eval_every: int, eval_ep
                 eval_every=eval_every, eval_episodes=eval_episodes)
 
 
-def run_demo(root: Path, steps: int = 6000, transfer_steps: int | None = None, seed: int = 0,
+def run_demo(root: Path, steps: int = STEPS, transfer_steps: int | None = None, seed: int = 0,
              episodes: int = 5, config: str | MVCConfig = CONFIG,
              learn: Learn | None = None) -> DemoResult:
     """Train on the source for ``steps``, fine-tune on the target for ``transfer_steps``
-    (default a third of ``steps``); save ``root/source`` and ``root/transfer``.
+    (default ``default_transfer_steps``: three fifths of ``steps``); save ``root/source`` and
+    ``root/transfer``.
 
     Each phase is evaluated once before and once after it (``eval_every`` = the phase's steps).
     ``learn`` runs each phase (the CLI passes one that draws a progress bar).
     """
-    transfer_steps = steps // 3 if transfer_steps is None else transfer_steps
+    transfer_steps = default_transfer_steps(steps) if transfer_steps is None else transfer_steps
     for name, value in (("steps", steps), ("transfer_steps", transfer_steps),
                         ("episodes", episodes)):
         if value <= 0:
