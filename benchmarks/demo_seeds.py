@@ -60,6 +60,8 @@ def main() -> None:
     torch.set_flush_denormal(True)
     rows, transfer_steps = [], args.transfer_steps or default_transfer_steps(args.steps)
     base, tuned = config_with(args.config, []), config_with(args.config, args.transfer_set)
+    label = "".join(f"-{item}" for item in args.transfer_set)  # of the fine-tuned checkpoints
+    label += f"-{transfer_steps}" if args.transfer_steps else ""
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         with tempfile.TemporaryDirectory() as tmp:
             root = Path(args.sources) / f"seed_{seed}" if args.sources else Path(tmp)
@@ -76,8 +78,6 @@ def main() -> None:
                 config = dataclasses.replace(tuned, planner_bf16=bf16 == "on")
                 tic = time.perf_counter()
                 model = MVC.load(source, env=make_env(SOURCE_ENV), config=config)
-                label = "".join(f"-{item}" for item in args.transfer_set)
-                label += f"-{transfer_steps}" if args.transfer_steps else ""
                 zero_shot, fine_tuned = fine_tune(model, root / f"transfer-{bf16}{label}",
                                                   transfer_steps, 5)
                 rows.append({"bf16": bf16, "seed": seed, "untrained": untrained, "trained": trained,
