@@ -509,11 +509,9 @@ class LiveEditor:
         self.gravity, self.damping, self.friction = model.opt.gravity, model.dof_damping, model.geom_friction
         self.robot_dofs = list(facts.index.get("damping", {}).values())
         self.body_mass, self.inertia, self.dof_M0 = model.body_mass, model.body_inertia, model.dof_M0
-        ids = facts.scalar_mass_index
-        # A scalar mass scales these in place: views where the bodies are consecutive (a slice).
-        self.scalar_mass, self.scalar_inertia = self.body_mass[ids], self.inertia[ids]
-        self.scalar_is_view = isinstance(ids, slice)
-        self.scalar_ids = ids
+        self.scalar_ids = ids = facts.scalar_mass_index
+        # Where the bodies are consecutive (a slice), a scalar mass scales views of them in place.
+        self.scalar_views = (self.body_mass[ids], self.inertia[ids]) if isinstance(ids, slice) else None
         self.stat, self.bodies, self.nv = model.stat, model.body_mass[1:], model.nv
 
     def apply(self, request: Mapping[str, Any]) -> None:
@@ -548,11 +546,12 @@ class LiveEditor:
                     factor = value / body_mass[body]
                     body_mass[body] *= factor
                     inertia[body] *= factor
-            elif self.scalar_is_view:
+            elif self.scalar_views is not None:
+                masses, inertias = self.scalar_views
                 # Python's sum over a list: for a few bodies, faster than numpy's reduce.
-                factor = mass / sum(self.scalar_mass.tolist())
-                self.scalar_mass *= factor
-                self.scalar_inertia *= factor
+                factor = mass / sum(masses.tolist())
+                masses *= factor
+                inertias *= factor
             else:
                 ids = self.scalar_ids
                 factor = mass / sum(body_mass[ids].tolist())

@@ -1,9 +1,10 @@
 # Shifted physics for every env where gravity or friction acts: each at 0.5x and 2x its default.
 # Values are keyword arguments of gym.make (absolute, SI units), as in table2.yaml. Friction is
 # one number where every geom's default is the same, else every colliding geom by name.
-# Left out, because neither parameter can act there (the envs refuse them): ReacherXi-v0 and
+# Left out, because neither parameter can change their physics: ReacherXi-v0 and
 # SwimmerXi-v0 (planar in a horizontal plane, no contacts), PusherXi-v0 (its default gravity is
-# 0, which 0.5x and 2x leave at 0; friction is refused: frictionless contacts), and the dm_control reacher's dmc/ReacherEasyXi-v0 and
+# 0, which 0.5x and 2x leave at 0; friction is refused: frictionless contacts), and the
+# dm_control reacher's dmc/ReacherEasyXi-v0 and
 # dmc/ReacherHardXi-v0 (horizontal plane, contacts off). The dm_control pendulum, cart-pole and
 # acrobot have contacts off: gravity only. Each target is registered as an id, like table2's:
 # HopperXi-GravityHalf-v0, HopperXi-FrictionDouble-v0, dmc/CheetahRunXi-GravityHalf-v0, ...
