@@ -178,10 +178,15 @@ _VARIANT_HELP = ("Variant of the env, a target of its suite: hard or harder (Tab
                  "gravity_half, friction_double, ... (the shift suite); a wrong name lists the valid ones.")
 _DEVICE_HELP = "Where the networks run: auto (CUDA if available), cpu or cuda."
 _THREADS_HELP = "CPU threads for torch (1 is fastest for these network sizes on a busy machine)."
+_UPDATE_THREADS_HELP = ("2: each step's value and model updates run side by side on two threads, "
+                        "with the same numbers as 1 to the bit and in less time on two free cores; "
+                        "1: one after the other.")
 
 
-def _torch_setup(threads: int) -> None:
+def _torch_setup(threads: int, update_threads: int = 1) -> None:
     """The run settings (threads, denormal flushing) every command applies before a network runs."""
+    if update_threads not in (1, 2):
+        fail(f"--update-threads must be 1 or 2, got {update_threads}")
     from mvc_bench.runtime import apply_run_settings
 
     if threads <= 0:
@@ -310,11 +315,11 @@ def _warn_without_buffer(model: Any, out: Path) -> None:
                           "repeat an uninterrupted run", highlight=False)
 
 
-def _load_model(path: Path, env: Any, device: str) -> Any:
+def _load_model(path: Path, env: Any, device: str, update_threads: int = 1) -> Any:
     from mvc_agent import MVC, CheckpointError
 
     try:
-        return MVC.load(path, env=env, device=device)
+        return MVC.load(path, env=env, device=device, update_threads=update_threads)
     except (CheckpointError, ValueError) as exc:
         fail(str(exc))
 
@@ -409,6 +414,7 @@ def train(
     overwrite: Annotated[bool, typer.Option(
         "--overwrite", help="Replace a run already in --out.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
+    update_threads: Annotated[int, typer.Option(help=_UPDATE_THREADS_HELP)] = 2,
 ) -> None:
     """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
     _check_schedule(steps, eval_every, eval_episodes)
@@ -417,7 +423,7 @@ def train(
     from mvc_agent.agent import resolve_device
     from mvc_agent.config import preset_for
 
-    _torch_setup(threads)
+    _torch_setup(threads, update_threads)
     env, eval_env = _agent_env(env_id, variant, xi), _agent_env(env_id, variant, xi)
     if config is None and not resume:
         config = preset_for(env.spec.id)
@@ -429,12 +435,12 @@ def train(
     except ValueError as exc:
         fail(str(exc))
     if resume:
-        model = _load_model(out, env, device)
+        model = _load_model(out, env, device, update_threads)
         _check_resumed(model, out, env, "train", seed, cfg if config is not None else None)
     else:
         try:
             model = MVC(env, seed=0 if seed is None else seed, config=cfg, device=device,
-                        save_replay=save_buffer)
+                        save_replay=save_buffer, update_threads=update_threads)
         except ValueError as exc:
             fail(str(exc))
     if resume:
@@ -469,6 +475,7 @@ def transfer(
     overwrite: Annotated[bool, typer.Option(
         "--overwrite", help="Replace a run already in --out.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
+    update_threads: Annotated[int, typer.Option(help=_UPDATE_THREADS_HELP)] = 2,
 ) -> None:
     """Fine-tune a checkpoint on a target env: empty replay buffer (or the source's, with
     --keep-buffer), fresh noise, k = transfer_k.
@@ -493,13 +500,13 @@ def transfer(
         fail("give the target: an ENV_ID, or --variant hard|harder (and/or --xi) of the "
              f"checkpoint's env {manifest.get('source_env_id') or manifest['env_id']}")
     _check_out(out, resume, overwrite)
-    _torch_setup(threads)
+    _torch_setup(threads, update_threads)
     env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
     if resume:
-        model = _load_model(out, env, device)
+        model = _load_model(out, env, device, update_threads)
         _check_resumed(model, out, env, "transfer", seed)
     else:
-        model = _load_model(checkpoint, env, device)
+        model = _load_model(checkpoint, env, device, update_threads)
         if seed is not None:
             model.set_random_seed(seed)
         model.prepare_transfer(keep_replay=keep_buffer)
@@ -616,6 +623,7 @@ def demo(
     overwrite: Annotated[bool, typer.Option("--overwrite", help="Replace runs already in --out.")] = False,
     config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum",
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
+    update_threads: Annotated[int, typer.Option(help=_UPDATE_THREADS_HELP)] = 2,
 ) -> None:
     """Train on PendulumXi-v0, transfer to PendulumXi-Harder-v0, print zero-shot vs fine-tuned."""
     import tempfile
@@ -628,7 +636,7 @@ def demo(
 
     transfer_steps = default_transfer_steps(steps) if transfer_steps is None else transfer_steps
     _check_positive("--transfer-steps", transfer_steps)
-    _torch_setup(threads)
+    _torch_setup(threads, update_threads)
     from mvc_agent import load_config
 
     if out is not None:
@@ -640,7 +648,8 @@ def demo(
         fail(str(exc))
     root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
     result = run_demo(root, steps=steps, transfer_steps=transfer_steps, seed=seed,
-                      episodes=episodes, config=cfg, learn=_learn_with_progress)
+                      episodes=episodes, config=cfg, learn=_learn_with_progress,
+                      update_threads=update_threads)
     table = Table(title=f"MVC on Pendulum, seed {seed}: mean return over {episodes} episodes")
     for col, justify in (("agent", "left"), ("env", "left"), ("steps", "right"), ("return", "right")):
         table.add_column(col, justify=justify)

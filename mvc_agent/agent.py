@@ -13,6 +13,9 @@ Actions are handled internally in [-1, 1] and mapped affinely onto the env's bou
 
 from __future__ import annotations
 
+import threading
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import fields
 
 import numpy as np
@@ -21,7 +24,7 @@ import torch.nn.functional as F
 from gymnasium import spaces
 
 from mvc_agent.config import MVCConfig, resolve_bf16
-from mvc_agent.networks import MVCNetworks, soft_update
+from mvc_agent.networks import MODEL_NETS, VALUE_NETS, MVCNetworks, soft_update
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
 from mvc_agent.normalisation import RunningMoments
 from mvc_agent.planner import Gate, Planner
@@ -117,8 +120,22 @@ class MVCAgent:
         """True terminations observed over the agent's whole life. Eq. 10's gate under
         `termination: auto` depends on it, not on the replay buffer, so a transferred agent keeps
         planning with the gate its source policy was trained with."""
+        self._update_threads = 1
+        self._executor: ThreadPoolExecutor | None = None
         self._low = torch.as_tensor(action_space.low, dtype=torch.float32)
         self._high = torch.as_tensor(action_space.high, dtype=torch.float32)
+
+    @property
+    def update_threads(self) -> int:
+        """1: the updates of an env step run in order; 2: the value's and the models' run side
+        by side on two threads, giving the same numbers to the bit (a run setting, not saved)."""
+        return self._update_threads
+
+    @update_threads.setter
+    def update_threads(self, n: int) -> None:
+        if n not in (1, 2) or isinstance(n, bool):
+            raise ValueError(f"update_threads must be 1 or 2, got {n!r}")
+        self._update_threads = n
 
     def _new_planner(self, config: MVCConfig) -> Planner:
         return Planner(self.nets, config.planner_starts, config.planner_lr,
@@ -231,66 +248,128 @@ class MVCAgent:
                 self.moments["reward"].update(torch.tensor([r]))
         self.steps += len(obs_t)
         self.total_steps += len(obs_t)
+        value_batches = [self._value_batch(obs_t, next_t, reward, terminated)
+                         for _ in range(c.value_updates_per_step)]
+        model_due = self.steps // c.model_train_every > before // c.model_train_every
+        model_batches = ([self.replay.sample(c.model_batch_size, self.generator)
+                          for _ in range(c.model_updates)] if model_due else [])
+        # Every random draw is made above, in the order of the serial updates, so the updates
+        # below give the same numbers serially or side by side (`update_threads`).
+        if model_batches and self.update_threads > 1:
+            return self._update_side_by_side(value_batches, model_batches)
         losses = {}
-        if c.value_td == "online":
-            # Eq. 5 on the current transitions: one batch, on the device once, for every update.
-            online = self._to_device({
-                "obs": obs_t, "reward": torch.as_tensor(np.asarray(reward), dtype=torch.float32),
-                "next_obs": next_t,
-                "terminated": torch.as_tensor(np.asarray(terminated), dtype=torch.float32),
-            })
-        for _ in range(c.value_updates_per_step):
-            if c.value_td == "online":
-                batch = online
-            elif c.value_n_step > 1:
-                batch = self.replay.sample_n_step(c.value_batch_size, c.value_n_step, c.gamma,
-                                                  c.n_envs, self.generator)
-            else:
-                batch = self.replay.sample(c.value_batch_size, self.generator)
+        for batch in value_batches:
             losses["value"] = self.update_value(batch)
-        if self.steps // c.model_train_every > before // c.model_train_every:
-            if self.moments:
-                self.nets.set_normalisation(*(m.moments() for m in self.moments.values()))
-            for _ in range(c.model_updates):
-                losses.update(self.update_model(self.replay.sample(c.model_batch_size, self.generator)))
+        if model_batches:
+            self._set_normalisation()
+            for batch in model_batches:
+                losses.update(self.update_model(batch))
         return losses
+
+    def _value_batch(self, obs: torch.Tensor, next_obs: torch.Tensor, reward: np.ndarray,
+                     terminated: np.ndarray) -> dict:
+        """The batch of one value update, with the uniform actions of the CVI backup drawn."""
+        c = self.config
+        if c.value_td == "online":
+            # Eq. 5 on the current transitions.
+            batch = {"obs": obs, "reward": torch.as_tensor(np.asarray(reward), dtype=torch.float32),
+                     "next_obs": next_obs,
+                     "terminated": torch.as_tensor(np.asarray(terminated), dtype=torch.float32)}
+        elif c.value_n_step > 1:
+            batch = self.replay.sample_n_step(c.value_batch_size, c.value_n_step, c.gamma,
+                                              c.n_envs, self.generator)
+        else:
+            batch = self.replay.sample(c.value_batch_size, self.generator)
+        if c.value_td == "cvi":
+            batch["drawn"] = torch.rand((len(batch["obs"]), c.cvi_actions, self.act_dim),
+                                        generator=self.generator)
+        return batch
+
+    def _set_normalisation(self, nets: tuple[str, ...] | None = None) -> None:
+        if self.moments:
+            self.nets.set_normalisation(*(m.moments() for m in self.moments.values()), nets=nets)
+
+    def _update_side_by_side(self, value_batches: list[dict], model_batches: list[dict]) -> dict:
+        """The updates of `observe_many` on two threads, to the bit those of the serial order
+        (value updates, then the models'): the models' thread computes its gradients at once but
+        changes the models (weights and normalisation) only once the value's last CVI backup,
+        which reads them, is done; the value's normalisation is set after both."""
+        backups_done = threading.Event()
+        if self.config.value_td != "cvi":
+            backups_done.set()
+
+        def models() -> dict[str, float]:
+            losses: dict[str, float] = {}
+            for batch in model_batches:
+                if self.moments:
+                    backups_done.wait()
+                    self._set_normalisation(MODEL_NETS)
+                losses.update(self.update_model(batch, before_step=backups_done.wait))
+            return losses
+
+        future = self._worker().submit(models)
+        losses = {}
+        try:
+            for i, batch in enumerate(value_batches):
+                losses["value"] = self.update_value(
+                    batch, after_target=backups_done.set if i == len(value_batches) - 1 else None)
+        finally:
+            backups_done.set()
+            losses.update(future.result())
+        self._set_normalisation(VALUE_NETS)
+        return losses
+
+    def _worker(self) -> ThreadPoolExecutor:
+        """The thread of the models' updates, flushing denormals as this thread does."""
+        if self._executor is None:
+            flush = bool((torch.tensor([1e-39]) * 1.0).item() == 0.0)
+            self._executor = ThreadPoolExecutor(1, initializer=torch.set_flush_denormal,
+                                                initargs=(flush,))
+        return self._executor
 
     def _to_device(self, batch: dict) -> dict:
         return {name: x.to(self.device) for name, x in batch.items()}
 
-    def update_value(self, batch: dict) -> float:
+    def update_value(self, batch: dict, after_target: Callable[[], None] | None = None) -> float:
         """One TD step on f_V (Eq. 5; truncations bootstrap, terminations do not) + Eq. 7, on a
         1-step batch or an n-step one (`ReplayBuffer.sample_n_step`).
 
-        With `value_td: cvi` the target is the model's backup `cvi_target` instead."""
+        With `value_td: cvi` the target is the model's backup `cvi_target` instead, over the
+        uniform actions the batch holds as `drawn` (drawn here if it holds none).
+        `after_target` is called once the target is computed."""
         b = self._to_device(batch)
         with torch.no_grad():
             if self.config.value_td == "cvi":
-                target = self.cvi_target(b["obs"], b["action"])
+                target = self.cvi_target(b["obs"], b["action"], b.get("drawn"))
             else:
                 bootstrap = self.nets.value_target(b["next_obs"])[:, 0]
                 # An n-step batch (`value_n_step`) carries gamma to the steps it summed.
                 discount = b.get("discount", self.config.gamma)
                 target = b["reward"] + discount * (1.0 - b["terminated"]) * bootstrap
+        if after_target is not None:
+            after_target()
         loss = expectile_loss(self.nets.value(b["obs"])[:, 0], target, self.config.value_expectile)
         self._step("value", loss)
         soft_update(self.nets.value_target, self.nets.value, self.config.tau)
         return loss.item()
 
     @torch.no_grad()
-    def cvi_target(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+    def cvi_target(self, obs: torch.Tensor, action: torch.Tensor,
+                   drawn: torch.Tensor | None = None) -> torch.Tensor:
         """max over a of f_R(s, a) + gamma * (1 - P_D(s, a)) * f_V'(s + f_T(s, a)) for states obs
         (n, obs_dim): CVI's backup (the paper's Eq. 1) with the learned model and the target
         value, the max taken over the stored actions `action` (n, act_dim) and `cvi_actions`
-        uniform ones per state. Every candidate goes through the model, the stored one too, so
+        uniform ones per state (`drawn`, in [0, 1), (n, cvi_actions, act_dim); drawn from the
+        agent's generator if None). Every candidate goes through the model, the stored one too, so
         that no candidate is favoured by a different error.
 
         P_D = sigmoid(f_D) is the model's probability that (s, a) terminates, read once Eq. 10's
         gate is on (before, P_D = 0). It is not Eq. 10's gate: that gate, sigmoid((0.5 - P_D) /
         1), stays within [0.38, 0.62] and ranks actions in the planner, but as a factor of the
         bootstrap it would cut the discount to about 0.6."""
-        n = obs.shape[0]
-        drawn = torch.rand((n, self.config.cvi_actions, self.act_dim), generator=self.generator)
+        if drawn is None:
+            drawn = torch.rand((obs.shape[0], self.config.cvi_actions, self.act_dim),
+                               generator=self.generator)
         candidates = torch.cat([action[:, None, :], drawn.to(obs.device) * 2.0 - 1.0], dim=1)
         nets, obs = self.nets, obs[:, None, :]
         bootstrap = nets.value_target(obs + nets.transition(obs, candidates))[..., 0]
@@ -299,8 +378,10 @@ class MVCAgent:
         j = nets.reward(obs, candidates)[..., 0] + self.config.gamma * bootstrap
         return j.max(dim=1).values
 
-    def update_model(self, batch: dict) -> dict[str, float]:
+    def update_model(self, batch: dict, before_step: Callable[[], object] | None = None
+                     ) -> dict[str, float]:
         """One supervised step of f_T (Eq. 2), f_R (Eq. 3) and f_D (cross-entropy) on a batch.
+        `before_step` is called once the gradients are computed, before the weights change.
 
         f_D only trains while Eq. 10's gate is on (`gate`): nothing reads it before, and on an
         env that never terminates it would cost a third of model training for nothing."""
@@ -313,8 +394,14 @@ class MVCAgent:
         if self.gate is not None:
             losses["termination"] = F.binary_cross_entropy_with_logits(
                 self.nets.termination(obs, action)[:, 0], b["terminated"])
+        # Each loss reads one network only, so all gradients can be taken before any step.
         for name, loss in losses.items():
-            self._step(name, loss)
+            self.optimizers[name].zero_grad(set_to_none=True)
+            loss.backward()
+        if before_step is not None:
+            before_step()
+        for name in losses:
+            self.optimizers[name].step()
         return {name: loss.item() for name, loss in losses.items()}
 
     def _step(self, name: str, loss: torch.Tensor) -> None:

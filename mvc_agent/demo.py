@@ -65,13 +65,14 @@ def _plain_learn(model: MVC, steps: int, eval_env: Any, eval_every: int, eval_ep
 
 def run_demo(root: Path, steps: int = STEPS, transfer_steps: int | None = None, seed: int = 0,
              episodes: int = 5, config: str | MVCConfig = CONFIG,
-             learn: Learn | None = None) -> DemoResult:
+             learn: Learn | None = None, update_threads: int = 1) -> DemoResult:
     """Train on the source for ``steps``, fine-tune on the target for ``transfer_steps``
     (default ``default_transfer_steps``: three fifths of ``steps``); save ``root/source`` and
     ``root/transfer``.
 
     Each phase is evaluated once before and once after it (``eval_every`` = the phase's steps).
     ``learn`` runs each phase (the CLI passes one that draws a progress bar).
+    ``update_threads`` is `MVC`'s (2: the same numbers in less wall time on two free cores).
     """
     transfer_steps = default_transfer_steps(steps) if transfer_steps is None else transfer_steps
     for name, value in (("steps", steps), ("transfer_steps", transfer_steps),
@@ -80,7 +81,8 @@ def run_demo(root: Path, steps: int = STEPS, transfer_steps: int | None = None, 
             raise ValueError(f"{name} must be a positive number, got {value}")
     root = Path(root)
     source_dir, target_dir = root / "source", root / "transfer"
-    model, untrained, trained = train_source(source_dir, steps, seed, episodes, config, learn)
+    model, untrained, trained = train_source(source_dir, steps, seed, episodes, config, learn,
+                                             update_threads)
     zero_shot, fine_tuned = fine_tune(model, target_dir, transfer_steps, episodes, learn)
     return DemoResult(seed=seed, steps=steps, transfer_steps=transfer_steps, episodes=episodes,
                       untrained=untrained, trained=trained, zero_shot=zero_shot,
@@ -88,13 +90,13 @@ def run_demo(root: Path, steps: int = STEPS, transfer_steps: int | None = None, 
 
 
 def train_source(source_dir: Path, steps: int, seed: int = 0, episodes: int = 5,
-                 config: str | MVCConfig = CONFIG,
-                 learn: Learn | None = None) -> tuple[MVC, float, float]:
+                 config: str | MVCConfig = CONFIG, learn: Learn | None = None,
+                 update_threads: int = 1) -> tuple[MVC, float, float]:
     """The demo's first phase: train on the source for ``steps``, save ``source_dir``; returns
     the model and its evaluations before and after (untrained, trained)."""
     cfg = load_config(config) if not isinstance(config, MVCConfig) else config.validate()
     learn = learn or _plain_learn
-    model = MVC(make_env(SOURCE_ENV), seed=seed, config=cfg)
+    model = MVC(make_env(SOURCE_ENV), seed=seed, config=cfg, update_threads=update_threads)
     learn(model, steps, make_env(SOURCE_ENV), steps, episodes, f"train {SOURCE_ENV}")
     model.save(source_dir)
     return model, model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]

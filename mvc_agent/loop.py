@@ -13,6 +13,9 @@
 
 `learn` also takes `eval_env`, `eval_every` and `eval_episodes`; every episode and evaluation
 goes into `model.metrics`, which the checkpoint stores and writes to `metrics.csv`.
+`MVC(..., update_threads=2)` and `MVC.load(..., update_threads=2)` run each env step's value and
+model updates side by side on two threads: the same numbers to the bit, in less wall time where
+a second core is free.
 Episodes are reset with seeds derived from (seed, episode index), so a run saved with its replay
 buffer (`save_replay=True`, the CLI's `--save-buffer`, and always on Ctrl-C) at an episode
 boundary and continued from that checkpoint repeats the uninterrupted run exactly; without the
@@ -177,8 +180,10 @@ class MVC:
         config: MVCConfig | None = None,
         device: str = "cpu",
         save_replay: bool = False,
+        update_threads: int = 1,
     ):
         self.agent = MVCAgent(env.observation_space, env.action_space, config, seed, device)
+        self.agent.update_threads = update_threads
         self.run = RunInfo(env_id=env_id_of(env), xi=env_xi(env), seed=seed)
         self.seed = seed
         self.set_env(env)
@@ -391,7 +396,7 @@ class MVC:
 
     @classmethod
     def load(cls, path: str | Path, env: gym.Env | None = None, device: str = "cpu",
-             config: MVCConfig | None = None) -> MVC:
+             config: MVCConfig | None = None, update_threads: int = 1) -> MVC:
         """Load a checkpoint directory; with `env`, check its spaces and train on it next.
 
         With `config`, go on with it (`MVCAgent.reconfigure`: only the planner's and the value
@@ -400,6 +405,7 @@ class MVC:
         checkpoint, `ValueError` for a config the trained agent cannot take.
         """
         agent, run, manifest = load_checkpoint(path, device=device)
+        agent.update_threads = update_threads
         if config is not None:
             agent.reconfigure(config)
         model = cls.__new__(cls)

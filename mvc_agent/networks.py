@@ -117,6 +117,10 @@ class StateActionNet(nn.Module):
         return ((self(obs, action) - target) / out.scale).square().mean()
 
 
+MODEL_NETS = ("transition", "reward", "termination")
+VALUE_NETS = ("value", "value_target")
+
+
 class MVCNetworks(nn.Module):
     """The five networks of MVC, built from one config.
 
@@ -138,15 +142,19 @@ class MVCNetworks(nn.Module):
         self.value_target.requires_grad_(False)
 
     @torch.no_grad()
-    def set_normalisation(self, obs: tuple, delta: tuple, reward: tuple) -> None:
+    def set_normalisation(self, obs: tuple, delta: tuple, reward: tuple,
+                          nets: tuple[str, ...] | None = None) -> None:
         """Standardise inputs by the (mean, std) of states `obs`; de-standardise the transition's
-        and reward's outputs by those of `delta` (s' - s) and `reward`. Needs `normalise`."""
-        for sa in (self.transition, self.reward, self.termination):
-            affine_ends(sa.net)[0].standardise(*obs)
-        for net in (self.value, self.value_target):
-            affine_ends(net)[0].standardise(*obs)
-        affine_ends(self.transition.net)[1].destandardise(*delta)
-        affine_ends(self.reward.net)[1].destandardise(*reward)
+        and reward's outputs by those of `delta` (s' - s) and `reward`. Needs `normalise`.
+        `nets` names the networks to set (`MODEL_NETS`, `VALUE_NETS`; default: all five)."""
+        for name in nets or MODEL_NETS + VALUE_NETS:
+            net = getattr(self, name)
+            ends = affine_ends(getattr(net, "net", net))
+            ends[0].standardise(*obs)
+            if name == "transition":
+                ends[1].destandardise(*delta)
+            elif name == "reward":
+                ends[1].destandardise(*reward)
 
 
 @torch.no_grad()

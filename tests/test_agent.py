@@ -1,5 +1,7 @@
 """The agent: action mapping, k schedule, transfer preparation, noise, replay, and the SB3 duck type."""
 
+import time
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -349,3 +351,47 @@ def test_set_random_seed_reseeds_everything_a_new_run_would_draw():
     seed_1 = noise_after(MVC(short_env(), seed=1, config=MVCConfig(**TINY)))
     seed_2 = noise_after(MVC(short_env(), seed=2, config=MVCConfig(**TINY)))
     assert torch.equal(noise_after(reseeded), seed_2) and not torch.equal(seed_1, seed_2)
+
+
+def _run_state(model):
+    agent = model.agent
+    opt = [t for o in agent.optimizers.values() for st in o.state.values() for t in st.values()]
+    return ({**agent.nets.state_dict()}, opt, agent.generator.get_state(), agent.replay.obs.clone())
+
+
+@pytest.mark.parametrize("fields", [
+    dict(value_td="cvi", normalise=True, model_updates=2),  # waits before the models' normalisation
+    dict(value_td="cvi", value_updates_per_step=3, model_train_every=2),
+    dict(value_td="replay", normalise=True, value_n_step=3),  # the value reads no model
+    dict(value_td="online"),
+])
+def test_side_by_side_updates_give_the_serial_numbers_to_the_bit(monkeypatch, fields):
+    # InvertedPendulum terminates, so f_D trains and the CVI backup reads it too. Each backup is
+    # slowed down on the side-by-side run: a models' step that did not wait for the backups
+    # would land inside it and change what it reads.
+    config = MVCConfig(**{**TINY, "random_steps": 40, **fields})
+    serial = MVC(short_env("InvertedPendulumXi-v0", steps=30), seed=3, config=config)
+    serial.learn(90)
+    side = MVC(short_env("InvertedPendulumXi-v0", steps=30), seed=3, config=config,
+               update_threads=2)
+    backup = side.agent.cvi_target
+
+    def slow_backup(*args):
+        time.sleep(0.002)
+        return backup(*args)
+
+    monkeypatch.setattr(side.agent, "cvi_target", slow_backup)
+    side.learn(90)
+    assert side.agent.terminations_seen == serial.agent.terminations_seen > 0
+    (nets_a, opt_a, gen_a, obs_a), (nets_b, opt_b, gen_b, obs_b) = _run_state(serial), _run_state(side)
+    assert nets_a.keys() == nets_b.keys()
+    assert all(torch.equal(nets_a[k], nets_b[k]) for k in nets_a)
+    assert len(opt_a) == len(opt_b) and all(torch.equal(a, b) for a, b in zip(opt_a, opt_b, strict=True))
+    assert torch.equal(gen_a, gen_b) and torch.equal(obs_a, obs_b)
+
+
+def test_update_threads_is_1_or_2():
+    model = MVC(short_env(), config=MVCConfig(**TINY))
+    assert model.agent.update_threads == 1
+    with pytest.raises(ValueError, match="update_threads must be 1 or 2, got 3"):
+        MVC(short_env(), config=MVCConfig(**TINY), update_threads=3)

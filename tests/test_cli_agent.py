@@ -228,6 +228,10 @@ def bad_inputs(source, tiny, tmp_path):
         (["eval", source, "--env", "InvertedPendulumXi-v0"], "observations of shape"),
         (["eval", foreign], "not an MVC checkpoint"),
         (["eval", source, "--episodes", 0], "--episodes"),
+        (["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "n", "--update-threads", 3],
+         "--update-threads must be 1 or 2, got 3"),
+        (["demo", "--steps", 5, "--config", tiny, "--update-threads", 0],
+         "--update-threads must be 1 or 2, got 0"),
     ]
 
 
