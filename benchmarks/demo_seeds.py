@@ -3,15 +3,16 @@ seed, its wall time, and the demo's targets (trained >= -200; fine-tuned at leas
 than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
-        [--steps 5000] [--transfer-steps 3000] [--config pendulum] [--threads 1] [--json out.json]
-        [--sources DIR] [--transfer-set FIELD=VALUE ...]
+        [--steps 5000] [--transfer-steps 3000] [--config pendulum] [--threads 1] [--update-threads 1]
+        [--json out.json] [--sources DIR] [--transfer-set FIELD=VALUE ...]
 
 Each seed runs the two phases of `mvc_agent.demo` with the demo's defaults (5000 source steps,
 3000 on PendulumXi-Harder-v0, 5 evaluation episodes): `train_source` saves the source
 checkpoint, and `fine_tune` fine-tunes it, loaded, once per bf16 setting. The bf16 setting
 only acts where the planner takes Adam steps (k > 0: the fine-tuning phase with `transfer_k` >
 0; the `pendulum` preset fine-tunes at k = 0, where both settings give the same numbers), so
-the source trains with the first setting asked for. Threads: 1, or `--threads`.
+the source trains with the first setting asked for. Threads: 1, or `--threads`; updates side
+by side with `--update-threads 2` (the same numbers, in less time where a second core is free).
 
 Levers of the fine-tuning: `--sources DIR` keeps each seed's source in DIR/seed_N/source and
 reuses one found there, so several fine-tunings can start from the same sources (each
@@ -51,6 +52,8 @@ def main() -> None:
                         help="fine-tuning steps (default: three fifths of --steps, as mvc demo)")
     parser.add_argument("--json", default=None)
     parser.add_argument("--threads", type=int, default=1, help="torch threads (as mvc demo --threads)")
+    parser.add_argument("--update-threads", type=int, choices=[1, 2], default=1,
+                        help="as mvc demo --update-threads")
     parser.add_argument("--sources", default=None,
                         help="keep (and reuse) each seed's source checkpoint in DIR/seed_N/source")
     parser.add_argument("--transfer-set", action="append", default=[], metavar="FIELD=VALUE",
@@ -72,12 +75,14 @@ def main() -> None:
             else:
                 tic = time.perf_counter()
                 config = dataclasses.replace(base, planner_bf16=args.bf16[0] == "on")
-                _, untrained, trained = train_source(source, args.steps, seed, 5, config)
+                _, untrained, trained = train_source(source, args.steps, seed, 5, config,
+                                                      update_threads=args.update_threads)
                 source_s = time.perf_counter() - tic
             for bf16 in args.bf16:
                 config = dataclasses.replace(tuned, planner_bf16=bf16 == "on")
                 tic = time.perf_counter()
-                model = MVC.load(source, env=make_env(SOURCE_ENV), config=config)
+                model = MVC.load(source, env=make_env(SOURCE_ENV), config=config,
+                                 update_threads=args.update_threads)
                 zero_shot, fine_tuned = fine_tune(model, root / f"transfer-{bf16}{label}",
                                                   transfer_steps, 5)
                 rows.append({"bf16": bf16, "seed": seed, "untrained": untrained, "trained": trained,

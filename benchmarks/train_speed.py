@@ -6,7 +6,7 @@ even on a busy machine. MVC uses the `pendulum-short` preset (paper network size
 `--config` names; TD3 uses the RL Zoo's Pendulum settings with learning starting at once.
 
     .venv/bin/python benchmarks/train_speed.py [--steps 1000] [--threads 1] [--n-envs 1 8]
-        [--config pendulum-short] [--adam]
+        [--config pendulum-short] [--adam] [--update-threads 1 2]
 
 `--adam` also times one Adam step of each of the preset's networks with the `foreach`
 implementation the agent uses by default and with `fused=True` (`adam_fused`), prints how far
@@ -16,7 +16,8 @@ in 3 interleaved rounds of `--steps` steps.
 With n_envs > 1 each round plans for every env in one planner call and then does one env
 step's updates (SB3's semantics), so the rate per env step rises for two reasons: fewer planner
 calls and fewer updates per env step. Learning per env step is measured apart
-(`benchmarks/learning_check.py --set n_envs=N`).
+(`benchmarks/learning_check.py --set n_envs=N`). `--update-threads 1 2` times MVC with its
+updates one after the other and side by side on two threads (the same numbers; TD3 keeps 1).
 """
 
 from __future__ import annotations
@@ -38,9 +39,9 @@ from mvc_agent import MVC, load_config
 
 
 def mvc_rate(k: int, steps: int, n_envs: int = 1, preset: str = "pendulum-short",
-             **fields) -> float:
+             update_threads: int = 1, **fields) -> float:
     config = replace(load_config(preset), k_initial=k, k_max=k, n_envs=n_envs, **fields)
-    model = MVC(gym.make("PendulumXi-v0"), seed=0, config=config)
+    model = MVC(gym.make("PendulumXi-v0"), seed=0, config=config, update_threads=update_threads)
     model.learn(50)  # warm-up: first optimiser calls, weight casts
     start = time.perf_counter()
     model.learn(steps)
@@ -101,6 +102,8 @@ def main() -> None:
     parser.add_argument("--n-envs", type=int, nargs="+", default=[1, 8])
     parser.add_argument("--config", default="pendulum-short", help="MVC's preset or YAML file")
     parser.add_argument("--adam", action="store_true", help="Also time foreach against fused Adam.")
+    parser.add_argument("--update-threads", type=int, nargs="+", choices=[1, 2], default=[1],
+                        help="MVC's update_threads (2: value and model updates side by side)")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
@@ -115,8 +118,9 @@ def main() -> None:
         print(f"MVC k=0 steps/s, {args.steps} steps, 3 interleaved rounds: foreach {runs[False]}; "
               f"fused {runs[True]}; medians {gain:.2f}x")
     td3 = td3_rate(args.steps)
-    rows = [(f"MVC k={k} n_envs={n}", mvc_rate(k, args.steps, n, args.config))
-            for n in args.n_envs for k in (0, 10)] + [("SB3 TD3", td3)]
+    rows = [(f"MVC k={k} n_envs={n}" + (f" u={u}" if args.update_threads != [1] else ""),
+             mvc_rate(k, args.steps, n, args.config, u))
+            for n in args.n_envs for k in (0, 10) for u in args.update_threads] + [("SB3 TD3", td3)]
     print(f"training speed on PendulumXi-v0 (MVC: {args.config}), {args.steps} steps each, "
           f"{args.threads} thread(s), "
           f"load average {os.getloadavg()[0]:.1f}")

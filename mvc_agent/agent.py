@@ -22,6 +22,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 from gymnasium import spaces
+from torch.autograd.graph import increment_version
 
 from mvc_agent.config import MVCConfig, resolve_bf16
 from mvc_agent.networks import MODEL_NETS, VALUE_NETS, MVCNetworks, soft_update
@@ -401,14 +402,22 @@ class MVCAgent:
         if before_step is not None:
             before_step()
         for name in losses:
-            self.optimizers[name].step()
+            self._apply(name)
         return {name: loss.item() for name, loss in losses.items()}
 
     def _step(self, name: str, loss: torch.Tensor) -> None:
-        optimizer = self.optimizers[name]
-        optimizer.zero_grad(set_to_none=True)
+        self.optimizers[name].zero_grad(set_to_none=True)
         loss.backward()
+        self._apply(name)
+
+    def _apply(self, name: str) -> None:
+        """The optimiser step of network `name`. PyTorch's fused Adam changes the weights without
+        bumping their version counters, which the planner's cache of prepared weights keys on
+        (without the bump it would plan with the first weights forever), so they are bumped."""
+        optimizer = self.optimizers[name]
         optimizer.step()
+        if self.config.adam_fused:
+            increment_version([p for group in optimizer.param_groups for p in group["params"]])
 
     # --- transfer and state -------------------------------------------------------------------
 

@@ -395,3 +395,18 @@ def test_update_threads_is_1_or_2():
     assert model.agent.update_threads == 1
     with pytest.raises(ValueError, match="update_threads must be 1 or 2, got 3"):
         MVC(short_env(), config=MVCConfig(**TINY), update_threads=3)
+
+
+@pytest.mark.parametrize("fused", [False, True])
+def test_the_planner_plans_with_the_weights_the_optimisers_left(fused):
+    # The planner caches its prepared weights until their version counters move; PyTorch's
+    # fused Adam does not move them, so the agent does.
+    model = MVC(short_env(), seed=0, config=MVCConfig(**TINY, adam_fused=fused, random_steps=10))
+    obs = torch.tensor([[1.0, 0.0, 0.5], [-0.6, 0.8, -2.0]])
+    model.agent.plan(obs)  # fills the cache with the untrained weights
+    model.learn(40)
+    fresh = model.agent._new_planner(model.agent.config)
+    for k in (0, 3):
+        cached = model.agent.planner.plan(obs, k, 0.99, None, torch.Generator().manual_seed(1))
+        built = fresh.plan(obs, k, 0.99, None, torch.Generator().manual_seed(1))
+        assert torch.equal(cached[0], built[0]) and torch.equal(cached[1], built[1])
