@@ -1,12 +1,13 @@
-"""Env steps per second of MVC training on PendulumXi-v0 at k = 0 and k = 10, beside SB3 TD3,
+"""Env steps per second of MVC training on PendulumXi-v0 (or `--env`) at k = 0 and k = 10, beside SB3 TD3,
 with one env and with `--n-envs` envs side by side.
 
 All three run in this one process on the same env, one after another, so the ratio is fair
 even on a busy machine. MVC uses the `pendulum-short` preset (paper network sizes) or the one
-`--config` names; TD3 uses the RL Zoo's Pendulum settings with learning starting at once.
+`--config` names; TD3 uses the RL Zoo's Pendulum settings (on every env) with learning starting
+at once.
 
     .venv/bin/python benchmarks/train_speed.py [--steps 1000] [--threads 1] [--n-envs 1 8]
-        [--config pendulum-short] [--adam] [--update-threads 1 2]
+        [--config pendulum-short] [--adam] [--update-threads 1 2] [--env PendulumXi-v0]
 
 `--adam` also times one Adam step of each of the preset's networks with the `foreach`
 implementation the agent uses by default and with `fused=True` (`adam_fused`), prints how far
@@ -39,18 +40,19 @@ from mvc_agent import MVC, load_config
 
 
 def mvc_rate(k: int, steps: int, n_envs: int = 1, preset: str = "pendulum-short",
-             update_threads: int = 1, **fields) -> float:
+             update_threads: int = 1, env_id: str = "PendulumXi-v0", **fields) -> float:
     config = replace(load_config(preset), k_initial=k, k_max=k, n_envs=n_envs, **fields)
-    model = MVC(gym.make("PendulumXi-v0"), seed=0, config=config, update_threads=update_threads)
+    model = MVC(gym.make(env_id), seed=0, config=config, update_threads=update_threads)
     model.learn(50)  # warm-up: first optimiser calls, weight casts
     start = time.perf_counter()
     model.learn(steps)
     return steps / (time.perf_counter() - start)
 
 
-def td3_rate(steps: int) -> float:
-    env = gym.make("PendulumXi-v0")
-    noise = NormalActionNoise(np.zeros(1), 0.1 * np.ones(1))
+def td3_rate(steps: int, env_id: str = "PendulumXi-v0") -> float:
+    env = gym.make(env_id)
+    act_dim = env.action_space.shape[0]
+    noise = NormalActionNoise(np.zeros(act_dim), 0.1 * np.ones(act_dim))
     model = TD3("MlpPolicy", env, learning_rate=1e-3, buffer_size=200_000, gamma=0.98,
                 learning_starts=0, train_freq=1, gradient_steps=1, action_noise=noise,
                 policy_kwargs={"net_arch": [400, 300]}, seed=0, device="cpu")
@@ -102,6 +104,7 @@ def main() -> None:
     parser.add_argument("--n-envs", type=int, nargs="+", default=[1, 8])
     parser.add_argument("--config", default="pendulum-short", help="MVC's preset or YAML file")
     parser.add_argument("--adam", action="store_true", help="Also time foreach against fused Adam.")
+    parser.add_argument("--env", default="PendulumXi-v0", help="the env of every rate")
     parser.add_argument("--update-threads", type=int, nargs="+", choices=[1, 2], default=[1],
                         help="MVC's update_threads (2: value and model updates side by side)")
     args = parser.parse_args()
@@ -117,11 +120,11 @@ def main() -> None:
         gain = statistics.median(rates[True]) / statistics.median(rates[False])
         print(f"MVC k=0 steps/s, {args.steps} steps, 3 interleaved rounds: foreach {runs[False]}; "
               f"fused {runs[True]}; medians {gain:.2f}x")
-    td3 = td3_rate(args.steps)
+    td3 = td3_rate(args.steps, args.env)
     rows = [(f"MVC k={k} n_envs={n}" + (f" u={u}" if args.update_threads != [1] else ""),
-             mvc_rate(k, args.steps, n, args.config, u))
+             mvc_rate(k, args.steps, n, args.config, u, args.env))
             for n in args.n_envs for k in (0, 10) for u in args.update_threads] + [("SB3 TD3", td3)]
-    print(f"training speed on PendulumXi-v0 (MVC: {args.config}), {args.steps} steps each, "
+    print(f"training speed on {args.env} (MVC: {args.config}), {args.steps} steps each, "
           f"{args.threads} thread(s), "
           f"load average {os.getloadavg()[0]:.1f}")
     print(f"{'agent':20s} {'steps/s':>9s} {'vs TD3':>8s}")
