@@ -184,7 +184,8 @@ _UPDATE_THREADS_HELP = ("2: each step's value and model updates run side by side
 
 
 def _torch_setup(threads: int, update_threads: int = 1) -> None:
-    """The run settings (threads, denormal flushing) every command applies before a network runs."""
+    """The run settings (threads, denormal flushing) every command applies before a network runs,
+    after checking --update-threads (MVC's own setting, applied where the model is made)."""
     if update_threads not in (1, 2):
         fail(f"--update-threads must be 1 or 2, got {update_threads}")
     from mvc_bench.runtime import apply_run_settings
