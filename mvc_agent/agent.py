@@ -34,8 +34,8 @@ from mvc_agent.replay import ReplayBuffer
 PHASES = ("train", "transfer")
 RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_horizon",
              "planner_bf16", "value_td", "value_batch_size", "cvi_actions", "value_expectile",
-             "value_n_step", "value_updates_per_step", "tau", "n_envs", "model_train_every",
-             "model_updates")
+             "value_n_step", "termination_cost", "value_updates_per_step", "tau", "n_envs",
+             "model_train_every", "model_updates")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 settings and the value's and the models' update schedules. The others fix network shapes,
 optimisers, buffer or noise."""
@@ -346,7 +346,12 @@ class MVCAgent:
                 bootstrap = self.nets.value_target(b["next_obs"])[:, 0]
                 # An n-step batch (`value_n_step`) carries gamma to the steps it summed.
                 discount = b.get("discount", self.config.gamma)
-                target = b["reward"] + discount * (1.0 - b["terminated"]) * bootstrap
+                reward = b["reward"]
+                if self.config.termination_cost:
+                    # The cost falls at the last of the steps an n-step batch summed.
+                    reward = reward - (self.config.termination_cost * b["terminated"]
+                                       * b.get("last_discount", 1.0))
+                target = reward + discount * (1.0 - b["terminated"]) * bootstrap
         if after_target is not None:
             after_target()
         loss = expectile_loss(self.nets.value(b["obs"])[:, 0], target, self.config.value_expectile)
@@ -374,9 +379,13 @@ class MVCAgent:
         candidates = torch.cat([action[:, None, :], drawn.to(obs.device) * 2.0 - 1.0], dim=1)
         nets, obs = self.nets, obs[:, None, :]
         bootstrap = nets.value_target(obs + nets.transition(obs, candidates))[..., 0]
+        j = nets.reward(obs, candidates)[..., 0]
         if self.gate is not None:
-            bootstrap = bootstrap * (1.0 - torch.sigmoid(nets.termination(obs, candidates)[..., 0]))
-        j = nets.reward(obs, candidates)[..., 0] + self.config.gamma * bootstrap
+            p_d = torch.sigmoid(nets.termination(obs, candidates)[..., 0])
+            bootstrap = bootstrap * (1.0 - p_d)
+            if self.config.termination_cost:
+                j = j - self.config.termination_cost * p_d
+        j = j + self.config.gamma * bootstrap
         return j.max(dim=1).values
 
     def update_model(self, batch: dict, before_step: Callable[[], object] | None = None

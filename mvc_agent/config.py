@@ -60,6 +60,13 @@ class MVCConfig:
     actions' returns from each state, the value of the best behaviour in the buffer rather than
     of its average, as in IQL's value (Kostrikov et al., 2022); in a deterministic env the
     target r + gamma * V'(s') is that action's exact one-step return (not in the paper)."""
+    termination_cost: float = 0.0
+    """Subtracted from the reward of a terminating transition in the value's target, so that
+    f_V falls further before a termination than the reward alone makes it: replay TD targets
+    r - c * terminated + gamma * (1 - terminated) * f_V'(s'), the cost discounted as its step in
+    an n-step target; a CVI backup takes c * P_D off each candidate once Eq. 10's gate is on.
+    The models, the planner and the returns reported keep the env's reward. 0 is the paper's
+    target (not in the paper)."""
     value_n_step: int = 1
     """Steps of reward summed in a replay TD target before f_V' bootstraps: r_t + gamma r_{t+1}
     + ... + gamma^n V'(s_{t+n}), cut short where the episode ends (not in the paper, whose

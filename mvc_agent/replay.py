@@ -50,8 +50,9 @@ class ReplayBuffer:
     ) -> dict:
         """A uniform minibatch (the same draw as `sample`) of n-step transitions: from each drawn
         row i, the rewards of up to `n` consecutive steps of its episode, discounted and summed,
-        with `next_obs` and `terminated` of the last of them and `discount`, gamma to the number
-        of steps taken. The TD target is then reward + discount * (1 - terminated) * V'(next_obs).
+        with `next_obs` and `terminated` of the last of them, `discount`, gamma to the number
+        of steps taken, and `last_discount`, gamma to one step fewer (that of the last reward).
+        The TD target is then reward + discount * (1 - terminated) * V'(next_obs).
 
         Rows of one env follow each other `stride` rows apart (a round of `stride` envs adds
         one row each, in env order). A window stops early at a termination, where the episode
@@ -75,6 +76,7 @@ class ReplayBuffer:
             "reward": (self.reward[rows] * alive * powers).sum(dim=1),
             "next_obs": self.next_obs[last], "terminated": self.terminated[last],
             "discount": gamma ** steps.to(torch.float32),
+            "last_discount": gamma ** (steps - 1).to(torch.float32),
         }
 
     def clear(self) -> None:

@@ -128,6 +128,7 @@ def n_step_rows(buffer, n, gamma, stride=1):
         rows[tuple(batch["obs"][i].tolist())] = (
             batch["reward"][i].item(), tuple(batch["next_obs"][i].tolist()),
             batch["terminated"][i].item(), batch["discount"][i].item())
+        assert batch["last_discount"][i].item() == batch["discount"][i].item() / gamma
     return rows
 
 
@@ -201,6 +202,29 @@ def test_an_n_step_batch_bootstraps_with_gamma_to_the_steps_it_summed():
     batch = {"obs": obs, "next_obs": obs, "reward": torch.tensor([1.75, 3.0]),
              "terminated": torch.tensor([0.0, 1.0]), "discount": torch.tensor([0.125, 0.5])}
     assert agent.update_value(batch) == pytest.approx((1.75**2 + 1.0) / 2)
+
+
+@pytest.mark.parametrize("n_step", [1, 3])
+def test_a_termination_cost_lowers_the_targets_of_terminating_transitions_only(n_step):
+    config = MVCConfig(**TINY, value_n_step=n_step, tau=1.0, gamma=0.5, termination_cost=2.0)
+    agent = MVC(short_env(), seed=0, config=config).agent
+    with torch.no_grad():
+        for net in (agent.nets.value, agent.nets.value_target):
+            for p in net.parameters():
+                p.zero_()
+            linear_layers(net)[-1].bias.fill_(4.0)
+    obs = torch.zeros(3, 3)
+    batch = {"obs": obs, "next_obs": obs, "reward": torch.tensor([1.75, 3.0, 3.0]),
+             "terminated": torch.tensor([0.0, 1.0, 1.0])}
+    if n_step == 1:
+        # V = 4 everywhere: targets 1.75 + 0.5 * 4, 3 - 2 and 3 - 2; errors -0.25, -3, -3.
+        errors = [0.25, 3.0, 3.0]
+    else:
+        # The third row terminated at the third step it summed: its cost is discounted by 0.25.
+        batch.update(discount=torch.tensor([0.125, 0.5, 0.125]),
+                     last_discount=torch.tensor([0.25, 1.0, 0.25]))
+        errors = [1.75, 3.0, 1.5]
+    assert agent.update_value(batch) == pytest.approx(np.mean(np.square(errors)))
 
 
 def test_predict_takes_single_and_batched_observations_and_sb3_evaluate_policy_runs():

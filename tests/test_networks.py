@@ -229,6 +229,18 @@ def test_cvi_target_is_the_best_model_backup_over_the_stored_and_random_actions(
         j = (nets.reward(obs[:, None], a)[..., 0] + (1 - done) * 0.9
              * nets.value_target(obs[:, None] + nets.transition(obs[:, None], a))[..., 0])
     assert torch.allclose(gated, j.max(1).values, atol=1e-6)
+    # A termination cost c takes c * P(terminated) off each candidate.
+    agent.config.termination_cost = 50.0
+    draws.set_state(agent.generator.get_state())
+    costed = agent.cvi_target(obs, stored)
+    random = torch.rand((4, 5, 2), generator=draws) * 2 - 1
+    with torch.no_grad():
+        a = torch.cat([stored[:, None], random], 1)
+        done = torch.sigmoid(nets.termination(obs[:, None], a)[..., 0])
+        j = (nets.reward(obs[:, None], a)[..., 0] - 50.0 * done + (1 - done) * 0.9
+             * nets.value_target(obs[:, None] + nets.transition(obs[:, None], a))[..., 0])
+    assert torch.allclose(costed, j.max(1).values, atol=1e-5)
+    agent.config.termination_cost = 0.0
     # update_value fits f_V to it, whatever the stored reward and next state say.
     batch = {"obs": obs, "action": stored, "reward": torch.full((4,), 1e3),
              "next_obs": obs + 1e3, "terminated": torch.ones(4)}
