@@ -11,14 +11,12 @@ load on a shared machine does not inflate):
 - ``live g/d/f``: ``env.unwrapped.update_xi(request)`` changing gravity, the damping of every
   robot joint and the friction of every geom in place (what ``ScheduledXi`` does within an
   episode, and ``RandomizedXi`` at reset);
-- ``live mass``: the same for the total mass, which also runs ``mj_setConst``;
-- ``setConst``: ``mj_setConst`` alone on that model, the floor of a live mass change.
-
-``--python-invweight`` also times the cheapest Python replacement of ``mj_setConst`` for one of the
-fields a mass change moves, ``body_invweight0`` alone: ``mj_comPos``, ``mj_makeM``, ``mj_factorM``,
-one ``mj_solveM`` for M^-1, one ``mj_jacBodyCom`` per body and a matrix product (it prints how far
-the result is from ``mj_setConst``'s). If that alone costs more than ``mj_setConst``, no Python
-path that recomputes only what a mass moves can beat it.
+- ``live mass``: the same for the total mass: the bodies' masses and inertias scaled, and what
+  depends on them recomputed, by ``ScaledMassConstants`` (closed forms in the scale factor) on
+  models of ``CLOSED_FORM_MIN_DOFS`` dofs or more, by ``mj_setConst`` on smaller ones;
+- ``via setConst``: the same live mass change with ``mj_setConst`` on every model, the path the
+  closed forms replace on the bigger ones;
+- ``setConst``: ``mj_setConst`` alone on that model, the floor of the ``via setConst`` path.
 
 And per reset of a randomised env (a new gravity and damping at every reset):
 
@@ -37,7 +35,6 @@ import time
 
 import gymnasium as gym
 import mujoco
-import numpy as np
 
 import mvc_envs
 from mvc_envs import RandomizedXi, Uniform
@@ -70,55 +67,26 @@ def per_call(apply, reqs: list[dict], calls: int) -> float:
     return (time.process_time() - start) / calls
 
 
-def python_invweight(model: mujoco.MjModel):
-    """A function recomputing ``body_invweight0`` (nbody, 2) as ``mj_setConst`` does, in Python:
-    at qpos0, the mean translational and rotational diagonal of J M^-1 J^T at each body's com."""
-    data = mujoco.MjData(model)
-    data.qpos[:] = model.qpos0
-    mujoco.mj_kinematics(model, data)  # positions do not depend on mass: once
-    nv, nbody = model.nv, model.nbody
-    eye, minv = np.eye(nv), np.zeros((nv, nv))
-    jac = np.zeros((nbody, 6, nv))
-    rows = jac.reshape(nbody * 6, nv)
-    product = np.zeros_like(rows)
-
-    def invweight() -> np.ndarray:
-        mujoco.mj_comPos(model, data)
-        mujoco.mj_makeM(model, data)
-        mujoco.mj_factorM(model, data)
-        mujoco.mj_solveM(model, data, minv, eye)
-        for body in range(1, nbody):
-            mujoco.mj_jacBodyCom(model, data, jac[body, :3], jac[body, 3:], body)
-        np.matmul(rows, minv, out=product)
-        np.multiply(product, rows, out=product)
-        return product.sum(axis=1).reshape(nbody, 2, 3).sum(axis=2) / 3
-
-    return invweight
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--calls", type=int, default=200)
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--envs", nargs="*", default=DEFAULT_ENVS)
-    parser.add_argument("--python-invweight", action="store_true",
-                        help="also time body_invweight0 recomputed in Python (see above)")
     args = parser.parse_args()
     print(f"{'env':<24}{'recompile us':>14}{'live g/d/f us':>15}{'ratio':>9}"
-          f"{'live mass us':>14}{'ratio':>9}{'setConst us':>13}"
-          f"{'reset recompile us':>20}{'reset live us':>15}"
-          f"{'ratio':>9}" + (f"{'py invweight us':>17}{'rel. error':>12}" if args.python_invweight
-                               else ""))
+          f"{'live mass us':>14}{'ratio':>9}{'via setConst us':>17}{'ratio':>9}{'setConst us':>13}"
+          f"{'reset recompile us':>20}{'reset live us':>15}{'ratio':>9}")
     for env_id in args.envs:
         assert env_id in mvc_envs.ENVS, env_id
-        timings: dict[str, list[float]] = {"recompile": [], "live": [], "mass": [], "setConst": [],
-                                           "reset recompile": [], "reset live": []}
-        envs = {k: gym.make(env_id) for k in ("recompile", "live", "mass")}
-        reqs = {"recompile": requests(envs["recompile"], "live"),
-                "live": requests(envs["live"], "live"), "mass": requests(envs["mass"], "mass")}
-        for k in ("live", "mass"):
+        timings: dict[str, list[float]] = {"recompile": [], "live": [], "mass": [], "via setConst": [],
+                                           "setConst": [], "reset recompile": [], "reset live": []}
+        envs = {k: gym.make(env_id) for k in ("recompile", "live", "mass", "via setConst")}
+        reqs = {"recompile": requests(envs["recompile"], "live"), "live": requests(envs["live"], "live")}
+        reqs["mass"] = reqs["via setConst"] = requests(envs["mass"], "mass")
+        for k in ("live", "mass", "via setConst"):
             envs[k].unwrapped.set_xi(reqs[k][0])  # built once with the structure; then live
             assert envs[k].unwrapped.update_xi(reqs[k][1])
+        envs["via setConst"].unwrapped._editor.scaled_mass = False  # mj_setConst at every change
         g = envs["live"].unwrapped.default_xi["gravity"] or -1.0
         randomized = RandomizedXi(gym.make(env_id), {"gravity": Uniform(1.5 * g, 0.5 * g),
                                                      "damping": Uniform(0.5, 1.5)})
@@ -129,34 +97,25 @@ def main() -> None:
             env.unwrapped.set_xi(request)
             env.reset()
 
-        if args.python_invweight:
-            timings["py invweight"] = []
-            mass_model = envs["mass"].unwrapped.model
-            invweight = python_invweight(mass_model)
-            error = float(np.abs(invweight()[1:] - mass_model.body_invweight0[1:]).max()
-                          / np.abs(mass_model.body_invweight0[1:]).max())
         few = max(args.calls // 10, 2)
         for _ in range(args.rounds):
             timings["recompile"].append(per_call(envs["recompile"].unwrapped.set_xi, reqs["recompile"], few))
-            for k in ("live", "mass"):
+            for k in ("live", "mass", "via setConst"):
                 timings[k].append(per_call(envs[k].unwrapped.update_xi, reqs[k], args.calls))
-            mass_env = envs["mass"].unwrapped
+            mass_env = envs["via setConst"].unwrapped
             timings["setConst"].append(per_call(
                 lambda _, u=mass_env: mujoco.mj_setConst(u.model, u._editor.scratch), reqs["mass"],
                 args.calls))
-            if args.python_invweight:
-                timings["py invweight"].append(per_call(lambda _, f=invweight: f(), reqs["mass"],
-                                                                args.calls))
             timings["reset recompile"].append(per_call(rebuild_and_reset, reqs["recompile"], few))
             timings["reset live"].append(
                 per_call(lambda _, env=randomized: env.reset(), reqs["live"], args.calls))
         med = {k: statistics.median(v) * 1e6 for k, v in timings.items()}
         print(f"{env_id:<24}{med['recompile']:>14.1f}{med['live']:>15.1f}"
               f"{med['live'] / med['recompile']:>9.4f}{med['mass']:>14.1f}"
-              f"{med['mass'] / med['recompile']:>9.4f}{med['setConst']:>13.1f}"
+              f"{med['mass'] / med['recompile']:>9.4f}{med['via setConst']:>17.1f}"
+              f"{med['via setConst'] / med['recompile']:>9.4f}{med['setConst']:>13.1f}"
               f"{med['reset recompile']:>20.1f}"
-              f"{med['reset live']:>15.1f}{med['reset live'] / med['reset recompile']:>9.4f}"
-              + (f"{med['py invweight']:>17.1f}{error:>12.1e}" if args.python_invweight else ""))
+              f"{med['reset live']:>15.1f}{med['reset live'] / med['reset recompile']:>9.4f}")
 
 
 if __name__ == "__main__":

@@ -487,6 +487,216 @@ def can_edit_live(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
     return True
 
 
+CLOSED_FORM_MIN_DOFS = 20
+"""Models of at least this many dofs take a scalar mass through ``ScaledMassConstants``; smaller
+ones through ``mj_setConst``, which is cheaper there than the closed forms' dozen numpy calls
+(``benchmarks/xi_change_cost.py``: break-even at the Ant's 14 dofs, 2.4 times cheaper at the
+Humanoid's 23)."""
+
+
+class ScaledMassConstants:
+    """What ``mj_setConst`` recomputes when one factor F scales the masses and inertias of a set
+    of bodies (the scalar ``mass``'s), as closed-form functions of F, set up once per model.
+
+    At ``qpos0`` the joint-space inertia is M(F) = B + (F - 1) M_s, where B is the model's own and
+    M_s the part of the scaled bodies: it is linear in their masses and inertias, and nothing
+    else moves. With B = L L^T and L^-1 M_s L^-T = Q diag(mu) Q^T (so 0 <= mu <= 1), W = L^-T Q
+    gives M(F)^-1 = W diag(w) W^T with w = 1 / (1 + (F - 1) mu), and every inverse weight that
+    ``mj_setConst`` takes, a mean of some k^T M^-1 k over the rows k of a body's Jacobian, a
+    joint's dofs or a tendon (``body_invweight0``, ``dof_invweight0``, ``tendon_invweight0``), is
+    its value at F = 1 plus P (w - 1), P the means of (k^T W)^2: one matrix-vector product for
+    all of them. ``actuator_acc0`` = |M^-1 m| for each actuator's moment m is |x0 + W diag(w - 1)
+    W^T m|, x0 = B^-1 m; ``dof_M0`` and ``body_subtreemass`` are linear in F. Cameras and lights
+    that follow a subtree's centre of mass (``cam_poscom0``) are recomputed by ``mj_comPos`` only
+    where that subtree holds both scaled and other bodies, as elsewhere the centre stays put.
+
+    The results equal ``mj_setConst``'s to 8.3e-14 relative or better on the 21 Xi ids at
+    factors 0.2 to 5 (the worst, the Humanoid's ``dof_invweight0``, where M's condition number is
+    5.5e3), and at F = 1 bit for bit but ``actuator_acc0``, a norm numpy sums in another order
+    (1 ulp). Bodies of ``body_simple`` 2 keep MuJoCo's 1/mass weights and are left alone when
+    unscaled; ``build`` returns None where a scaled one has them, or where the closed forms at
+    F = 1 miss the model's own values by more than 1e-12, and the caller uses ``mj_setConst``.
+    """
+
+    def __init__(self, model: mujoco.MjModel, ids: np.ndarray, data: mujoco.MjData):
+        m, d, nv = model, data, model.nv
+        self.model, self.data, self.ids = m, d, ids
+        self.base_mass, self.base_inertia = m.body_mass[ids].copy(), m.body_inertia[ids].copy()
+        self.base_total = sum(self.base_mass.tolist())
+        scaled = np.zeros(m.nbody, dtype=bool)
+        scaled[ids] = True
+        inertia_b, subtree_mass = self._inertia_matrix(), m.body_subtreemass.copy()
+        stat = m.stat.meanmass, m.stat.meaninertia  # the compiler's, which setConst's differ from
+        m.body_mass[ids] *= 2.0
+        m.body_inertia[ids] *= 2.0
+        mujoco.mj_setConst(m, d)  # the subtree masses (and centres) of the doubled bodies
+        inertia_s = self._inertia_matrix() - inertia_b  # M_s: what doubling the bodies added
+        m.body_mass[ids], m.body_inertia[ids] = self.base_mass, self.base_inertia
+        mujoco.mj_setConst(m, d)
+        m.body_subtreemass[:] = subtree_mass
+        m.stat.meanmass, m.stat.meaninertia = stat
+        self._inertia_matrix()  # back at qpos0 and the base masses (setConst ends elsewhere)
+        mujoco.mj_tendon(m, d)
+        mujoco.mj_transmission(m, d)
+        # The rows whose quadratic forms setConst averages, and where each mean goes.
+        rows, means = [], []  # means: (field, flat index, rows averaged)
+        jac = np.zeros((6, nv))
+        for b in range(1, m.nbody):
+            if m.body_dofnum[m.body_weldid[b]] and m.body_simple[b] != 2:
+                mujoco.mj_jacBodyCom(m, d, jac[:3], jac[3:], b)
+                first = len(rows)
+                rows.extend(jac.copy())
+                means += [("body_invweight0", 2 * b, range(first, first + 3)),
+                          ("body_invweight0", 2 * b + 1, range(first + 3, first + 6))]
+        for j in range(m.njnt):
+            if m.body_simple[m.jnt_bodyid[j]] == 2:
+                continue
+            adr, first = int(m.jnt_dofadr[j]), len(rows)
+            n = {int(mujoco.mjtJoint.mjJNT_FREE): 6, int(mujoco.mjtJoint.mjJNT_BALL): 3}.get(
+                int(m.jnt_type[j]), 1)
+            rows.extend(np.eye(nv)[adr:adr + n])
+            for k in range(n):  # a free joint's 3 + 3 dofs, or a ball's 3, share their mean
+                group = first + 3 * (k // 3) if n > 1 else first
+                means.append(("dof_invweight0", adr + k, range(group, group + min(n, 3))))
+        for t in range(m.ntendon):
+            row = np.zeros((1, nv))
+            mujoco.mju_sparse2dense(row, d.ten_J, m.ten_J_rownnz[t:t + 1], m.ten_J_rowadr[t:t + 1],
+                                    m.ten_J_colind)
+            means.append(("tendon_invweight0", t, range(len(rows), len(rows) + 1)))
+            rows.append(row[0])
+        moments = np.zeros((len(m.actuator_acc0), nv))
+        mujoco.mju_sparse2dense(moments, d.actuator_moment, d.moment_rownnz, d.moment_rowadr,
+                                d.moment_colind)
+        chol = np.linalg.cholesky(inertia_b)
+        inv_chol = np.linalg.solve(chol, np.eye(nv))
+        reduced = inv_chol @ inertia_s @ inv_chol.T
+        self.mu, q = np.linalg.eigh((reduced + reduced.T) / 2)
+        w_mat = inv_chol.T @ q
+        squares = (np.array(rows).reshape(-1, nv) @ w_mat) ** 2
+        weights = np.zeros((len(means), len(rows)))
+        for i, (_, _, averaged) in enumerate(means):
+            weights[i, list(averaged)] = 1.0 / len(averaged)
+        self.p = weights @ squares
+        # y = base + lin @ [w - 1, F - 1]: the inverse weights, then dof_M0 and body_subtreemass.
+        subtree = np.zeros((m.nbody, m.nbody))
+        for i in range(m.nbody):
+            j = i
+            while True:
+                subtree[j, i] = 1.0
+                if j == 0:
+                    break
+                j = m.body_parentid[j]
+        targets = [(name, index) for name, index, _ in means]
+        targets += [("dof_M0", i) for i in range(nv)] + [("body_subtreemass", b) for b in range(m.nbody)]
+        self.lin = np.zeros((len(targets), nv + 2))  # times [w - 1, F - 1, 1]
+        self.lin[:len(means), :nv] = self.p
+        self.lin[len(means):len(means) + nv, nv] = np.diag(inertia_s)
+        self.lin[len(means) + nv:, nv] = subtree @ np.where(scaled, m.body_mass, 0.0)
+        self.base = np.array([getattr(m, name).reshape(-1)[i] for name, i in targets])
+        self.lin[:, nv + 1] = self.base
+        self.writes = []  # (a view of the model's field, or the field and its indices; y's rows)
+        names = [name for name, _ in targets]
+        for name in dict.fromkeys(names):
+            sel = [k for k, n in enumerate(names) if n == name]
+            index = np.array([targets[k][1] for k in sel])
+            flat = getattr(m, name).reshape(-1)
+            rows_of = slice(sel[0], sel[-1] + 1)
+            if np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+                self.writes.append((flat[index[0]:index[0] + len(index)], None, rows_of))
+            else:
+                self.writes.append((flat, index, rows_of))
+        self.z, self.y = np.zeros(nv + 2), np.zeros(len(targets))
+        self.z[-1] = 1.0
+        self.mu_view, self.den = self.z[:nv], np.zeros(nv)
+        # actuator_acc0 = |x0 + (U diag(w - 1)) W^T| row by row.
+        mujoco.mj_makeM(m, d)  # B, at the base masses the comPos above used
+        mujoco.mj_factorM(m, d)
+        self.acc_x0 = np.zeros_like(moments)
+        if len(moments):
+            mujoco.mj_solveM(m, d, self.acc_x0, moments)
+        self.acc_u, self.acc_wt = moments @ w_mat, np.ascontiguousarray(w_mat.T)
+        # x = [U diag(w - 1), x0] @ [W^T; I]: the right half of the buffer holds x0 throughout.
+        self.acc_buf = np.concatenate([np.zeros_like(moments), self.acc_x0], axis=1)
+        self.acc_stack = np.concatenate([self.acc_wt, np.eye(nv)])
+        self.acc_left = self.acc_buf[:, :nv]
+        self.acc_x = np.zeros_like(moments)
+        self.acc_out = m.actuator_acc0
+        mixed = (subtree @ scaled > 0) & (subtree @ (~scaled & (m.body_mass > 0)) > 0)
+        cams = np.where(m.cam_targetbodyid >= 0, m.cam_targetbodyid, m.cam_bodyid)
+        lights = np.where(m.light_targetbodyid >= 0, m.light_targetbodyid, m.light_bodyid)
+        self.follow = bool(mixed[cams].any() or mixed[lights].any())
+        if self.follow:
+            modes = m.cam_mode.copy(), m.light_mode.copy()
+            m.cam_mode[:], m.light_mode[:] = 0, 0  # fixed, as setConst computes them
+            mujoco.mj_camlight(m, d)
+            m.cam_mode[:], m.light_mode[:] = modes
+            self.cams, self.cam_xpos = cams, d.cam_xpos.copy()
+            self.lights, self.light_xpos = lights, d.light_xpos.copy()
+        self.simple_scaled = bool((m.body_simple[ids] == 2).any())
+        views = isinstance(ids, slice)
+        self.mass_out = m.body_mass[ids] if views else None
+        self.inertia_out = m.body_inertia[ids] if views else None
+
+    def _inertia_matrix(self) -> np.ndarray:
+        m, d = self.model, self.data
+        d.qpos[:] = m.qpos0
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_makeM(m, d)
+        full = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, full)
+        return full
+
+    @classmethod
+    def build(cls, model: mujoco.MjModel, ids: np.ndarray | slice) -> ScaledMassConstants | None:
+        """The constants for ``model``'s bodies ``ids``, or None where they cannot stand in for
+        ``mj_setConst`` (see the class)."""
+        if model.nv == 0:
+            return None
+        constants = cls(model, ids, mujoco.MjData(model))
+        if constants.simple_scaled:
+            return None
+        # At F = 1 the closed forms, taken whole, give back what the compiler's setConst left.
+        whole = np.sqrt(np.square(constants.acc_u @ constants.acc_wt).sum(1))
+        checks = [(constants.p.sum(1), constants.base[:len(constants.p)]),
+                  (whole, model.actuator_acc0)]
+        for mine, theirs in checks:
+            if len(theirs) and np.max(np.abs(mine - theirs) / np.maximum(np.abs(theirs), 1e-300)) > 1e-12:
+                return None
+        return constants
+
+    def apply(self, mass: float) -> None:
+        """Set the scaled bodies' total mass to ``mass`` and every constant that depends on it."""
+        m, factor = self.model, mass / self.base_total
+        if self.mass_out is not None:
+            np.multiply(self.base_mass, factor, out=self.mass_out)
+            np.multiply(self.base_inertia, factor, out=self.inertia_out)
+        else:
+            m.body_mass[self.ids] = self.base_mass * factor
+            m.body_inertia[self.ids] = self.base_inertia * factor
+        g = factor - 1.0
+        w_minus_1, den = self.mu_view, self.den
+        np.multiply(self.mu, g, out=w_minus_1)  # s = (F - 1) mu
+        np.subtract(-1.0, w_minus_1, out=den)
+        np.divide(w_minus_1, den, out=w_minus_1)  # w - 1 = -s / (1 + s)
+        self.z[-2] = g
+        y = np.matmul(self.lin, self.z, out=self.y)
+        for view, index, rows in self.writes:
+            if index is None:
+                view[:] = y[rows]
+            else:
+                view[index] = y[rows]
+        if len(self.acc_x0):
+            np.multiply(self.acc_u, w_minus_1, out=self.acc_left)
+            x = np.matmul(self.acc_buf, self.acc_stack, out=self.acc_x)
+            np.square(x, out=x)
+            np.sqrt(x.sum(1), out=self.acc_out)
+        if self.follow:
+            mujoco.mj_comPos(m, self.data)
+            m.cam_poscom0[:] = self.cam_xpos - self.data.subtree_com[self.cams]
+            m.light_poscom0[:] = self.light_xpos - self.data.subtree_com[self.lights]
+
+
 class LiveEditor:
     """Writes a request's live parameters into one compiled model, in place, with no recompile.
 
@@ -499,7 +709,9 @@ class LiveEditor:
     recomputes what depends on mass (``dof_M0``, ``body_invweight0``, ``actuator_acc0``,
     ``body_subtreemass``, ...), with the statistics the solver scales by (``stat.meanmass``,
     ``stat.meaninertia``): equal to a recompile to rounding (about 1e-15 relative), as the
-    compiler sums in its own order.
+    compiler sums in its own order. On models of ``CLOSED_FORM_MIN_DOFS`` dofs or more a scalar
+    mass, one factor on all its bodies, takes ``ScaledMassConstants`` instead: the same fields in
+    closed form, to 1e-13 of ``mj_setConst`` (the inverse weights) at about half its cost.
     """
 
     def __init__(self, model: mujoco.MjModel, facts: ModelFacts):
@@ -511,7 +723,10 @@ class LiveEditor:
         self.body_mass, self.inertia, self.dof_M0 = model.body_mass, model.body_inertia, model.dof_M0
         self.scalar_ids = ids = facts.scalar_mass_index
         # Where the bodies are consecutive (a slice), a scalar mass scales views of them in place.
-        self.scalar_views = (self.body_mass[ids], self.inertia[ids]) if isinstance(ids, slice) else None
+        self.scalar_views = (self.body_mass[ids], self.inertia[ids])
+        self.scaled_mass: ScaledMassConstants | None | bool = None
+        """A scalar mass's constants in closed form (``ScaledMassConstants``), set up at the first
+        scalar mass edit; False where ``mj_setConst`` recomputes them."""
         self.stat, self.bodies, self.nv = model.stat, model.body_mass[1:], model.nv
 
     def apply(self, request: Mapping[str, Any]) -> None:
@@ -546,18 +761,22 @@ class LiveEditor:
                     factor = value / body_mass[body]
                     body_mass[body] *= factor
                     inertia[body] *= factor
-            elif self.scalar_views is not None:
-                masses, inertias = self.scalar_views
-                # Python's sum over a list: for a few bodies, faster than numpy's reduce.
-                factor = mass / sum(masses.tolist())
-                masses *= factor
-                inertias *= factor
+                mujoco.mj_setConst(self.model, self.scratch)
             else:
-                ids = self.scalar_ids
-                factor = mass / sum(body_mass[ids].tolist())
-                body_mass[ids] *= factor
-                inertia[ids] *= factor
-            mujoco.mj_setConst(self.model, self.scratch)
+                if self.scaled_mass is None:
+                    self.scaled_mass = (self.model.nv >= CLOSED_FORM_MIN_DOFS and ScaledMassConstants.build(
+                        self.model, self.scalar_ids)) or False
+                if self.scaled_mass:
+                    self.scaled_mass.apply(mass)
+                else:
+                    masses, inertias = self.scalar_views
+                    # Python's sum over a list: for a few bodies, faster than numpy's reduce.
+                    factor = mass / sum(masses.tolist())
+                    masses *= factor
+                    inertias *= factor
+                    if not isinstance(self.scalar_ids, slice):  # copies, not views: write back
+                        body_mass[self.scalar_ids], inertia[self.scalar_ids] = masses, inertias
+                    mujoco.mj_setConst(self.model, self.scratch)
             # The compiler's statistics over bodies and dofs, summed in order as it does.
             stat = self.stat
             stat.meanmass = sum(self.bodies.tolist()) / len(self.bodies)

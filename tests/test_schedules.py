@@ -1,5 +1,6 @@
 """Schedules of changing physics, and live edits of the compiled model that equal a recompile."""
 
+import copy
 import itertools
 
 import gymnasium as gym
@@ -8,6 +9,7 @@ import numpy as np
 import pytest
 
 from mvc_envs import RandomizedXi, Schedule, ScheduledXi, Uniform, flatten_xi
+from mvc_envs.physics import CLOSED_FORM_MIN_DOFS, ScaledMassConstants, model_facts
 
 
 def run(schedule: Schedule, n: int, seed: int = 0) -> list[float]:
@@ -119,6 +121,9 @@ def test_the_scalar_mass_index_selects_the_bodies_the_scalar_mass_scales():
 
 
 FIELDS_EXACT = ("opt.gravity", "dof_damping", "geom_friction", "geom_priority", "geom_condim")
+INVERSE_WEIGHTS = ("body_invweight0", "dof_invweight0", "tendon_invweight0", "actuator_acc0")
+"""What M^-1 at qpos0 sets: the closed forms of a scalar mass give them to 1e-12, not 2e-15."""
+MASS_CONSTANTS = (*INVERSE_WEIGHTS, "dof_M0", "body_subtreemass", "cam_poscom0", "light_poscom0")
 
 
 @pytest.mark.parametrize(("env_id", "base", "change"), [
@@ -129,6 +134,7 @@ FIELDS_EXACT = ("opt.gravity", "dof_damping", "geom_friction", "geom_priority", 
     ("HumanoidXi-v0", {"mass": {"right_thigh": 5.0}, "length": 0.35},
      {"mass": {"right_thigh": 8.0}, "length": 0.35}),
     ("AntXi-v0", {"mass": 1.0}, {"mass": 2.5}),
+    ("HumanoidXi-v0", {"mass": 30.0}, {"mass": 55.0}),
     ("PendulumXi-v0", {"mass": 1.5}, {"mass": 2.0}),
 ])
 def test_live_edit_equals_a_recompile(env_id, base, change):
@@ -141,10 +147,15 @@ def test_live_edit_equals_a_recompile(env_id, base, change):
     assert flat.keys() == expected.keys()
     for key, value in expected.items():
         assert flat[key] == pytest.approx(value, rel=1e-12), key
+    closed_form = bool(live._editor.scaled_mass)
+    assert closed_form == (isinstance(change.get("mass"), float) and model.nv >= CLOSED_FORM_MIN_DOFS)
     for name in dir(fresh.model):
         value = getattr(fresh.model, name)
+        if name == "body_iquat":  # a principal frame, the same rotation at either sign
+            value = np.where((value * model.body_iquat).sum(1, keepdims=True) < 0, -value, value)
         if isinstance(value, np.ndarray) and value.dtype == np.float64 and name != "bvh_aabb":
-            np.testing.assert_allclose(getattr(model, name), value, rtol=2e-15, atol=1e-15,
+            rtol = 1e-12 if closed_form and name in INVERSE_WEIGHTS else 2e-15
+            np.testing.assert_allclose(getattr(model, name), value, rtol=rtol, atol=1e-15,
                                        err_msg=name)
     if "mass" not in change:  # gravity, damping and friction: bit for bit
         np.testing.assert_array_equal(model.opt.gravity, fresh.model.opt.gravity)
@@ -158,6 +169,31 @@ def test_live_edit_equals_a_recompile(env_id, base, change):
     for _ in range(20):
         a = np.full(live.action_space.shape, 0.2, dtype=np.float32)
         np.testing.assert_allclose(live.step(a)[0], fresh.step(a)[0], rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("env_id", ["HumanoidXi-v0", "Walker2dXi-v0", "InvertedPendulumXi-v0",
+                                    "PusherXi-v0", "dmc/CartpoleSwingupXi-v0"])
+def test_a_scalar_mass_in_closed_form_equals_mj_setconst(env_id):
+    # The Humanoid (what the editor uses them for), and the closed forms' other cases: a 2-D
+    # walker, a pole scaled on an unscaled cart (M_s singular), simple bodies left unscaled
+    # (Pusher's object and goal), cameras that follow a subtree of scaled and other bodies.
+    env = gym.make(env_id).unwrapped
+    model = env.model
+    constants = ScaledMassConstants.build(model, model_facts(env.fullpath, env.physics).scalar_mass_index)
+    before = {name: getattr(model, name).copy() for name in MASS_CONSTANTS}
+    constants.apply(constants.base_total)  # F = 1: every field as the compiler left it
+    for name in MASS_CONSTANTS:  # (a norm numpy sums in another order than MuJoCo: 1 ulp)
+        np.testing.assert_allclose(getattr(model, name), before[name], err_msg=name,
+                                   rtol=2.3e-16 if name == "actuator_acc0" else 0, atol=0)
+    for factor in (0.3, 1.7, 4.0):
+        constants.apply(constants.base_total * factor)
+        assert model.body_mass[constants.ids].sum() == pytest.approx(constants.base_total * factor)
+        reference = copy.deepcopy(model)
+        mujoco.mj_setConst(reference, mujoco.MjData(reference))
+        for name in MASS_CONSTANTS:
+            np.testing.assert_allclose(getattr(model, name), getattr(reference, name), rtol=1e-12,
+                                       atol=1e-15, err_msg=f"{name} at {factor}")
+        assert not np.array_equal(model.dof_invweight0, before["dof_invweight0"])
 
 
 def test_update_xi_recompiles_when_the_structure_changes():
