@@ -490,8 +490,8 @@ def can_edit_live(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
 CLOSED_FORM_MIN_DOFS = 20
 """Models of at least this many dofs take a scalar mass through ``ScaledMassConstants``; smaller
 ones through ``mj_setConst``, which is cheaper there than the closed forms' dozen numpy calls
-(``benchmarks/xi_change_cost.py``: break-even at the Ant's 14 dofs, 2.4 times cheaper at the
-Humanoid's 23)."""
+(timed alone: level at the Ant's 14 dofs, 2.4 times cheaper at the Humanoid's 23; docs/RESULTS.md,
+"Changing physics")."""
 
 
 class ScaledMassConstants:
@@ -518,7 +518,7 @@ class ScaledMassConstants:
     F = 1 miss the model's own values by more than 1e-12, and the caller uses ``mj_setConst``.
     """
 
-    def __init__(self, model: mujoco.MjModel, ids: np.ndarray, data: mujoco.MjData):
+    def __init__(self, model: mujoco.MjModel, ids: np.ndarray | slice, data: mujoco.MjData):
         m, d, nv = model, data, model.nv
         self.model, self.data, self.ids = m, d, ids
         self.base_mass, self.base_inertia = m.body_mass[ids].copy(), m.body_inertia[ids].copy()
