@@ -190,13 +190,18 @@ def test_the_loop_stores_each_envs_rows_n_envs_apart_for_n_step_targets():
     assert whole_windows(2) > 0.8 and whole_windows(1) == 0.0
 
 
-def test_an_n_step_batch_bootstraps_with_gamma_to_the_steps_it_summed():
-    agent = MVC(short_env(), seed=0, config=MVCConfig(**TINY, value_n_step=3, tau=1.0)).agent
+def constant_value(agent, value: float) -> None:
+    """Set f_V and f_V' to ``value`` everywhere."""
     with torch.no_grad():
         for net in (agent.nets.value, agent.nets.value_target):
             for p in net.parameters():
                 p.zero_()
-            linear_layers(net)[-1].bias.fill_(4.0)
+            linear_layers(net)[-1].bias.fill_(value)
+
+
+def test_an_n_step_batch_bootstraps_with_gamma_to_the_steps_it_summed():
+    agent = MVC(short_env(), seed=0, config=MVCConfig(**TINY, value_n_step=3, tau=1.0)).agent
+    constant_value(agent, 4.0)
     obs = torch.zeros(2, 3)
     # V = 4 everywhere: targets 1.75 + 0.125 * 4 and 3 (terminated), errors -1.75 and -1.
     batch = {"obs": obs, "next_obs": obs, "reward": torch.tensor([1.75, 3.0]),
@@ -208,11 +213,7 @@ def test_an_n_step_batch_bootstraps_with_gamma_to_the_steps_it_summed():
 def test_a_termination_cost_lowers_the_targets_of_terminating_transitions_only(n_step):
     config = MVCConfig(**TINY, value_n_step=n_step, tau=1.0, gamma=0.5, termination_cost=2.0)
     agent = MVC(short_env(), seed=0, config=config).agent
-    with torch.no_grad():
-        for net in (agent.nets.value, agent.nets.value_target):
-            for p in net.parameters():
-                p.zero_()
-            linear_layers(net)[-1].bias.fill_(4.0)
+    constant_value(agent, 4.0)
     obs = torch.zeros(3, 3)
     batch = {"obs": obs, "next_obs": obs, "reward": torch.tensor([1.75, 3.0, 3.0]),
              "terminated": torch.tensor([0.0, 1.0, 1.0])}

@@ -218,29 +218,25 @@ def test_cvi_target_is_the_best_model_backup_over_the_stored_and_random_actions(
                 next_obs = obs[i] + nets.transition(obs[i], a)
                 js.append(nets.reward(obs[i], a)[0] + 0.9 * nets.value_target(next_obs)[0])
             assert torch.isclose(target[i], max(js), atol=1e-6)
+    def gated_backup(cost: float) -> tuple[torch.Tensor, torch.Tensor]:
+        """The agent's backup and the one computed here, with termination cost ``cost``."""
+        agent.config.termination_cost = cost
+        draws.set_state(agent.generator.get_state())
+        backup = agent.cvi_target(obs, stored)
+        random = torch.rand((4, 5, 2), generator=draws) * 2 - 1
+        with torch.no_grad():
+            a = torch.cat([stored[:, None], random], 1)
+            done = torch.sigmoid(nets.termination(obs[:, None], a)[..., 0])
+            j = (nets.reward(obs[:, None], a)[..., 0] - cost * done + (1 - done) * 0.9
+                 * nets.value_target(obs[:, None] + nets.transition(obs[:, None], a))[..., 0])
+        agent.config.termination_cost = 0.0
+        return backup, j.max(1).values
+
     # Once the agent has seen a termination, the model's P(terminated) scales the bootstrap.
     agent.terminations_seen = 1
-    draws.set_state(agent.generator.get_state())
-    gated = agent.cvi_target(obs, stored)
-    random = torch.rand((4, 5, 2), generator=draws) * 2 - 1
-    with torch.no_grad():
-        a = torch.cat([stored[:, None], random], 1)
-        done = torch.sigmoid(nets.termination(obs[:, None], a)[..., 0])
-        j = (nets.reward(obs[:, None], a)[..., 0] + (1 - done) * 0.9
-             * nets.value_target(obs[:, None] + nets.transition(obs[:, None], a))[..., 0])
-    assert torch.allclose(gated, j.max(1).values, atol=1e-6)
+    assert torch.allclose(*gated_backup(0.0), atol=1e-6)
     # A termination cost c takes c * P(terminated) off each candidate.
-    agent.config.termination_cost = 50.0
-    draws.set_state(agent.generator.get_state())
-    costed = agent.cvi_target(obs, stored)
-    random = torch.rand((4, 5, 2), generator=draws) * 2 - 1
-    with torch.no_grad():
-        a = torch.cat([stored[:, None], random], 1)
-        done = torch.sigmoid(nets.termination(obs[:, None], a)[..., 0])
-        j = (nets.reward(obs[:, None], a)[..., 0] - 50.0 * done + (1 - done) * 0.9
-             * nets.value_target(obs[:, None] + nets.transition(obs[:, None], a))[..., 0])
-    assert torch.allclose(costed, j.max(1).values, atol=1e-5)
-    agent.config.termination_cost = 0.0
+    assert torch.allclose(*gated_backup(50.0), atol=1e-5)
     # update_value fits f_V to it, whatever the stored reward and next state say.
     batch = {"obs": obs, "action": stored, "reward": torch.full((4,), 1e3),
              "next_obs": obs + 1e3, "terminated": torch.ones(4)}
