@@ -9,8 +9,9 @@
 # - k_initial: 3 (paper: 0, +1 every 150k steps). With a 6-D action, 200 random starts cover the
 #   box sparsely; three Adam steps refine them. transfer_k: 3 keeps the planner as trained.
 # - noise_decay_steps: 20000. The paper's 10^6 (measured, not yet taken: docs/RESULTS.md
-#   "HalfCheetahXi-v0") gave 1221.6, 1000.3, 780.9 at 10k steps on seeds 0-2 against this
-#   decay's 1349.9, 291.0, 408.9, and 933.6 against 441.4 on seed 1 at 30k; not yet run to 50k.
+#   "HalfCheetahXi-v0") gave 1221.6, 1000.3, 780.9, 446.5 at 10k steps on seeds 0-3 against
+#   this decay's 1349.9, 291.0, 408.9, 530.4 (P = 0.69), and 933.6 against 441.4 on seed 1 at
+#   30k; not yet run to 50k.
 # Measured (benchmarks/learning_check.py --env HalfCheetahXi-v0, seed 0, 2 evaluation episodes,
 # docs/RESULTS.md "Making MVC learn"): pendulum-short -143 at 10k steps; + the model schedule and
 # random warm-up -45; + normalise 809; + k = 3 1406 at 7.5k steps.

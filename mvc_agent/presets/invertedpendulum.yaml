@@ -59,7 +59,7 @@
 # 523.1 at 5000 steps, against 293.1 and 51.3), but seed 2 ended lower.
 # Not taken: termination_cost 100 (c off the reward of each fall in the value's target) ended at
 # 1000.0, 1000.0, 431.9, 1000.0, 1000.0, 1000.0, 1000.0 on seeds 0, 1, 2, 3, 4, 6, 9 (the
-# preset: 1000.0, 1000.0, 1000.0, 861.5, 1000.0, 918.9, 909.0), P = 0.60 [0.40, 0.90], and was
+# preset: 1000.0, 1000.0, 1000.0, 861.5, 1000.0, 918.9, 909.0), P = 0.61 [0.37, 0.86], and was
 # below 170 at 5000 steps on six of them.
 base: pendulum-short
 normalise: true
