@@ -218,6 +218,7 @@ def test_cvi_target_is_the_best_model_backup_over_the_stored_and_random_actions(
                 next_obs = obs[i] + nets.transition(obs[i], a)
                 js.append(nets.reward(obs[i], a)[0] + 0.9 * nets.value_target(next_obs)[0])
             assert torch.isclose(target[i], max(js), atol=1e-6)
+
     def gated_backup(cost: float) -> tuple[torch.Tensor, torch.Tensor]:
         """The agent's backup and the one computed here, with termination cost ``cost``."""
         agent.config.termination_cost = cost
