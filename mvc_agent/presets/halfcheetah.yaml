@@ -13,8 +13,9 @@
 #   this decay's 1349.9, 291.0, 408.9, 530.4 (P = 0.69), and 933.6 against 441.4 on seed 1 at
 #   30k; not yet run to 50k.
 # Measured (benchmarks/learning_check.py --env HalfCheetahXi-v0, seed 0, 2 evaluation episodes,
-# docs/RESULTS.md "Making MVC learn"): pendulum-short -143 at 10k steps; + the model schedule and
-# random warm-up -45; + normalise 809; + k = 3 1406 at 7.5k steps.
+# docs/RESULTS.md "HalfCheetahXi-v0"): pendulum-short alone -43.6 at 20k steps; with the model
+# schedule, random warm-up and normalise (k = 0) 809.4 at 10k; + k = 3 1406.2 at 7.5k, 1875.3
+# at 10k. The shares of normalise and of the model schedule were not separated.
 base: pendulum-short
 normalise: true
 model_train_every: 1

@@ -55,7 +55,7 @@
 # horizon 5 ended at 900.6 on seed 2.
 # Not taken: noise_dt 1 (OU noise at full strength within a few steps of a reset and mixing
 # over ~7 steps, where dt 0.01 starts each episode near 0 and drifts over ~667) ended at 732.6
-# and 1000.0 on seeds 2 and 6 (the preset: 910.1 and 242.7); both learnt faster (807.1 and
+# and 1000.0 on seeds 2 and 6 (the preset then, 1-step targets on the AMX machine: 910.1 and 242.7); both learnt faster (807.1 and
 # 523.1 at 5000 steps, against 293.1 and 51.3), but seed 2 ended lower.
 # Not taken: termination_cost 100 (c off the reward of each fall in the value's target) ended at
 # 1000.0, 1000.0, 431.9, 1000.0, 1000.0, 1000.0, 1000.0 on seeds 0, 1, 2, 3, 4, 6, 9 (the

@@ -17,8 +17,8 @@
 #   (seed 1 fell to -236.5). With 2 x 128 (about 0.3x): 9 of 10 at 10000, seed 4 at -235.8 (f_T's
 #   error 4x that of 2 x 512; slower swing-ups from some starts). The value keeps the paper's sizes.
 # - transfer_k: 0 (the paper's 10). Fine-tuning plans as the source was trained: with a 1-D action
-#   the 200 random starts already cover the range, and a step at k = 10 took 1.7x one at k = 0
-#   (benchmarks/train_speed.py) without a better transfer (benchmarks/demo_seeds.py, 6000 + 2000
+#   the 200 random starts already cover the range, and a step at k = 10 took 2.1x one at k = 0
+#   (33.9 against 16.4 steps/s, benchmarks/train_speed.py on the AMD EPYC) without a better transfer (benchmarks/demo_seeds.py, 6000 + 2000
 #   steps: fine-tuned minus zero-shot +204.4 and +208.9 at k = 0 on seeds 0 and 1; at k = 10
 #   +132.9 and +117.0 with the bf16 planner, +251.8 and +49.9 in fp32: at k = 10 the demo depends
 #   on the CPU's precision, at k = 0 it cannot). `--set transfer_k=10` restores the paper's k.

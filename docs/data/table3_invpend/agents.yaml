@@ -1,4 +1,4 @@
-# Agent settings of the InvertedPendulumXi-v0 bench (docs/RESULTS.md, "Train from scratch" and
+# Agent settings of the InvertedPendulumXi-v0 bench (docs/RESULTS.md, "Training from scratch" and
 # "Transfer"). SB3 defaults except: learning_starts 1000 for the off-policy agents (the budget is
 # 6000 steps), Gaussian action noise 0.1 for TD3 and DDPG (SB3's default is none), rollouts of
 # 1000 steps for TRPO and PPO (the budgets are multiples of it).

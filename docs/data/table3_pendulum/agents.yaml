@@ -1,4 +1,4 @@
-# Agent settings of the PendulumXi-v0 bench (docs/RESULTS.md, "Train from scratch" and "Transfer").
+# Agent settings of the PendulumXi-v0 bench (docs/RESULTS.md, "Training from scratch" and "Transfer").
 # TD3 and DDPG: the RL Zoo's Pendulum settings. SAC: lr 1e-3, learning_starts 1000.
 # TRPO and PPO: rollouts of 1000 steps (the budgets are multiples of it), gamma 0.9 as in the Zoo.
 mvc:
