@@ -207,11 +207,11 @@ class MVCAgent:
         if explore and self.phase == "train" and self.steps < self.config.random_steps:
             action = torch.rand((n, self.act_dim), generator=self.generator) * 2.0 - 1.0
             for noise in self.noises[:n]:
-                noise.skip()
+                noise.skip(n)
         else:
             action = self.plan(obs).cpu()
             if explore:
-                noise = torch.stack([p.sample(self.generator) for p in self.noises[:n]])
+                noise = torch.stack([p.sample(self.generator, n) for p in self.noises[:n]])
                 action = (action + noise).clamp(-1.0, 1.0)
         return self.to_env_action(action)
 
@@ -456,8 +456,9 @@ class MVCAgent:
             raise ValueError(f"a trained agent cannot change {details}; fields it can change: "
                              f"{', '.join(RETUNABLE)}")
         self.config = config
-        while len(self.noises) < config.n_envs:
+        while len(self.noises) < config.n_envs:  # a new env's process joins the decay where it is
             self.noises.append(self._new_noise())
+            self.noises[-1].steps = self.noises[0].steps
         del self.noises[config.n_envs:]
         if any(name.startswith("planner_") for name in changed):
             self.planner = self._new_planner(config)

@@ -11,8 +11,10 @@ class OrnsteinUhlenbeckNoise:
     """Temporally correlated noise x <- x + theta (mu - x) dt + sigma sqrt(dt) N(0, 1), mu = 0.
 
     The sample returned is `scale * x`, where `scale` falls linearly from 1 to `final_scale`
-    over `decay_steps` env steps (calls of `sample`, plus `skip` for steps that drew no noise,
-    such as uniformly random warm-up actions). `reset_episode` zeroes x (a new episode);
+    over `decay_steps` env steps. Each `sample` (and each `skip`, for a step that drew no noise,
+    such as a uniformly random warm-up action) counts `env_steps` of them: 1 for one env, n for a
+    round of n envs side by side, so that the decay counts env steps as the agent's other
+    schedules do. `reset_episode` zeroes x (a new episode);
     `reset` also restarts the decay (a transfer starts exploring afresh).
     """
 
@@ -36,17 +38,18 @@ class OrnsteinUhlenbeckNoise:
         progress = min(1.0, self.steps / self.decay_steps)
         return 1.0 + (self.final_scale - 1.0) * progress
 
-    def sample(self, generator: torch.Generator | None = None) -> torch.Tensor:
-        """Advance the process one step and return the scaled noise (act_dim,)."""
+    def sample(self, generator: torch.Generator | None = None, env_steps: int = 1) -> torch.Tensor:
+        """Advance the process one step and return the scaled noise (act_dim,); the decay
+        counts `env_steps`."""
         normal = torch.randn(self.x.shape, generator=generator)
         self.x = self.x - self.theta * self.x * self.dt + self.sigma * math.sqrt(self.dt) * normal
         scale = self.scale
-        self.steps += 1
+        self.steps += env_steps
         return scale * self.x
 
-    def skip(self) -> None:
-        """Count an env step that drew no noise: the decay goes on, the process state stays."""
-        self.steps += 1
+    def skip(self, env_steps: int = 1) -> None:
+        """Count env steps that drew no noise: the decay goes on, the process state stays."""
+        self.steps += env_steps
 
     def reset_episode(self) -> None:
         """Zero the process state at an episode start; the decay goes on."""

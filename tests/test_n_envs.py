@@ -26,14 +26,16 @@ def adam_steps(optimizer: torch.optim.Optimizer) -> int:
 @pytest.mark.parametrize("n_envs, value_updates", [(1, 80), (4, 20)])
 def test_each_round_steps_every_env_once_then_does_one_steps_updates(n_envs, value_updates):
     model = MVC(gym.make("PendulumXi-v0", max_episode_steps=10), seed=5,
-                config=MVCConfig(**TINY, n_envs=n_envs))
+                config=MVCConfig(**TINY, n_envs=n_envs, noise_decay_steps=80))
     model.learn(40)
     agent = model.agent
     assert agent.steps == model.num_timesteps == len(agent.replay) == 40
     assert adam_steps(agent.optimizers["value"]) == value_updates  # 2 per round
     # Model training counts env steps: a multiple of 8 is crossed 5 times in 40 steps.
     assert adam_steps(agent.optimizers["transition"]) == 5
-    assert [noise.steps for noise in agent.noises] == [40 // n_envs] * n_envs
+    # So does the noise's decay: halfway through 80 env steps, each process is at scale 0.55.
+    assert [noise.steps for noise in agent.noises] == [40] * n_envs
+    assert [noise.scale for noise in agent.noises] == pytest.approx([0.55] * n_envs)
     episodes = [r for r in model.metrics if r["kind"] == "episode"]
     assert len(episodes) == 4 and all(r["length"] == 10 for r in episodes)
 
@@ -70,3 +72,12 @@ def test_n_envs_is_checked_and_needs_an_env_that_can_be_copied():
 
     with pytest.raises(ValueError, match="n_envs = 2 needs copies of the env"):
         MVC(PendulumXiEnv(), config=MVCConfig(**TINY, n_envs=2))
+
+
+def test_more_envs_after_training_join_the_noise_decay_where_it_is():
+    model = MVC(gym.make("PendulumXi-v0", max_episode_steps=10), seed=2,
+                config=MVCConfig(**TINY, noise_decay_steps=80))
+    model.learn(20)
+    model.agent.reconfigure(MVCConfig(**TINY, noise_decay_steps=80, n_envs=3))
+    assert [noise.steps for noise in model.agent.noises] == [20, 20, 20]
+    assert [torch.count_nonzero(noise.x).item() for noise in model.agent.noises[1:]] == [0, 0]
