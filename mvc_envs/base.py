@@ -108,6 +108,12 @@ class XiParameters:
         return _copy(model_facts(self.fullpath, self.physics).default_xi)
 
     @property
+    def unnamed_bodies(self) -> dict[str, int]:
+        """``mass`` / ``density`` -> how many bodies the parameter's scalar form changes that
+        its mapping form cannot name (unnamed bodies, as the Ant's lower legs)."""
+        return dict(model_facts(self.fullpath, self.physics).unnamed)
+
+    @property
     def xi_request(self) -> dict[str, Any]:
         """The physics keywords this env was built from (what the user asked for)."""
         return _copy(self._xi_request)

@@ -20,7 +20,7 @@ import functools
 import math
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
@@ -59,6 +59,9 @@ class ModelFacts:
     (damping), geom (friction, and the link's geom for length). Looked up once: edits keep them."""
     lift_height: float | None = None
     """Default height of the schema's ``lift`` reference in the initial pose."""
+    unnamed: dict[str, int] = field(default_factory=dict)
+    """``mass`` / ``density`` -> how many bodies its scalar form changes that its mapping form
+    cannot name (the Ant's four lower legs have no name)."""
 
     @functools.cached_property
     def scalar_mass_index(self) -> slice | np.ndarray:
@@ -143,6 +146,14 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         index=index,
         default_xi=read_xi(model, schema, index, gravity_xy),
         lift_height=lift_reference_height(model, schema.lift) if schema.lift else None,
+        unnamed={
+            "mass": len(set(scalar_mass_ids) - set(index["mass"].values())),
+            "density": sum(
+                1 for b in spec.bodies[1:]
+                if b.name not in (*names["density"], *schema.passive_bodies) and not b.explicitinertial
+                and any(math.isnan(g.mass) for g in b.geoms)
+            ),
+        },
     )
 
 

@@ -168,15 +168,24 @@ def _is_scalar(value: Any) -> bool:
     return isinstance(value, Real) and not isinstance(value, bool)
 
 
-def _over_base(base: Mapping[str, Any], resolved: Mapping[str, Any], keys: Sequence[str]
-               ) -> dict[str, Any]:
-    """The request ``base`` with every parameter that ``keys`` names per element (``mass.torso``)
-    in its mapping form, as the env resolved it, so that an element's new value leaves the
-    others where ``base`` put them (``mass=20`` keeps the other bodies' share of 20 kg)."""
-    out = dict(base)
-    for param in {key.partition(".")[0] for key in keys if "." in key}:
+def _over_base(env: gym.Env, keys: Sequence[str]) -> dict[str, Any]:
+    """The env's current request with every parameter that ``keys`` names per element
+    (``mass.torso``) in its mapping form, as the env resolved it, so that an element's new value
+    leaves the others where the request put them (``mass=20`` keeps the other bodies' share of
+    20 kg). Raises ``ValueError`` where the scalar also changes bodies that no name reaches."""
+    env = env.unwrapped
+    out = env.xi_request
+    for param in sorted({key.partition(".")[0] for key in keys if "." in key}):
         if param in out and not isinstance(out[param], Mapping):
-            out[param] = dict(resolved[param])
+            unnamed = env.unnamed_bodies.get(param, 0)
+            if unnamed:
+                raise ValueError(
+                    f"{param}.<body> cannot change over the scalar {param}={out[param]!r} of "
+                    f"{env.spec.id if env.spec else type(env).__name__}: the scalar also sets "
+                    f"{unnamed} unnamed bodies, which the per-body form cannot keep; schedule "
+                    f"the scalar {param!r}, or make the env with {param} per body"
+                )
+            out[param] = dict(env.xi[param])
     return out
 
 
@@ -192,7 +201,9 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
 
     Reproducible: ``reset(seed=s)`` reseeds the wrapper's generator from ``s`` and restarts every
     schedule at its start, so the same seed and the same actions give the same values. Values are
-    merged over the keywords the env was made with. A change that touches only gravity, damping,
+    merged over the env's current request: the keywords it was made with and what wrappers inside
+    this one set, so that wrappers stack (each changes only its own keys; ``info["xi"]`` holds
+    all of them). A change that touches only gravity, damping,
     friction or mass edits the live model in place (``XiEnv.update_xi``); any other (``length``,
     ``density``) recompiles the model, at reset only: ``every_steps`` with such a key raises
     ``ValueError``.
@@ -232,7 +243,6 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
                                  f"(with .sample(rng)), got {schedule!r}")
         self.schedules = schedules
         self.period, self.every_steps = period, every_steps
-        self.base_xi = _over_base(env.unwrapped.xi_request, env.unwrapped.xi, list(schedules))
         self._rng = np.random.default_rng()
         self._episode = self._steps = 0
         # Fail now, not at the first reset, if the keys do not fit the env; this also builds the
@@ -256,11 +266,14 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
                 self._values[key], self._directions[key], self._rng)
 
     def _apply(self) -> bool:
+        # Over the env's current request, so that what other wrappers (an inner RandomizedXi)
+        # or the env's keywords set stays, and only the scheduled keys change.
+        base = _over_base(self.env, list(self.schedules))
         update = unflatten_xi(self._values)
-        gravity = self.base_xi.get("gravity")
+        gravity = base.get("gravity")
         if isinstance(gravity, list) and _is_scalar(update.get("gravity")):
             update["gravity"] = [*gravity[:2], update["gravity"]]  # a scalar is the z-component
-        return self.env.unwrapped.update_xi(merge_xi(self.base_xi, update))
+        return self.env.unwrapped.update_xi(merge_xi(base, update))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Take the schedules' values for this episode, apply them, then reset the env."""
@@ -275,7 +288,7 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self._steps = 0
         self._apply()
         obs, info = self.env.reset(seed=seed, options=options)
-        return obs, {**info, "xi": dict(self._values)}
+        return obs, {**info, "xi": {**info.get("xi", {}), **self._values}}
 
     def step(self, action: Any):
         """Step; every ``every_steps`` steps the schedules move on and the live model follows."""
@@ -284,7 +297,7 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         if self.every_steps and self._steps % self.every_steps == 0:
             self._advance()
             self._apply()
-        return obs, reward, terminated, truncated, {**info, "xi": dict(self._values)}
+        return obs, reward, terminated, truncated, {**info, "xi": {**info.get("xi", {}), **self._values}}
 
 
 class RandomizedXi(ScheduledXi):
@@ -293,7 +306,8 @@ class RandomizedXi(ScheduledXi):
 
     The draw is reproducible: ``reset(seed=s)`` reseeds the wrapper's generator from ``s``, so the
     same seed gives the same parameters (and, through the env, the same initial state). Drawn
-    values are merged over the keywords the env was made with and must be valid for it; the draw
+    values are merged over the env's current request (its keywords, and what wrappers inside this
+    one set) and must be valid for it; the draw
     is returned in ``info["xi"]`` (dotted keys), the full resolved set stays in
     ``env.unwrapped.xi``. Where every drawn parameter is live-editable (gravity, damping,
     friction, mass), a new draw edits the live model instead of recompiling it.

@@ -131,3 +131,36 @@ def test_a_wrapped_env_is_remade_from_its_spec():
         assert info["xi"] == info_r["xi"]
         action = env.action_space.sample()
         np.testing.assert_array_equal(env.step(action)[0], remade.step(action)[0])
+
+
+def test_stacked_wrappers_each_change_their_own_keys_and_report_all():
+    inner = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.5, 2.0)})
+    env = ScheduledXi(inner, {"damping.hinge": Uniform(0.1, 0.2)}, every_steps=3)
+    model = env.unwrapped.model
+    for seed in (3, 4):
+        _, info = env.reset(seed=seed)
+        assert set(info["xi"]) == {"mass", "damping.hinge"}
+        assert info["xi"]["mass"] == inner.values["mass"]
+        assert model.body("rod").mass[0] == pytest.approx(info["xi"]["mass"], rel=1e-12)
+        assert model.dof_damping[0] == pytest.approx(info["xi"]["damping.hinge"], rel=1e-12)
+        assert 0.1 <= info["xi"]["damping.hinge"] <= 0.2
+        mass = info["xi"]["mass"]
+        for _ in range(3):  # the outer schedule moves within the episode; the inner draw stays
+            *_, info = env.step(env.action_space.sample())
+        assert info["xi"]["mass"] == mass
+        assert model.body("rod").mass[0] == pytest.approx(mass, rel=1e-12)
+        assert model.dof_damping[0] == pytest.approx(info["xi"]["damping.hinge"], rel=1e-12)
+
+
+def test_a_body_of_a_scalar_mass_that_also_sets_unnamed_bodies_is_refused():
+    # The Ant's four lower legs have no name: mass=2 scales them too, and a per-body mass cannot.
+    assert gym.make("AntXi-v0").unwrapped.unnamed_bodies == {"mass": 4, "density": 4}
+    assert gym.make("HalfCheetahXi-v0").unwrapped.unnamed_bodies == {"mass": 0, "density": 0}
+    with pytest.raises(ValueError, match="mass.<body> cannot change over the scalar mass=2.0 of "
+                                         "AntXi-v0: the scalar also sets 4 unnamed bodies"):
+        RandomizedXi(gym.make("AntXi-v0", mass=2.0), {"mass.torso": Uniform(1.0, 2.0)})
+    with pytest.raises(ValueError, match="density.<body> cannot change over the scalar density"):
+        ScheduledXi(gym.make("AntXi-v0", density=10.0), {"density.torso": Uniform(5.0, 6.0)})
+    # Over no scalar, or the scalar itself, is fine.
+    env = RandomizedXi(gym.make("AntXi-v0", mass=2.0), {"mass": Uniform(1.0, 2.0)})
+    assert 1.0 <= env.reset(seed=0)[1]["xi"]["mass"] <= 2.0
