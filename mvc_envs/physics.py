@@ -735,6 +735,11 @@ class LiveEditor:
         self.scalar_ids = ids = facts.scalar_mass_index
         # Where the bodies are consecutive (a slice), a scalar mass scales views of them in place.
         self.scalar_views = (self.body_mass[ids], self.inertia[ids])
+        # Every mass edit scales the compiled model's masses and inertias, not the last edit's:
+        # a value gives the same bits whatever edits came before it.
+        self.base_mass, self.base_inertia = self.body_mass.copy(), self.inertia.copy()
+        self.scalar_base = (self.base_mass[ids].copy(), self.base_inertia[ids].copy())
+        self.scalar_base_total = sum(self.scalar_base[0].tolist())
         self.scaled_mass: ScaledMassConstants | None | bool = None
         """A scalar mass's constants in closed form (``ScaledMassConstants``), set up at the first
         scalar mass edit; False where ``mj_setConst`` recomputes them."""
@@ -767,11 +772,12 @@ class LiveEditor:
         if "mass" in request:
             mass, body_mass, inertia = request["mass"], self.body_mass, self.inertia
             if isinstance(mass, dict):
+                base_mass, base_inertia = self.base_mass, self.base_inertia
                 for name, value in mass.items():
                     body = index["mass"][name]
-                    factor = value / body_mass[body]
-                    body_mass[body] *= factor
-                    inertia[body] *= factor
+                    factor = value / base_mass[body]
+                    body_mass[body] = base_mass[body] * factor
+                    inertia[body] = base_inertia[body] * factor
                 mujoco.mj_setConst(self.model, self.scratch)
             else:
                 if self.scaled_mass is None:
@@ -781,10 +787,10 @@ class LiveEditor:
                     self.scaled_mass.apply(mass)
                 else:
                     masses, inertias = self.scalar_views
-                    # Python's sum over a list: for a few bodies, faster than numpy's reduce.
-                    factor = mass / sum(masses.tolist())
-                    masses *= factor
-                    inertias *= factor
+                    base_masses, base_inertias = self.scalar_base
+                    factor = mass / self.scalar_base_total
+                    np.multiply(base_masses, factor, out=masses)
+                    np.multiply(base_inertias, factor, out=inertias)
                     if not isinstance(self.scalar_ids, slice):  # copies, not views: write back
                         body_mass[self.scalar_ids], inertia[self.scalar_ids] = masses, inertias
                     mujoco.mj_setConst(self.model, self.scratch)

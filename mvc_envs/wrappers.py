@@ -243,12 +243,14 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
                                  f"(with .sample(rng)), got {schedule!r}")
         self.schedules = schedules
         self.period, self.every_steps = period, every_steps
-        self._rng = np.random.default_rng()
         self._episode = self._steps = 0
         # Fail now, not at the first reset, if the keys do not fit the env; this also builds the
-        # model once with every scheduled element, so that later changes can be live.
+        # model once with every scheduled element, so that later changes can be live. The build
+        # takes fixed first values, so that every instance edits the same compiled model.
+        self._rng = np.random.default_rng([0, XI_STREAM])
         self._restart()
         self._apply()
+        self._rng = np.random.default_rng()
 
     @property
     def values(self) -> dict[str, Any]:

@@ -223,9 +223,10 @@ def test_randomized_xi_edits_the_live_model_when_it_can():
         assert model.body("pole").mass[0] == pytest.approx(draw["mass.pole"], rel=1e-12)
     stretched = RandomizedXi(gym.make("InvertedPendulumXi-v0"), {"length": Uniform(0.4, 0.8)})
     model = stretched.unwrapped.model
-    for seed in (0, 1):
+    # The model was built with seed 0's draw, which reset(seed=0) would keep as it is.
+    for seed in (1, 2):
         draw = stretched.reset(seed=seed)[1]["xi"]["length"]
-        assert stretched.unwrapped.model is not model  # a length needs a recompile
+        assert stretched.unwrapped.model is not model  # a new length needs a recompile
         model = stretched.unwrapped.model
         # The rebuilt pole is the drawn length: a capsule of half-length draw / 2.
         assert stretched.unwrapped.xi["length"]["pole"] == pytest.approx(draw, rel=1e-9)

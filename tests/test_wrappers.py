@@ -164,3 +164,28 @@ def test_a_body_of_a_scalar_mass_that_also_sets_unnamed_bodies_is_refused():
     # Over no scalar, or the scalar itself, is fine.
     env = RandomizedXi(gym.make("AntXi-v0", mass=2.0), {"mass": Uniform(1.0, 2.0)})
     assert 1.0 <= env.reset(seed=0)[1]["xi"]["mass"] <= 2.0
+
+
+def test_a_seed_gives_the_same_model_bits_whatever_came_before():
+    # Live mass edits scale the compiled model's masses, not the last edit's, and every instance
+    # builds the same model: after reset(seed=0) two envs agree to the bit, whatever their past.
+    dists = {"mass.torso": Uniform(5.0, 8.0), "mass.bthigh": Uniform(1.0, 2.0), "gravity": Uniform(-12, -8)}
+    a, b = (RandomizedXi(gym.make("HalfCheetahXi-v0", mass=15.0), dists) for _ in range(2))
+    for seed in (1, 2, 5, 7):
+        a.reset(seed=seed)
+    a.reset(seed=0)
+    b.reset(seed=0)
+    for field in ("body_mass", "body_inertia", "dof_M0", "body_invweight0", "body_subtreemass"):
+        np.testing.assert_array_equal(getattr(a.unwrapped.model, field), getattr(b.unwrapped.model, field))
+    actions = np.random.default_rng(0).uniform(-1, 1, (300, 6))
+    obs_a = [a.step(action)[0] for action in actions]
+    obs_b = [b.step(action)[0] for action in actions]
+    np.testing.assert_array_equal(obs_a, obs_b)
+    # The scalar form too.
+    a, b = (RandomizedXi(gym.make("HalfCheetahXi-v0"), {"mass": Uniform(10.0, 20.0)}) for _ in range(2))
+    for seed in (1, 2, 5, 7):
+        a.reset(seed=seed)
+    a.reset(seed=0)
+    b.reset(seed=0)
+    for field in ("body_mass", "body_inertia", "dof_M0", "body_invweight0"):
+        np.testing.assert_array_equal(getattr(a.unwrapped.model, field), getattr(b.unwrapped.model, field))
