@@ -261,7 +261,13 @@ def check_agent_fits(spec: AgentSpec, env: gym.Env, seed: int = 0) -> None:
                 f"the env's is {getattr(env, attr)}"
             )
     obs, _ = env.reset(seed=seed)
-    action, _ = agent.predict(obs, deterministic=True)
+    action, state = agent.predict(obs, deterministic=True)
+    if state is not None:
+        raise ValueError(
+            f"agent {spec.text!r} returned a recurrent state from predict (a policy with memory, "
+            "as RecurrentPPO's LSTM); the bench evaluates memoryless policies, predict(obs) per "
+            "step, which would reset that memory at every step"
+        )
     if np.shape(action) != env.action_space.shape:
         raise ValueError(
             f"agent {spec.text!r} does not fit {_env_name(env)}: it returned actions of shape "

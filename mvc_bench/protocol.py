@@ -214,14 +214,24 @@ def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
 
 def _learn(agent: Agent, steps: int, first: bool) -> None:
     # SB3 restarts its step counter (and the env) only when told; chunked learning continues.
-    params = inspect.signature(agent.learn).parameters
-    if "reset_num_timesteps" in params:
+    resets = "reset_num_timesteps" in inspect.signature(agent.learn).parameters
+    before = 0 if resets and first else getattr(agent, "num_timesteps", None)
+    if resets:
         agent.learn(steps, reset_num_timesteps=first)
     else:
         agent.learn(steps)
     if getattr(agent, "interrupted", False) is True:
         # MVC catches Ctrl-C itself and returns early: a short chunk must not count as whole.
         raise KeyboardInterrupt
+    after = getattr(agent, "num_timesteps", None)
+    if isinstance(before, int) and isinstance(after, int) and after - before != steps:
+        # An agent that steps in units the spec checks cannot see (ARS's batches of episodes, a
+        # factory's PPO with its own n_steps) would be charged the steps it was asked for.
+        raise ValueError(
+            f"{type(agent).__name__}.learn({steps}) took {after - before} env steps: it steps in "
+            "larger units (whole rollouts or episodes); give --eval-every and the budgets in "
+            "multiples of them, or use another agent"
+        )
 
 
 def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpec,
@@ -372,7 +382,8 @@ def _source_phase(run: RunSpec, pdir: Path, report: Callable[[int, str], None] |
         steps, extra = cfg.source_steps, {}
     curve, timing = _phase(agent, run.task, None, steps, run, report, pdir / TENSORBOARD)
     agent.save(str(ckpt))
-    if cfg.keep_replay_buffer and hasattr(agent, "save_replay_buffer"):
+    # A --source-from run's buffer was imported with its checkpoint; a loaded agent has none.
+    if cfg.keep_replay_buffer and hasattr(agent, "save_replay_buffer") and run.source_from is None:
         agent.save_replay_buffer(str(pdir / store.REPLAY_BUFFER))
     env.close()
     return _phase_record(run, SOURCE, pdir, env, curve, steps, timing, **extra)
@@ -467,8 +478,14 @@ def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: l
 
 def _check_source_checkpoints(runs: list[RunSpec]) -> None:
     for run in runs:
-        if run.source_from is not None and not store.checkpoint_files(source_checkpoint(run)):
+        if run.source_from is None:
+            continue
+        if not store.checkpoint_files(source_checkpoint(run)):
             raise ValueError(f"--source-from: no checkpoint in {source_checkpoint(run)}")
+        if run.config.keep_replay_buffer and not (source_checkpoint(run) / store.REPLAY_BUFFER).is_file():
+            raise ValueError(f"--keep-replay-buffer with --source-from: {source_checkpoint(run)} has no "
+                             f"{store.REPLAY_BUFFER}; run that bench with --keep-replay-buffer, or "
+                             "fine-tune without it")
 
 
 def source_checkpoint(run: RunSpec) -> Path:
@@ -477,11 +494,12 @@ def source_checkpoint(run: RunSpec) -> Path:
 
 
 def import_source_checkpoints(runs: list[RunSpec], out: Path) -> None:
-    """Copy the given source checkpoints into the runs' source phase directories."""
+    """Copy the given source checkpoints into the runs' source phase directories, with their
+    replay buffers where the runs keep them."""
     for run in (run for run in runs if run.source_from is not None):
         pdir = store.run_dir(out, run.task.env_id, run.agent.slug, run.seed) / SOURCE
         if not store.phase_done(pdir):
-            store.copy_checkpoint(source_checkpoint(run), pdir)
+            store.copy_checkpoint(source_checkpoint(run), pdir, replay=run.config.keep_replay_buffer)
 
 
 def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",

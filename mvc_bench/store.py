@@ -44,9 +44,12 @@ def checkpoint_files(phase_dir: Path) -> list[Path]:
                   if p.name == CHECKPOINT or p.name.startswith(CHECKPOINT + "."))
 
 
-def copy_checkpoint(src_dir: Path, dst_dir: Path) -> None:
-    """Copy the checkpoint of one phase directory into another."""
+def copy_checkpoint(src_dir: Path, dst_dir: Path, replay: bool = False) -> None:
+    """Copy the checkpoint of one phase directory into another, and its replay buffer (which
+    must be there) if ``replay``."""
     dst_dir.mkdir(parents=True, exist_ok=True)
+    if replay:
+        shutil.copyfile(Path(src_dir) / REPLAY_BUFFER, Path(dst_dir) / REPLAY_BUFFER)
     for path in checkpoint_files(src_dir):
         if path.is_dir():
             shutil.copytree(path, dst_dir / path.name, dirs_exist_ok=True)

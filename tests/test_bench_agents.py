@@ -164,6 +164,13 @@ def test_agents_whose_spaces_do_not_fit_are_refused():
     check_agent_fits(parse_agent_spec("test_bench_agents:make_tiny_agent"), env)
 
 
+def test_a_policy_with_memory_is_refused():
+    # RecurrentPPO's predict returns its LSTM state; the bench would reset it at every step.
+    spec = parse_agent_spec("sb3-contrib:RecurrentPPO", {"policy": "MlpLstmPolicy", "n_steps": 64})
+    with pytest.raises(ValueError, match="'sb3-contrib:RecurrentPPO' returned a recurrent state"):
+        check_agent_fits(spec, gym.make(ENV_ID))
+
+
 def test_tiny_agent_has_the_duck_type_and_round_trips(tmp_path: Path):
     env = gym.make(ENV_ID)
     spec = parse_agent_spec("test_bench_agents:make_tiny_agent")

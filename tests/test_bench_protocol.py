@@ -160,3 +160,47 @@ def test_mvc_fine_tunes_with_the_source_buffer_only_when_asked(tmp_path: Path, k
     assert transfer["replay_buffer_size_at_switch"] == (200 if keep else 0)
     source = tmp_path / "PendulumXi-v0" / "mvc" / "seed_0" / "source"
     assert (source / store.REPLAY_BUFFER).is_file() == keep
+
+
+def test_source_from_keeps_the_earlier_runs_buffer_and_refuses_a_run_without_one(tmp_path: Path):
+    tiny = {"transition_hidden": [16], "reward_hidden": [16], "termination_hidden": [16],
+            "value_hidden": [16], "planner_starts": 8, "model_batch_size": 16,
+            "value_batch_size": 16, "buffer_size": 1000, "transfer_k": 0}
+    common = dict(seeds=[0], target_steps=100, eval_every=100, eval_episodes=1, variants=["hard"],
+                  agent_kwargs=tiny, keep_replay_buffer=True)
+    run_transfer("mvc", TASK, source_steps=200, out=tmp_path / "a", **common)
+    results = run_transfer("mvc", TASK, source_steps=200, out=tmp_path / "b",
+                           source_from=tmp_path / "a", **common)
+    transfer = results.records[0]["phases"]["hard"]["transfer"]
+    assert transfer["replay_buffer"] == "kept from source"
+    assert transfer["replay_buffer_size_at_switch"] == 200
+    source = Path("PendulumXi-v0") / "mvc" / "seed_0" / "source" / store.REPLAY_BUFFER
+    assert (tmp_path / "b" / source).read_bytes() == (tmp_path / "a" / source).read_bytes()
+    (tmp_path / "a" / source).unlink()
+    with pytest.raises(ValueError, match="--keep-replay-buffer with --source-from: .* has no "
+                                         "replay_buffer.pkl"):
+        run_transfer("mvc", TASK, source_steps=200, out=tmp_path / "c", source_from=tmp_path / "a",
+                     **common)
+
+
+def test_an_agent_that_takes_more_steps_than_a_chunk_is_refused():
+    """An agent stepping in units the spec checks cannot see (ARS's batches of episodes) would be
+    charged the steps it was asked for, not those it took."""
+    from mvc_bench.protocol import _learn
+
+    class Batches:
+        num_timesteps = 0
+
+        def learn(self, total_timesteps, reset_num_timesteps=True):
+            if reset_num_timesteps:
+                self.num_timesteps = 0
+            while total_timesteps > 0:  # whole batches of 16 steps
+                self.num_timesteps += 16
+                total_timesteps -= 16
+
+    agent = Batches()
+    _learn(agent, 32, first=True)
+    _learn(agent, 16, first=False)
+    assert agent.num_timesteps == 48
+    with pytest.raises(ValueError, match=r"Batches.learn\(10\) took 16 env steps"):
+        _learn(agent, 10, first=False)
