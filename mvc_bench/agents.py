@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import json
 import math
 import os
 import sys
@@ -76,8 +77,9 @@ class AgentSpec:
         return self.text.replace(":", "-").replace("/", "-")
 
     def to_record(self) -> dict[str, Any]:
-        """The spec as stored in every result record."""
-        return {"spec": self.text, "kind": self.kind, "kwargs": self.kwargs}
+        """The spec as stored in every result record, in its JSON form (a tuple is a list), so that
+        it equals what a record reads back."""
+        return json.loads(json.dumps({"spec": self.text, "kind": self.kind, "kwargs": self.kwargs}))
 
 
 def _sb3_module(prefix: str) -> Any:

@@ -160,3 +160,15 @@ def test_a_finished_phase_is_not_reused_for_other_agent_settings_or_another_sour
     run_transfer(SPEC, TASK, out=tmp_path / "g", source_from=tmp_path / "a", **given)
     with pytest.raises(ValueError, match=r"source was run with source_from .*a/.*not .*b/"):
         run_transfer(SPEC, TASK, out=tmp_path / "g", source_from=tmp_path / "b", **given)
+
+
+def test_a_bench_with_tuples_in_its_agent_settings_resumes(tmp_path: Path):
+    # The record stores JSON, where a tuple is a list: the settings must still compare equal.
+    settings = dict(seeds=1, source_steps=100, target_steps=50, eval_every=50, eval_episodes=1,
+                    out=tmp_path, variants=["hard"],
+                    agent_kwargs={"train_freq": (1, "step"), "learning_starts": 50})
+    first = run_transfer("sb3:TD3", TASK, **settings)
+    files = _snapshot(tmp_path)
+    again = run_transfer("sb3:TD3", TASK, **settings)
+    assert again.records == first.records
+    assert _snapshot(tmp_path) == files
