@@ -176,6 +176,8 @@ _XI_HELP = ("Physics parameter NAME=VALUE or NAME.ELEMENT=VALUE, e.g. mass=2 or 
             "(repeatable).")
 _VARIANT_HELP = ("Variant of the env, a target of its suite: hard or harder (Table 2, dmc/ ids), "
                  "gravity_half, friction_double, ... (the shift suite); a wrong name lists the valid ones.")
+SEED_MAX = 2**32 - 1
+"""The largest seed the commands take (numpy's and torch's generators take any seed in 0 .. SEED_MAX)."""
 _DEVICE_HELP = "Where the networks run: auto (CUDA if available), cpu or cuda."
 _THREADS_HELP = "CPU threads for torch (1 is fastest for these network sizes on a busy machine)."
 _UPDATE_THREADS_HELP = ("2: each step's value and model updates run side by side on two threads, "
@@ -348,7 +350,9 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
         return "-" if x is None else f"{x:.1f}"
 
     logged = len(model.metrics)
-    with LiveProgress(console) as live, ScalarLog(logdir) as log:
+    # A phase that starts at step 0 (a new run, or --overwrite) starts its log afresh; a resumed
+    # one goes on in it.
+    with LiveProgress(console) as live, ScalarLog(logdir, fresh=done0 == 0) as log:
         task = live.add(label, total=steps, done=done0)
 
         def callback(info: Any) -> None:
@@ -402,7 +406,7 @@ def train(
     out: Annotated[Path, typer.Option(help="Run directory for the checkpoint and metrics.csv.")],
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
-    seed: Annotated[int | None, typer.Option(help="Random seed of the run (default 0).")] = None,
+    seed: Annotated[int | None, typer.Option(min=0, max=SEED_MAX, help="Random seed of the run (default 0).")] = None,
     config: Annotated[str | None, typer.Option(
         help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file; default: the "
              "env's task preset (presets/<task>.yaml) if there is one, else the paper's values.")] = None,
@@ -461,7 +465,7 @@ def transfer(
         help="Target env id; default: the checkpoint's source env, with --variant / --xi.")] = None,
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
-    seed: Annotated[int | None, typer.Option(help="Random seed; default: the checkpoint's.")] = None,
+    seed: Annotated[int | None, typer.Option(min=0, max=SEED_MAX, help="Random seed; default: the checkpoint's.")] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(
         help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only; "
@@ -533,7 +537,7 @@ def eval_(
         help="Agent spec of the checkpoint (sb3:TD3, mypkg:make, ...); default: the one the "
              "bench recorded beside it, else mvc.")] = None,
     episodes: Annotated[int, typer.Option(help="Evaluation episodes (deterministic).")] = 10,
-    seed: Annotated[int, typer.Option(help="Seed of the evaluation episodes.")] = 0,
+    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the evaluation episodes.")] = 0,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
@@ -551,8 +555,8 @@ def eval_(
 
     _check_positive("--episodes", episodes)
     _torch_setup(threads)
-    phase = store.find_phase(checkpoint)
     try:
+        phase = store.find_phase(checkpoint)
         if phase is not None:  # a bench checkpoint: its spec and envs are recorded beside it
             phase_dir, metrics, start = phase
             manifest = {"env_id": metrics["env_id"], "source_env_id": start}
@@ -617,7 +621,7 @@ def demo(
     steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 5000,
     transfer_steps: Annotated[int | None, typer.Option(
         help="Fine-tuning steps on PendulumXi-Harder-v0; default: three fifths of --steps.")] = None,
-    seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
+    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Random seed.")] = 0,
     episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 5,
     out: Annotated[Path | None, typer.Option(
         help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
@@ -648,9 +652,15 @@ def demo(
     except ValueError as exc:
         fail(str(exc))
     root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
-    result = run_demo(root, steps=steps, transfer_steps=transfer_steps, seed=seed,
-                      episodes=episodes, config=cfg, learn=_learn_with_progress,
-                      update_threads=update_threads)
+    try:
+        result = run_demo(root, steps=steps, transfer_steps=transfer_steps, seed=seed,
+                          episodes=episodes, config=cfg, learn=_learn_with_progress,
+                          update_threads=update_threads)
+    except KeyboardInterrupt:
+        kept = f"; {root / 'source'} holds the trained source" if (root / "source").exists() else ""
+        err_console.print(f"[yellow]interrupted[/]: the unfinished phase was not saved{kept}",
+                          highlight=False)
+        raise typer.Exit(code=130) from None
     table = Table(title=f"MVC on Pendulum, seed {seed}: mean return over {episodes} episodes")
     for col, justify in (("agent", "left"), ("env", "left"), ("steps", "right"), ("return", "right")):
         table.add_column(col, justify=justify)
@@ -799,7 +809,7 @@ def plot(
     metric: Annotated[str, typer.Option(
         help="Score of the interval and profile figures: final, auc or zero_shot.")] = "final",
     reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
-    seed: Annotated[int, typer.Option(help="Seed of the bootstrap.")] = 0,
+    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the bootstrap.")] = 0,
 ) -> None:
     """Draw a results directory: the curves (one PNG per env, one panel per phase), and rliable's
     interval estimates and performance profile of the normalised target scores."""
@@ -811,14 +821,13 @@ def plot(
         fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {metric!r}")
     _check_positive("--reps", reps)
     directory = out if out is not None else results
-    if out is not None:
-        _check_writable("--out", out)
     try:
         records = load_records(results)
     except ValueError as exc:
         fail(str(exc))
     if not records:
         fail(f"no finished runs under {results}")
+    _check_writable("--out" if out is not None else "RESULTS", directory)
     paths = plot_results(records, directory)
     paths += plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
     for path in paths:
@@ -834,7 +843,7 @@ def report(
         help="Repeatable: final, auc or zero_shot, for the interval estimates "
              "(default: final and auc).")] = None,
     reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
-    seed: Annotated[int, typer.Option(help="Seed of the bootstrap (the same seed, the same "
+    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the bootstrap (the same seed, the same "
                                            "intervals).")] = 0,
     out: Annotated[Path | None, typer.Option(
         help="Markdown file to write (default: RESULTS/report.md).")] = None,
@@ -861,14 +870,13 @@ def report(
             fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {name!r}")
     _check_positive("--reps", reps)
     path = out if out is not None else results / "report.md"
-    if out is not None:
-        _check_writable("--out", out, directory=False)
     try:
         records = load_records(results)
     except ValueError as exc:
         fail(str(exc))
     if not records:
         fail(f"no finished runs under {results}")
+    _check_writable("--out" if out is not None else "RESULTS", path, directory=False)
     summaries = [("from scratch", stats.summarize(records, m, targets=False, reps=reps, seed=seed))
                  for m in metrics if m != "zero_shot"]
     summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]

@@ -186,7 +186,7 @@ class MVCConfig:
         Unknown field names raise ValueError listing the valid ones.
         """
         known = {f.name for f in fields(cls)}
-        unknown = sorted(set(values) - known)
+        unknown = sorted(str(name) for name in set(values) - known)  # a YAML key may be 3 or true
         if unknown:
             raise ValueError(
                 f"unknown config field(s) {', '.join(unknown)}; valid fields: {', '.join(sorted(known))}"
@@ -343,9 +343,15 @@ def _load_config(name_or_path: str, chain: tuple[str, ...]) -> MVCConfig:
     """`load_config` of one link of a chain of bases; `chain` holds the links that led here."""
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml") or path.exists():
+        if path.is_dir():
+            raise ValueError(f"config file {path} is a directory")
         if not path.is_file():
             raise ValueError(f"config file {path} does not exist")
-        values = _read_yaml(path.read_text(), f"config file {path}")
+        try:
+            text = path.read_text()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ValueError(f"config file {path} cannot be read: {exc}") from None
+        values = _read_yaml(text, f"config file {path}")
     elif name_or_path in preset_names():
         text = (resources.files("mvc_agent") / "presets" / f"{name_or_path}.yaml").read_text()
         values = _read_yaml(text, f"preset {name_or_path}")

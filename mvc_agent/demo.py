@@ -63,6 +63,12 @@ def _plain_learn(model: MVC, steps: int, eval_env: Any, eval_every: int, eval_ep
                 eval_every=eval_every, eval_episodes=eval_episodes)
 
 
+def _stop_if_interrupted(model: MVC) -> None:
+    # Ctrl-C made learn return early, without its last evaluation: the phase is not the demo's.
+    if model.interrupted:
+        raise KeyboardInterrupt
+
+
 def run_demo(root: Path, steps: int = STEPS, transfer_steps: int | None = None, seed: int = 0,
              episodes: int = 5, config: str | MVCConfig = CONFIG,
              learn: Learn | None = None, update_threads: int = 1) -> DemoResult:
@@ -73,6 +79,8 @@ def run_demo(root: Path, steps: int = STEPS, transfer_steps: int | None = None, 
     Each phase is evaluated once before and once after it (``eval_every`` = the phase's steps).
     ``learn`` runs each phase (the CLI passes one that draws a progress bar).
     ``update_threads`` is `MVC`'s (2: the same numbers in less wall time on two free cores).
+    Ctrl-C (``MVC.learn`` finishes the episode) raises ``KeyboardInterrupt`` and saves nothing of
+    the unfinished phase.
     """
     transfer_steps = default_transfer_steps(steps) if transfer_steps is None else transfer_steps
     for name, value in (("steps", steps), ("transfer_steps", transfer_steps),
@@ -98,6 +106,7 @@ def train_source(source_dir: Path, steps: int, seed: int = 0, episodes: int = 5,
     learn = learn or _plain_learn
     model = MVC(make_env(SOURCE_ENV), seed=seed, config=cfg, update_threads=update_threads)
     learn(model, steps, make_env(SOURCE_ENV), steps, episodes, f"train {SOURCE_ENV}")
+    _stop_if_interrupted(model)
     model.save(source_dir)
     return model, model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]
 
@@ -111,5 +120,6 @@ def fine_tune(model: MVC, target_dir: Path, transfer_steps: int, episodes: int,
     model.run.metrics, model.run.episodes = [], 0  # the source's episodes stay in its checkpoint
     learn(model, transfer_steps, make_env(TARGET_ENV), transfer_steps, episodes,
           f"transfer {TARGET_ENV}")
+    _stop_if_interrupted(model)
     model.save(target_dir)
     return model.metrics[0]["eval_mean"], model.metrics[-1]["eval_mean"]

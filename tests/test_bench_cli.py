@@ -129,6 +129,35 @@ def test_report_numbers_equal_those_computed_by_hand(results_dir: Path, tmp_path
                    f"{np.mean(aucs):.1f} ± {np.std(aucs):.1f}", ", ".join(f"{v:.1f}" for v in finals)]
 
 
+def test_a_default_target_that_cannot_be_written_is_refused_before_any_table(results_dir: Path,
+                                                                            tmp_path: Path):
+    import shutil
+
+    results = tmp_path / "results"
+    shutil.copytree(results_dir, results)
+    (results / "report.md").mkdir()  # where the report would go
+    result = runner.invoke(app, ["report", str(results)])
+    assert result.exit_code == 2, result.output
+    assert "RESULTS" in result.stderr and "report.md is a directory, not a file" in " ".join(
+        result.stderr.split())
+    assert result.stdout == "" and "Traceback" not in result.stderr
+
+
+def test_a_corrupt_record_is_named_not_a_traceback(results_dir: Path, tmp_path: Path):
+    import shutil
+
+    results = tmp_path / "results"
+    shutil.copytree(results_dir, results)
+    source = next(results.rglob("source"))
+    (source / "metrics.json").write_text("{oops")
+    (source.parent / "results.json").write_text("{oops")
+    for args, name in ((["eval", str(source)], "metrics.json"), (["report", str(results)], "results.json")):
+        result = runner.invoke(app, args)
+        assert result.exit_code == 2, (args, result.output)
+        assert f"{name} is not valid JSON" in " ".join(result.stderr.split()), result.stderr
+        assert "Traceback" not in result.stderr
+
+
 def test_an_out_that_cannot_be_written_is_refused_before_any_work(results_dir: Path,
                                                                   tmp_path: Path):
     a_file = tmp_path / "a_file"

@@ -194,6 +194,8 @@ def bad_inputs(source, tiny, tmp_path):
     foreign.mkdir()
     a_file = tmp_path / "a_file"
     a_file.write_text("kept")
+    numbered = tmp_path / "numbered.yaml"
+    numbered.write_text("3: foo\ntrue: 1\n")
     train = ["train", "PendulumXi-v0", "--steps", 5, "--config", tiny]
     resume = ["train", "PendulumXi-v0", "--steps", 300, "--out", source, "--resume"]
     return [
@@ -232,6 +234,14 @@ def bad_inputs(source, tiny, tmp_path):
          "--update-threads must be 1 or 2, got 3"),
         (["demo", "--steps", 5, "--config", tiny, "--update-threads", 0],
          "--update-threads must be 1 or 2, got 0"),
+        (["transfer", source, "--variant", "hard", "--steps", 5, "--out", tmp_path / "o",
+          "--seed", -1], "Invalid value for '--seed'"),
+        (["eval", source, "--seed", -1], "Invalid value for '--seed'"),
+        (["demo", "--steps", 5, "--config", tiny, "--seed", -1], "Invalid value for '--seed'"),
+        (["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "p", "--config", numbered],
+         "unknown config field(s) 3, True"),
+        (["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "q", "--config", tmp_path],
+         "is a directory"),
     ]
 
 
@@ -295,6 +305,23 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
                  "--resume", "--eval-every", "-1", "--eval-episodes", "1")
     assert result.exit_code == 0, result.output
     assert read_manifest(out)["counters"]["steps"] == steps + 30
+
+
+def test_ctrl_c_in_the_demo_saves_nothing_of_the_unfinished_phase(tmp_path, tiny):
+    out = tmp_path / "demo"
+    cmd = [sys.executable, "-m", "cli", "demo", "--steps", "100000", "--config", str(tiny),
+           "--out", str(out), "--episodes", "1", "--update-threads", "1"]
+    env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env, cwd=Path(__file__).parents[1])
+    assert "Ctrl-C" in proc.stdout.readline()  # the source's loop is about to start
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert "interrupted: the unfinished phase was not saved" in " ".join(stderr.split())
+    assert "Traceback" not in stderr
+    assert not (out / "source").exists() and not (out / "transfer").exists()
 
 
 class _SettingsApplied(Exception):
@@ -441,3 +468,14 @@ def test_train_writes_tensorboard_scalars_of_its_metrics(source):
     assert [s for s, _ in scalars["train/eval_mean_return"]] == [0, 200, 220]
     assert scalars["train/episode_return"] == [
         (int(r["step"]), pytest.approx(float(r["return"]))) for r in rows if r["kind"] == "episode"]
+
+
+def test_overwrite_starts_the_tensorboard_log_afresh(tmp_path, tiny):
+    pytest.importorskip("tensorboard")
+    out = tmp_path / "run"
+    train = ["train", "PendulumXi-v0", "--config", tiny, "--out", out, "--eval-every", 0,
+             "--eval-episodes", 1]
+    assert mvc(*train, "--steps", 30, "--seed", 1).exit_code == 0
+    assert mvc(*train, "--steps", 20, "--seed", 2, "--overwrite").exit_code == 0
+    # Only the second run's evaluations, at its steps 0 and 20, are in the log.
+    assert [s for s, _ in _scalars(out / "tensorboard")["train/eval_mean_return"]] == [0, 20]
