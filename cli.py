@@ -406,7 +406,8 @@ def train(
     out: Annotated[Path, typer.Option(help="Run directory for the checkpoint and metrics.csv.")],
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
-    seed: Annotated[int | None, typer.Option(min=0, max=SEED_MAX, help="Random seed of the run (default 0).")] = None,
+    seed: Annotated[int | None, typer.Option(
+        min=0, max=SEED_MAX, help="Random seed of the run (default 0).")] = None,
     config: Annotated[str | None, typer.Option(
         help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file; default: the "
              "env's task preset (presets/<task>.yaml) if there is one, else the paper's values.")] = None,
@@ -465,7 +466,8 @@ def transfer(
         help="Target env id; default: the checkpoint's source env, with --variant / --xi.")] = None,
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
-    seed: Annotated[int | None, typer.Option(min=0, max=SEED_MAX, help="Random seed; default: the checkpoint's.")] = None,
+    seed: Annotated[int | None, typer.Option(
+        min=0, max=SEED_MAX, help="Random seed; default: the checkpoint's.")] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(
         help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only; "
@@ -843,8 +845,8 @@ def report(
         help="Repeatable: final, auc or zero_shot, for the interval estimates "
              "(default: final and auc).")] = None,
     reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
-    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the bootstrap (the same seed, the same "
-                                           "intervals).")] = 0,
+    seed: Annotated[int, typer.Option(
+        min=0, max=SEED_MAX, help="Seed of the bootstrap (the same seed, the same intervals).")] = 0,
     out: Annotated[Path | None, typer.Option(
         help="Markdown file to write (default: RESULTS/report.md).")] = None,
 ) -> None:
