@@ -13,6 +13,7 @@ import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, MVCConfig
 from mvc_agent.networks import linear_layers
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
+from mvc_agent.planner import Gate
 from mvc_agent.replay import ReplayBuffer
 
 torch.set_num_threads(1)
@@ -54,13 +55,15 @@ def test_k_grows_on_schedule_and_is_fixed_after_prepare_transfer():
 
 def test_termination_gate_turns_on_once_a_termination_is_seen():
     env = gym.make("InvertedPendulumXi-v0")
-    model = MVC(env, seed=0, config=MVCConfig(**TINY, random_steps=50))
+    config = MVCConfig(**TINY, random_steps=50, termination_threshold=0.3, termination_temperature=0.2)
+    model = MVC(env, seed=0, config=config)
     assert model.agent.gate is None
     model.learn(50)  # random actions topple the pole within a few dozen steps
-    assert model.agent.terminations_seen > 0
-    assert model.agent.gate is not None
     episodes = [r for r in model.metrics if r["kind"] == "episode"]
     assert episodes and all(r["length"] < 50 for r in episodes)
+    # Every episode that ended within the 50 steps ended by a fall, and each was counted.
+    assert model.agent.terminations_seen == len(episodes)
+    assert model.agent.gate == Gate(0.3, 0.2)
 
 
 def _gates_while_learning(model, env, steps):
@@ -95,8 +98,15 @@ def test_a_transferred_agent_keeps_the_gate_its_source_was_trained_with(tmp_path
 
 
 def test_ou_noise_decays_linearly_and_resets():
-    noise = OrnsteinUhlenbeckNoise(2, sigma=0.15, decay_steps=10, final_scale=0.1)
-    g = torch.Generator().manual_seed(0)
+    noise = OrnsteinUhlenbeckNoise(2, sigma=0.15, theta=0.3, dt=0.04, decay_steps=10, final_scale=0.1)
+    g, replay = torch.Generator().manual_seed(0), torch.Generator().manual_seed(0)
+    # x <- x - theta x dt + sigma sqrt(dt) N(0, 1), returned times the scale before the step.
+    n1, n2 = torch.randn(2, generator=replay), torch.randn(2, generator=replay)
+    x1 = 0.15 * 0.2 * n1
+    x2 = x1 * (1 - 0.3 * 0.04) + 0.15 * 0.2 * n2
+    torch.testing.assert_close(noise.sample(g), x1, rtol=1e-6, atol=0)
+    torch.testing.assert_close(noise.sample(g), 0.91 * x2, rtol=1e-6, atol=0)
+    noise.reset()
     scales = []
     for _ in range(12):
         scales.append(noise.scale)

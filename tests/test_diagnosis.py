@@ -100,12 +100,14 @@ def test_regret_on_the_true_simulator_is_the_best_candidates_margin():
     episodes = greedy_episodes(agent, env, 1, seed=0)
     out = planner_regret(agent, env, episodes, states=4, candidates=16, seed=7)
     rng = np.random.default_rng(7)
-    expected = []
+    expected, beaten = [], []
     for t in np.linspace(0, 9, 4).astype(int):
         u = 2.0 * np.concatenate([[episodes[0].action[t][0]], rng.uniform(-1, 1, 16)])
         expected.append(0.001 * (u[0] ** 2 - np.min(u**2)))
+        beaten.append(np.mean(u[1:] ** 2 < u[0] ** 2))  # candidates of higher reward
     assert out["states"] == 4
     assert out["regret"] == pytest.approx(np.mean(expected), rel=1e-3, abs=1e-7)
+    assert out["share_beaten"] == pytest.approx(np.mean(beaten))
 
 
 def test_diagnose_reports_every_measurement_on_held_out_episodes():
@@ -117,4 +119,9 @@ def test_diagnose_reports_every_measurement_on_held_out_episodes():
     assert out["model"]["transitions"] == sum(out["returns"]) + 2
     assert len(out["model"]["transition_nrmse"]) == 4
     assert out["model"]["terminations"] == 2  # an untrained agent drops the pole both times
-    assert out["planner"]["states"] == 5 and out["planner"]["regret"] >= 0.0
+    # The measurements are those of their functions on the same fresh episodes.
+    runs = greedy_episodes(agent, env, 2, 12345)
+    assert out["returns"] == [float(sum(e.reward)) for e in runs]
+    assert out["value"] == value_errors(agent, runs, agent.config.gamma)
+    assert out["planner"] == planner_regret(agent, env, runs, 5, 4, 12345)
+    assert out["planner"]["states"] == 5

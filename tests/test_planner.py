@@ -211,6 +211,14 @@ def test_bf16_planner_returns_the_fp32_objective_of_each_chosen_action():
     assert action.shape == (3, 3) and value.shape == (3,)
     expected = objective(nets, obs[:, None, :], action[:, None, :], 0.99, Gate())[:, 0]
     assert torch.allclose(value, expected, atol=1e-5)
+    # The bf16 steps climb as the fp32 ones do: above the best random start (k = 0), and within
+    # 2 % of the fp32 planner's objective from the same starts.
+    _, start_value = Planner(nets, starts=50, bf16=True).plan(
+        obs, 0, 0.99, Gate(), generator=torch.Generator().manual_seed(5))
+    _, fp32_value = Planner(nets, starts=50, bf16=False).plan(
+        obs, 5, 0.99, Gate(), generator=torch.Generator().manual_seed(5))
+    assert torch.all(value > start_value)
+    assert torch.all(value >= fp32_value - 0.02 * fp32_value.abs())
 
 
 def test_networks_narrower_than_the_bf16_width_plan_exactly_in_fp32_with_bf16_on():
