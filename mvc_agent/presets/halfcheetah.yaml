@@ -11,7 +11,8 @@
 # - noise_decay_steps: 20000. The paper's 10^6 (measured, not yet taken: docs/RESULTS.md
 #   "HalfCheetahXi-v0") gave 1221.6, 1000.3, 780.9, 446.5 at 10k steps on seeds 0-3 against
 #   this decay's 1349.9, 291.0, 408.9, 530.4 (P = 0.69), and 933.6 against 441.4 on seed 1 at
-#   30k; not yet run to 50k.
+#   30k. At 50k, seeds 0 and 2: 1535.5 and 1035.6 against 1840.4 and 807.9 (P = 0.50; TD3
+#   956.8, 1035.5, 609.3). Seed 1 at 50k decides it.
 # Measured (benchmarks/learning_check.py --env HalfCheetahXi-v0, seed 0, 2 evaluation episodes,
 # docs/RESULTS.md "HalfCheetahXi-v0"): pendulum-short alone -43.6 at 20k steps; with the model
 # schedule, random warm-up and normalise (k = 0) 809.4 at 10k; + k = 3 1406.2 at 7.5k, 1875.3
