@@ -738,7 +738,7 @@ class LiveEditor:
         # Every mass edit scales the compiled model's masses and inertias, not the last edit's:
         # a value gives the same bits whatever edits came before it.
         self.base_mass, self.base_inertia = self.body_mass.copy(), self.inertia.copy()
-        self.scalar_base = (self.base_mass[ids].copy(), self.base_inertia[ids].copy())
+        self.scalar_base = (self.base_mass[ids], self.base_inertia[ids])
         self.scalar_base_total = sum(self.scalar_base[0].tolist())
         self.scaled_mass: ScaledMassConstants | None | bool = None
         """A scalar mass's constants in closed form (``ScaledMassConstants``), set up at the first

@@ -168,14 +168,19 @@ def _is_scalar(value: Any) -> bool:
     return isinstance(value, Real) and not isinstance(value, bool)
 
 
-def _over_base(env: gym.Env, keys: Sequence[str]) -> dict[str, Any]:
-    """The env's current request with every parameter that ``keys`` names per element
-    (``mass.torso``) in its mapping form, as the env resolved it, so that an element's new value
-    leaves the others where the request put them (``mass=20`` keeps the other bodies' share of
-    20 kg). Raises ``ValueError`` where the scalar also changes bodies that no name reaches."""
+def _per_element(keys: Sequence[str]) -> list[str]:
+    """The parameters that ``keys`` name per element (``mass`` of ``mass.torso``)."""
+    return sorted({key.partition(".")[0] for key in keys if "." in key})
+
+
+def _over_base(env: gym.Env, per_element: Sequence[str]) -> dict[str, Any]:
+    """The env's current request with every parameter of ``per_element`` in its mapping form, as
+    the env resolved it, so that an element's new value leaves the others where the request put
+    them (``mass=20`` keeps the other bodies' share of 20 kg). Raises ``ValueError`` where the
+    scalar also changes bodies that no name reaches."""
     env = env.unwrapped
     out = env.xi_request
-    for param in sorted({key.partition(".")[0] for key in keys if "." in key}):
+    for param in per_element:
         if param in out and not isinstance(out[param], Mapping):
             unnamed = env.unnamed_bodies.get(param, 0)
             if unnamed:
@@ -242,6 +247,7 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
                 raise ValueError(f"schedule for {key!r} must be a Schedule or a distribution "
                                  f"(with .sample(rng)), got {schedule!r}")
         self.schedules = schedules
+        self._per_element = _per_element(list(schedules))
         self.period, self.every_steps = period, every_steps
         self._episode = self._steps = 0
         # Fail now, not at the first reset, if the keys do not fit the env; this also builds the
@@ -270,7 +276,7 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
     def _apply(self) -> bool:
         # Over the env's current request, so that what other wrappers (an inner RandomizedXi)
         # or the env's keywords set stays, and only the scheduled keys change.
-        base = _over_base(self.env, list(self.schedules))
+        base = _over_base(self.env, self._per_element)
         update = unflatten_xi(self._values)
         gravity = base.get("gravity")
         if isinstance(gravity, list) and _is_scalar(update.get("gravity")):
@@ -290,7 +296,7 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self._steps = 0
         self._apply()
         obs, info = self.env.reset(seed=seed, options=options)
-        return obs, {**info, "xi": {**info.get("xi", {}), **self._values}}
+        return obs, self._info(info)
 
     def step(self, action: Any):
         """Step; every ``every_steps`` steps the schedules move on and the live model follows."""
@@ -299,7 +305,11 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         if self.every_steps and self._steps % self.every_steps == 0:
             self._advance()
             self._apply()
-        return obs, reward, terminated, truncated, {**info, "xi": {**info.get("xi", {}), **self._values}}
+        return obs, reward, terminated, truncated, self._info(info)
+
+    def _info(self, info: dict) -> dict:
+        # An inner wrapper's keys stay beside this one's.
+        return {**info, "xi": {**info.get("xi", {}), **self._values}}
 
 
 class RandomizedXi(ScheduledXi):
