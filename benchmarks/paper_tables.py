@@ -173,6 +173,12 @@ def intervals_table(data: Path) -> str:
                                                              reps=REPS).tasks}
         for r in final.tasks:
             rows.append([r.task, r.agent, str(r.runs), str(r.iqm), str(auc[(r.task, r.agent)].iqm)])
+        auc_all = {r.agent: r for r in stats.summarize(records, "auc", targets=targets,
+                                                       reps=REPS).aggregates}
+        what = "targets" if targets else "sources"
+        for r in final.aggregates:
+            rows.append([f"all {len(r.tasks)} {what} it ran", r.agent, str(r.runs), str(r.iqm),
+                         str(auc_all[r.agent].iqm)])
     return _markdown(["task", "agent", "seeds", "final: IQM [95 % CI]", "AUC: IQM [95 % CI]"],
                      rows)
 

@@ -427,6 +427,9 @@ def plan_runs(tasks: Iterable[Any], agents: Iterable[AgentSpec], seeds: Iterable
     ``ValueError`` for an unknown variant or a schedule an agent cannot keep."""
     seeds = list(seeds)
     agents = list(agents)
+    if config.source_steps == 0 and source_from is None:
+        raise ValueError("source_steps is 0 but no source_from is given: a bench trains each "
+                         "source for at least 1 step, or takes its sources from another bench")
     for agent in agents:
         validate_schedule(agent, config.eval_every, config.source_steps, config.target_steps)
     runs = []

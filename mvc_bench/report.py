@@ -237,8 +237,8 @@ METRIC_NAMES = {"final": "final return", "auc": "AUC (average return over the ph
                 "zero_shot": "zero-shot return"}
 
 
-def _scale(summary: Any) -> str:
-    return ("normalised score (random 0, reference 100)" if summary.normalised
+def _scale(normalised: bool) -> str:
+    return ("normalised score (random 0, reference 100)" if normalised
             else "return (no stated scores to normalise by)")
 
 
@@ -247,18 +247,19 @@ def stats_sections(summary: Any, phase: str) -> list[tuple[str, list[str], list[
     over tasks, and the probability of improvement of each pair of agents."""
     from mvc_bench.stats import verdict
 
-    what = f"{phase}, {METRIC_NAMES[summary.metric]}, {_scale(summary)}"
+    what = f"{phase}, {METRIC_NAMES[summary.metric]}"
     sections = []
     for task in dict.fromkeys(row.task for row in summary.tasks):
-        rows = [[r.agent, str(r.runs), str(r.iqm), str(r.mean)]
-                for r in summary.tasks if r.task == task]
-        sections.append((f"{task}: {what}; IQM and mean [95 % CI]",
-                         ["agent", "runs", "IQM", "mean"], rows))
+        task_rows = [r for r in summary.tasks if r.task == task]
+        rows = [[r.agent, str(r.runs), str(r.iqm), str(r.mean)] for r in task_rows]
+        sections.append((f"{task}: {what}, {_scale(task_rows[0].normalised)}; IQM and mean "
+                         "[95 % CI]", ["agent", "runs", "IQM", "mean"], rows))
     if summary.aggregates:
         rows = [[r.agent, str(len(r.tasks)), str(r.runs), str(r.iqm), str(r.mean)]
                 for r in summary.aggregates]
-        sections.append((f"All tasks of each agent: {what}; IQM and mean [95 % CI]",
-                         ["agent", "tasks", "runs", "IQM", "mean"], rows))
+        which = "All tasks" if summary.normalised else "All normalised tasks"
+        sections.append((f"{which} of each agent: {what}, {_scale(True)}; IQM and mean "
+                         "[95 % CI]", ["agent", "tasks", "runs", "IQM", "mean"], rows))
     if summary.improvements:
         counts = {len(r.tasks) for r in summary.improvements}
         if len(counts) == 1:

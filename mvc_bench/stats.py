@@ -230,8 +230,8 @@ def performance_profiles(matrices: dict[str, np.ndarray], taus: np.ndarray, reps
     profiles, intervals = {}, {}
     for key, matrix in matrices.items():
         profiles[key] = profile(matrix)
-        if matrix.shape[0] < 2:
-            intervals[key] = np.stack([profiles[key], profiles[key]])
+        if matrix.shape[0] < 2:  # one run: no interval (rliable's plot then draws no band)
+            intervals[key] = np.full((2, len(taus)), np.nan)
             continue
         _, ci = _bootstrap(
             {key: matrix}, profile, reps=reps, confidence_interval_size=CONFIDENCE, seed=seed)
@@ -241,18 +241,20 @@ def performance_profiles(matrices: dict[str, np.ndarray], taus: np.ndarray, reps
 
 @dataclass
 class TaskRow:
-    """One agent on one task: its runs' normalised scores and their IQM and mean."""
+    """One agent on one task: its runs' scores and their IQM and mean."""
 
     task: str
     agent: str
     runs: int
     iqm: Interval
     mean: Interval
+    normalised: bool = True
+    """Whether the scores are normalised (else raw returns: the task has no stated scores)."""
 
 
 @dataclass
 class AggregateRow:
-    """One agent over a set of tasks."""
+    """One agent over the normalised tasks it ran (raw returns of different envs do not add up)."""
 
     agent: str
     tasks: list[str]
@@ -263,7 +265,8 @@ class AggregateRow:
 
 @dataclass
 class ImprovementRow:
-    """P(X > Y) over the tasks both agents ran with at least two seeds each."""
+    """P(X > Y) over the tasks both agents ran, on the seeds each ran on all of them (rliable's
+    runs x tasks layout); no interval where either has one such seed."""
 
     x: str
     y: str
@@ -277,7 +280,7 @@ class Summary:
 
     metric: str
     normalised: bool
-    """Whether the scores are normalised (else raw returns, and no aggregates)."""
+    """Whether every task's scores are normalised (each `TaskRow` says for its own task)."""
     tasks: list[TaskRow]
     aggregates: list[AggregateRow]
     improvements: list[ImprovementRow]
@@ -288,26 +291,30 @@ def summarize(records: list[dict[str, Any]], metric: str = "final", targets: boo
     """Per-task and aggregate interval estimates, and the probability of improvement of every
     pair of agents, from run records.
 
-    Scores are normalised where every task has stated scores; otherwise per-task rows are in
-    raw returns and nothing is aggregated (returns of different envs do not add up). P(X > Y)
-    compares ranks, so it is computed on raw returns and is the same either way.
+    A task's scores are normalised where every run of it can be (its env has stated scores,
+    and its physics is the registered one's); the other tasks are reported in raw returns, and
+    each agent is aggregated over its normalised tasks only (returns of different envs do not
+    add up). P(X > Y) compares ranks, so it is computed on raw returns and is the same either way.
     """
     raw = task_scores(records, metric, targets=targets, normalised=False)
     normalised = task_scores(records, metric, targets=targets, normalised=True)
-    is_normalised = bool(raw) and all(
-        set(normalised.get(a, {})) == set(tasks) for a, tasks in raw.items())
-    scores = normalised if is_normalised else raw
+    every_task = {task for tasks in raw.values() for task in tasks}
+    normalised_tasks = {task for task in every_task if all(
+        set(normalised.get(a, {}).get(task, {})) == set(tasks[task])
+        for a, tasks in raw.items() if task in tasks)}
     task_rows = []
-    for agent in sorted(scores):
-        for task in sorted(scores[agent]):
-            matrix = score_matrix(scores[agent], [task])
+    for agent in sorted(raw):
+        for task in sorted(raw[agent]):
+            scale = normalised if task in normalised_tasks else raw
+            matrix = score_matrix(scale[agent], [task])
             est = interval_estimates({agent: matrix}, reps, seed)[agent]
-            task_rows.append(TaskRow(task, agent, matrix.shape[0], est["IQM"], est["mean"]))
+            task_rows.append(TaskRow(task, agent, matrix.shape[0], est["IQM"], est["mean"],
+                                     task in normalised_tasks))
     aggregates = []
-    for agent in sorted(scores) if is_normalised else []:
-        tasks = sorted(scores[agent])
-        matrix = score_matrix(scores[agent], tasks)
-        if len(tasks) > 1 and matrix.shape[0] > 0:
+    for agent in sorted(raw):
+        tasks = sorted(set(raw[agent]) & normalised_tasks)
+        matrix = score_matrix(normalised[agent], tasks) if len(tasks) > 1 else None
+        if matrix is not None and matrix.shape[0] > 0:
             est = interval_estimates({agent: matrix}, reps, seed)[agent]
             aggregates.append(AggregateRow(agent, tasks, matrix.shape[0], est["IQM"], est["mean"]))
     improvements = []
@@ -321,7 +328,8 @@ def summarize(records: list[dict[str, Any]], metric: str = "final", targets: boo
             if mx.shape[0] and my.shape[0]:
                 improvements.append(ImprovementRow(x, y, tasks,
                                                    probability_of_improvement(mx, my, reps, seed)))
-    return Summary(metric, is_normalised, task_rows, aggregates, improvements)
+    return Summary(metric, bool(every_task) and normalised_tasks == every_task, task_rows,
+                   aggregates, improvements)
 
 
 def verdict(interval: Interval, level: float = 0.5) -> str:

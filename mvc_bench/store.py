@@ -145,12 +145,24 @@ def finished_phases(out: Path) -> int:
 
 
 def load_records(out: Path) -> list[dict[str, Any]]:
-    """All finished run records under ``out``, sorted by env, agent and seed."""
+    """All finished run records under ``out``, sorted by env, agent and seed; ``ValueError``
+    where ``out`` holds two runs of one (env, agent, seed), i.e. several benches whose tables
+    would mix them."""
     out = Path(out)
     if not out.is_dir():
         raise ValueError(f"no results directory at {out}")
     # Any depth: a namespaced env id ("dmc/CheetahRunXi-v0") is one folder deeper.
-    records = [read_json(p) for p in sorted(out.glob("**/seed_*/results.json"))]
+    found: dict[tuple, Path] = {}
+    records = []
+    for path in sorted(out.glob("**/seed_*/results.json")):
+        record = read_json(path)
+        key = (record["env_id"], record["agent"]["spec"], int(record["seed"]))
+        if key in found:
+            raise ValueError(
+                f"{out} holds two runs of {key[1]} on {key[0]}, seed {key[2]} ({found[key]} and "
+                f"{path}), so it holds more than one bench; report one bench directory at a time")
+        found[key] = path
+        records.append(record)
     records.sort(key=lambda r: (r["env_id"], r["agent"]["spec"], r["seed"]))
     return records
 

@@ -204,3 +204,10 @@ def test_an_agent_that_takes_more_steps_than_a_chunk_is_refused():
     assert agent.num_timesteps == 48
     with pytest.raises(ValueError, match=r"Batches.learn\(10\) took 16 env steps"):
         _learn(agent, 10, first=False)
+
+
+def test_a_bench_without_source_steps_needs_a_source_run(tmp_path: Path):
+    with pytest.raises(ValueError, match="source_steps is 0 but no source_from is given"):
+        run_transfer("test_bench_agents:make_tiny_agent", TASK, seeds=[0], source_steps=0,
+                     target_steps=100, eval_every=100, eval_episodes=1, out=tmp_path)
+    assert list(tmp_path.iterdir()) == []  # refused before anything was written

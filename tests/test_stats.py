@@ -118,6 +118,54 @@ def test_summary_of_records_normalises_per_task_and_aggregates(results: Path):
     assert [r.task for r in sources.tasks] == ["PendulumXi-v0", "PendulumXi-v0"]
 
 
+def test_a_task_without_stated_scores_stays_raw_and_leaves_the_others_normalised(results: Path):
+    records = store.load_records(results)
+    for rec in records:  # "harder" ran other physics than its id's: no random score for it
+        rec["phases"]["harder"]["xi"] = {"mass": {"rod": 3.7}}
+    summary = stats.summarize(records, "final", reps=100, seed=0)
+    assert not summary.normalised
+    by = {(r.task, r.agent): r for r in summary.tasks}
+    variant = AGENTS[0]
+    hard, harder = by[("PendulumXi-v0 → hard", variant)], by[("PendulumXi-v0 → harder", variant)]
+    assert hard.normalised and not harder.normalised
+    finals = [-500.0 + 100.0 + 10.0 * s for s in range(3)]
+    assert hard.mean.point == pytest.approx(
+        np.mean([stats.normalise(f, "PendulumXi-Hard-v0", "PendulumXi-v0") for f in finals]))
+    assert harder.mean.point == pytest.approx(np.mean([-700.0 + 100.0 + 10.0 * s for s in range(3)]))
+    assert summary.aggregates == []  # one normalised task each: nothing to aggregate
+    titles = [title for title, _, _ in __import__("mvc_bench.report").report.stats_sections(
+        summary, "transfer")]
+    assert titles[:2] == [
+        "PendulumXi-v0 → hard: transfer, final return, normalised score (random 0, reference 100);"
+        " IQM and mean [95 % CI]",
+        "PendulumXi-v0 → harder: transfer, final return, return (no stated scores to normalise by);"
+        " IQM and mean [95 % CI]"]
+
+
+def test_two_benches_under_one_directory_are_refused_not_mixed(results: Path, tmp_path: Path):
+    import shutil
+
+    parent = tmp_path / "benches"
+    for name in ("first", "second"):
+        shutil.copytree(results, parent / name, ignore=shutil.ignore_patterns("benches"))
+    with pytest.raises(ValueError) as caught:
+        store.load_records(parent)
+    message = str(caught.value)
+    assert f"{parent} holds two runs of {AGENTS[1]} on PendulumXi-v0, seed 0 (" in message
+    assert str(parent / "first") in message and str(parent / "second") in message
+    assert message.endswith("report one bench directory at a time")
+    result = runner.invoke(app, ["report", str(parent), "--reps", "10"])
+    assert result.exit_code == 2 and "report one bench directory at a time" in result.output
+    assert len(store.load_records(parent / "first")) == 6
+
+
+def test_a_profile_of_one_run_has_no_interval():
+    profiles, cis = stats.performance_profiles({"a": np.array([[10.0, 30.0]])},
+                                               np.array([0.0, 20.0]), reps=50)
+    np.testing.assert_array_equal(profiles["a"], [1.0, 0.5])
+    assert cis["a"].shape == (2, 2) and np.isnan(cis["a"]).all()
+
+
 def _lines(output: str) -> list[str]:
     return output.splitlines()
 
