@@ -27,8 +27,10 @@ from mvc_envs.physics import LIVE_PARAMS
 from mvc_envs.xi import flatten_xi, merge_xi, unflatten_xi
 
 XI_STREAM = 3
-"""The random stream of the physics draws: ``default_rng([seed, XI_STREAM])`` at ``reset(seed)``.
-Not the reset seed's own stream, which the env's start state comes from (``EVAL_STREAM`` is 1)."""
+"""The random stream of the physics draws: ``default_rng([seed, XI_STREAM])`` at ``reset(seed)``,
+and ``[seed, XI_STREAM, n]`` for a wrapper with n others of its kind below it (stacked wrappers
+draw independently). Not the reset seed's own stream, which the env's start state comes from
+(``EVAL_STREAM`` is 1)."""
 
 
 @dataclass(frozen=True)
@@ -257,6 +259,13 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self._restart()
         self._apply()
         self._rng = np.random.default_rng()
+        # Wrappers stacked on one env all see the same reset seed: each one below this adds a
+        # stream, so that their draws are independent (a single wrapper keeps [seed, XI_STREAM]).
+        inner, below = env, 0
+        while isinstance(inner, gym.Wrapper):
+            below += isinstance(inner, ScheduledXi)
+            inner = inner.env
+        self._stream = [XI_STREAM, below] if below else [XI_STREAM]
 
     @property
     def values(self) -> dict[str, Any]:
@@ -279,14 +288,15 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         base = _over_base(self.env, self._per_element)
         update = unflatten_xi(self._values)
         gravity = base.get("gravity")
-        if isinstance(gravity, list) and _is_scalar(update.get("gravity")):
-            update["gravity"] = [*gravity[:2], update["gravity"]]  # a scalar is the z-component
+        if gravity is not None and not _is_scalar(gravity) and _is_scalar(update.get("gravity")):
+            # A scalar is the z-component; the request's x and y (a list, tuple or array) stay.
+            update["gravity"] = [*(float(g) for g in list(gravity)[:2]), update["gravity"]]
         return self.env.unwrapped.update_xi(merge_xi(base, update))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Take the schedules' values for this episode, apply them, then reset the env."""
         if seed is not None:
-            self._rng = np.random.default_rng([seed, XI_STREAM])
+            self._rng = np.random.default_rng([seed, *self._stream])
             self._episode = 0
         if self._episode == 0:
             self._restart()

@@ -152,6 +152,32 @@ def test_stacked_wrappers_each_change_their_own_keys_and_report_all():
         assert model.dof_damping[0] == pytest.approx(info["xi"]["damping.hinge"], rel=1e-12)
 
 
+def test_stacked_wrappers_draw_independently_and_a_single_one_keeps_its_stream():
+    # Both see reset(seed); without a stream of its own, the outer one's uniform numbers would
+    # be the inner one's, and its damping an affine function of the inner mass.
+    inner = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.0, 1.0)})
+    env = RandomizedXi(inner, {"damping.hinge": Uniform(0.0, 1.0)})
+    single = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.0, 1.0)})
+    draws = []
+    for seed in range(20):
+        xi = env.reset(seed=seed)[1]["xi"]
+        draws.append((xi["mass"], xi["damping.hinge"]))
+        expected = np.random.default_rng([seed, XI_STREAM]).uniform(0.0, 1.0)
+        assert xi["mass"] == single.reset(seed=seed)[1]["xi"]["mass"] == expected
+        assert xi["damping.hinge"] == np.random.default_rng([seed, XI_STREAM, 1]).uniform(0.0, 1.0)
+    mass, damping = np.array(draws).T
+    assert np.all(mass != damping) and abs(np.corrcoef(mass, damping)[0, 1]) < 0.5
+
+
+def test_a_scalar_gravity_schedule_keeps_the_x_and_y_of_a_tuple_or_array_gravity():
+    for gravity in ((2.0, 0.5, -9.81), np.array([2.0, 0.5, -9.81])):
+        env = ScheduledXi(gym.make("HalfCheetahXi-v0", gravity=gravity), {"gravity": Uniform(-5, -4)})
+        env.reset(seed=0)
+        z = env.values["gravity"]
+        assert -5 <= z <= -4
+        np.testing.assert_array_equal(env.unwrapped.model.opt.gravity, [2.0, 0.5, z])
+
+
 def test_a_body_of_a_scalar_mass_that_also_sets_unnamed_bodies_is_refused():
     # The Ant's four lower legs have no name: mass=2 scales them too, and a per-body mass cannot.
     assert gym.make("AntXi-v0").unwrapped.unnamed_bodies == {"mass": 4, "density": 4}
