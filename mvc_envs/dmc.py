@@ -350,10 +350,15 @@ class ReacherXiEnv(DmcXiEnv):
 
     ``gravity`` and ``friction`` are refused (``ValueError``): the arm moves in a horizontal plane
     on vertical hinges, so gravity does no work on it, and contacts are off, so friction never
-    acts. Stretching a link moves the next body along it (the finger keeps its 0.02 m offset).
+    acts. Stretching a link moves the next body along it (the finger keeps its 0.02 m offset),
+    and the target, drawn as the suite draws it (0.05 to 0.20 m out), is scaled with the arm's
+    reach (0.24 m by default), as on ``ReacherXi-v0``: a shorter arm gets targets it can reach.
     ``dmc`` suite: Hard doubles the density of ``hand`` (1000 -> 2000); Harder also doubles the
     damping of ``wrist`` (0.01 -> 0.02), as Table 2 does for Reacher's second link.
     """
+
+    FINGER_OFFSET = 0.02
+    """How far the finger's centre sits past the end of the ``hand`` link, m."""
 
     physics = PhysicsSchema(
         params=("mass", "length", "damping", "density"),
@@ -365,6 +370,25 @@ class ReacherXiEnv(DmcXiEnv):
         scalar_doc={"mass": "total mass of the arm (arm, hand, finger)",
                     "length": "length of each link (arm, hand)", "damping": "damping of both joints"},
     )
+
+    def _make_task(self, random: Any) -> Any:
+        task = super()._make_task(random)
+        suite_start = task.initialize_episode
+
+        def initialize_episode(physics: Any) -> None:
+            """The suite's start, with the target it drew scaled to the arm's reach."""
+            suite_start(physics)
+            scale = self._reach(self.xi) / self._reach(self.default_xi)
+            if scale != 1.0:
+                for axis in ("x", "y"):
+                    physics.named.model.geom_pos["target", axis] *= scale
+
+        task.initialize_episode = initialize_episode
+        return task
+
+    @classmethod
+    def _reach(cls, xi: dict[str, Any]) -> float:
+        return sum(xi["length"].values()) + cls.FINGER_OFFSET
 
 
 class CheetahXiEnv(DmcXiEnv):
@@ -432,8 +456,9 @@ class HopperXiEnv(DmcXiEnv):
     | `density`  | density of every geom, kg/m^3                    | 1000    | the five bodies    |
     | `friction` | sliding friction of every geom (floor included)  | 1       | any geom name      |
 
-    A longer thigh or calf carries what hangs below it. The root joints are not damped.
-    ``dmc`` suite: Hard sets gravity to -15; Harder sets gravity to -20 and doubles the damping of
+    A longer thigh or calf carries what hangs below it, and the hopper is raised so that its
+    lowest point starts where it does by default (6 cm above the floor). The root joints are not
+    damped. ``dmc`` suite: Hard sets gravity to -15; Harder sets gravity to -20 and doubles the damping of
     the four leg joints (0.05 -> 0.1).
     """
 
@@ -441,6 +466,7 @@ class HopperXiEnv(DmcXiEnv):
         params=("gravity", "mass", "length", "damping", "density", "friction"),
         mass_bodies=("torso", "pelvis", "thigh", "calf", "foot"),
         links={"thigh": "thigh", "calf": "calf"},
+        lift=("torso", ""),
         damping_joints=("waist", "hip", "knee", "ankle"),
         scalar_doc={"mass": "total mass of the hopper", "length": "length of the thigh and of the calf",
                     "damping": "damping of the four leg joints",

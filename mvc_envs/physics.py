@@ -131,6 +131,7 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
             [model.body(b).id for b in schema.mass_bodies] if schema.mass_bodies
             else [i for i in range(1, model.nbody) if i not in passive and model.body_mass[i] > 0]
         )
+        lift_height = lift_reference_height(model, schema.lift) if schema.lift else None
     except KeyError as exc:  # an xml_file without the elements the physics parameters name
         raise ValueError(
             f"the model {path} lacks an element that this env's physics parameters name "
@@ -145,7 +146,7 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         gravity_xy=gravity_xy,
         index=index,
         default_xi=read_xi(model, schema, index, gravity_xy),
-        lift_height=lift_reference_height(model, schema.lift) if schema.lift else None,
+        lift_height=lift_height,
         unnamed={
             "mass": len(set(scalar_mass_ids) - set(index["mass"].values())),
             "density": sum(

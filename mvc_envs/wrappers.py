@@ -309,7 +309,10 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         return obs, self._info(info)
 
     def step(self, action: Any):
-        """Step; every ``every_steps`` steps the schedules move on and the live model follows."""
+        """Step; every ``every_steps`` steps the schedules move on and the live model follows.
+
+        The step that moves them returns the new values in ``info["xi"]``: the values of the
+        physics from the next step on (this step's transition ran on the values before)."""
         obs, reward, terminated, truncated, info = self.env.step(action)
         self._steps += 1
         if self.every_steps and self._steps % self.every_steps == 0:

@@ -144,6 +144,41 @@ def test_pendulum_length_carries_the_bob_and_mass_scales_it():
     np.testing.assert_allclose(model.body_inertia["pole"], [0.4 * 2.0 * 0.05**2] * 3, rtol=1e-9)
 
 
+def test_the_reacher_target_is_scaled_with_the_arm_s_reach():
+    default = gym.make("dmc/ReacherEasyXi-v0").unwrapped
+    short = gym.make("dmc/ReacherEasyXi-v0", length=0.05).unwrapped  # reach 0.12 m of 0.24
+    for seed in (0, 1, 2):
+        default.reset(seed=seed)
+        short.reset(seed=seed)
+        target = default.dm_physics.named.model.geom_pos["target"]
+        np.testing.assert_allclose(short.dm_physics.named.model.geom_pos["target"][:2],
+                                   0.5 * target[:2], rtol=1e-12)
+        assert 0.05 <= np.hypot(*target[:2]) <= 0.20
+        # The arm's start is the suite's draw, untouched.
+        np.testing.assert_array_equal(short.dm_physics.data.qpos, default.dm_physics.data.qpos)
+    short.set_xi({"length": {"arm": 0.24, "hand": 0.2}})  # reach 0.46: scale 23 / 12
+    short.reset(seed=0)
+    default.reset(seed=0)
+    np.testing.assert_allclose(short.dm_physics.named.model.geom_pos["target"][:2],
+                               23 / 12 * default.dm_physics.named.model.geom_pos["target"][:2],
+                               rtol=1e-12)
+
+
+def test_longer_hopper_legs_start_above_the_floor_as_the_default_ones_do():
+    from mvc_envs.physics import lift_reference_height
+
+    default = gym.make("dmc/HopperHopXi-v0").unwrapped
+    assert lift_reference_height(default.model, ("torso", "")) == pytest.approx(0.06, abs=1e-9)
+    assert default.dm_physics.named.model.body_pos["torso"][2] == 1.0
+    # The legs hang straight down at qpos0: the torso rises by what they gained (thigh 0.33 m,
+    # calf 0.32 m by default). Without the lift the lowest point would start at -0.07, -0.29
+    # and +0.31 m.
+    for length, rise in (({"calf": 0.45}, 0.13), (0.5, 0.35), (0.2, -0.25)):
+        env = gym.make("dmc/HopperHopXi-v0", length=length).unwrapped
+        assert lift_reference_height(env.model, ("torso", "")) == pytest.approx(0.06, abs=1e-9)
+        assert env.dm_physics.named.model.body_pos["torso"][2] - 1.0 == pytest.approx(rise, abs=1e-9)
+
+
 @pytest.mark.parametrize("kwargs", [
     {"mass": -1}, {"gravity": float("nan")}, {"length": 2}, {"damping": {"rootx": 1}},
     {"friction": {"head": -0.1}}, {"mass": 20, "density": 700},

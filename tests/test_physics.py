@@ -1,5 +1,7 @@
 """Physics edits really reach the compiled model; bad input is refused with a clear message."""
 
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -294,6 +296,18 @@ def test_inputs_mujoco_cannot_build_are_value_errors_that_name_them():
     assert gym.make("PendulumXi-v0", gravity=np.array(-5.0)).unwrapped.model.opt.gravity[2] == -5.0
     assert gym.make("ReacherXi-Hard-v0", mass=0.1, density=None).unwrapped.xi["mass"] == \
         gym.make("ReacherXi-v0", mass=0.1).unwrapped.xi["mass"]
+
+
+def test_an_xml_file_without_the_lift_site_is_a_value_error_that_names_it(tmp_path):
+    import gymnasium.envs.mujoco as gym_mujoco
+
+    xml = (Path(gym_mujoco.__file__).parent / "assets" / "inverted_double_pendulum.xml").read_text()
+    path = tmp_path / "no_tip.xml"
+    path.write_text(xml.replace('<site name="tip" pos="0 0 .6" size="0.01 0.01"/>', ""))
+    with pytest.raises(ValueError) as info:
+        gym.make("InvertedDoublePendulumXi-v0", xml_file=str(path))
+    assert f"{path} lacks an element that this env's physics parameters name (Invalid name " \
+           "'tip')" in str(info.value)
 
 
 def test_a_geoms_friction_at_its_own_value_keeps_its_contacts_as_they_were():
