@@ -121,7 +121,11 @@ class MVCConfig:
     """Fixed planner Adam steps when fine-tuning after transfer."""
 
     termination: str = "auto"
-    """Eq. 10's gate: 'on', 'off', or 'auto' (on once a true termination has been observed)."""
+    """Eq. 10's gate: 'on', 'off', or 'auto' (on once a true termination has been observed).
+    f_D trains only while the gate is on, so under 'auto' the first plans after the first
+    termination (and, with `value_td: cvi`, the first backups, which scale the bootstrap by
+    1 - P_D) read an f_D that has had few updates, near its initial weights; the
+    presets that terminate take random warm-up steps (`random_steps`) over that stretch."""
     termination_threshold: float = 0.5
     """Decision boundary t of Eq. 10 on f_D = sigmoid(logit)."""
     termination_temperature: float = 1.0
