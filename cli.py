@@ -518,8 +518,8 @@ def transfer(
             model.set_random_seed(seed)
         model.prepare_transfer(keep_replay=keep_buffer)
         model.save_replay = save_buffer
-        # A fresh run: the source's episodes stay in its own checkpoint.
-        model.run.metrics, model.run.episodes = [], 0
+        # A fresh run (prepare_transfer starts the metrics afresh): its episodes count from 0.
+        model.run.episodes = 0
     if resume:
         _warn_without_buffer(model, out)
     model.save_replay = model.save_replay or save_buffer

@@ -16,10 +16,11 @@ goes into `model.metrics`, which the checkpoint stores and writes to `metrics.cs
 `MVC(..., update_threads=2)` and `MVC.load(..., update_threads=2)` run each env step's value and
 model updates side by side on two threads: the same numbers to the bit, in less wall time where
 a second core is free.
-Episodes are reset with seeds derived from (seed, episode index), so a run saved with its replay
-buffer (`save_replay=True`, the CLI's `--save-buffer`, and always on Ctrl-C) at an episode
-boundary and continued from that checkpoint repeats the uninterrupted run exactly; without the
-buffer it goes on from an empty one. A first Ctrl-C
+Episodes are reset with seeds derived from (seed, episode index), so a run of one env
+(`n_envs: 1`) saved with its replay buffer (`save_replay=True`, the CLI's `--save-buffer`, and
+always on Ctrl-C) at an episode boundary and continued from that checkpoint repeats the
+uninterrupted run exactly; without the buffer it goes on from an empty one. With n_envs > 1 a
+save ends the other envs' episodes where they are, and the continued run starts them afresh. A first Ctrl-C
 during `learn` finishes the current episode and returns (`model.interrupted` is then True); a
 second one stops after the current step.
 """
@@ -235,10 +236,12 @@ class MVC:
 
     def prepare_transfer(self, keep_replay: bool = False) -> None:
         """Fine-tune from here: empty replay buffer (unless `keep_replay`), reset noise, k fixed
-        to `transfer_k`."""
+        to `transfer_k`, and `metrics` started afresh (the source's stay in its checkpoint; a
+        second transfer's evaluations are then not taken for the first one's)."""
         if self.agent.phase == "train":
             self.run.source_env_id = self.run.env_id
         self.agent.prepare_transfer(keep_replay)
+        self.run.metrics = []
         self.num_timesteps = 0
         self._obs = [None] * len(self._obs)
 
@@ -282,6 +285,10 @@ class MVC:
             if self.env.spec is None:
                 raise ValueError("eval_every needs eval_env for an env not made by gym.make")
             eval_env = gym.make(self.env.spec)
+            # The spec has the physics the env was made with; set_xi may have changed them since.
+            request = getattr(self.env.unwrapped, "xi_request", None)
+            if request is not None and request != eval_env.unwrapped.xi_request:
+                eval_env.unwrapped.set_xi(request)
         eval_envs = side_by_side(eval_env, eval_episodes) if eval_every > 0 else []
         self.run.env_id, self.run.xi = env_id_of(self.env), env_xi(self.env)
         if len(self.envs) != self.config.n_envs:  # n_envs changed by a new config

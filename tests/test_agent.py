@@ -270,6 +270,32 @@ def test_learn_records_episodes_and_evaluations_including_step_zero():
     assert [r["step"] for r in episodes] == [20, 40] and all(r["length"] == 20 for r in episodes)
 
 
+def test_a_second_transfer_evaluates_from_its_own_step_zero(tmp_path):
+    model = MVC(short_env(), seed=0, config=MVCConfig(**TINY))
+    model.learn(20)
+    for target in ("PendulumXi-Hard-v0", "PendulumXi-Harder-v0"):
+        model.set_env(short_env(target))
+        model.prepare_transfer()
+        model.learn(20, eval_env=short_env(target), eval_every=10, eval_episodes=1)
+        evals = [(r["step"], r["phase"], r["env_id"]) for r in model.metrics if r["kind"] == "eval"]
+        assert evals == [(step, "transfer", target) for step in (0, 10, 20)]
+        model.save(tmp_path / "model")
+        model = MVC.load(tmp_path / "model", env=short_env(target))
+
+
+def test_the_default_eval_env_has_the_physics_set_on_the_training_env():
+    def evaluated(env, eval_env=None):
+        model = MVC(env, seed=0, config=MVCConfig(**TINY))
+        model.learn(1, eval_env=eval_env, eval_every=1, eval_episodes=1)
+        return [r["eval_mean"] for r in model.metrics if r["kind"] == "eval"]
+
+    changed = short_env()
+    changed.unwrapped.set_xi({"mass": 3.0, "length": 0.5})
+    heavy = evaluated(changed)
+    assert heavy == evaluated(short_env(), eval_env=short_env(mass=3.0, length=0.5))
+    assert heavy != evaluated(short_env())
+
+
 def test_a_non_box_env_is_refused_with_a_clear_message():
     with pytest.raises(ValueError, match="Box action space"):
         MVC(gym.make("CartPole-v1"))
