@@ -12,7 +12,9 @@ protocol (``mvc_envs.evaluation.evaluate_policy``, resets seeded from the run's 
 episode index), so seed k of both plays the same start states. Per seed: the baseline's final
 return after its T fine-tuning steps, MVC's zero-shot and final returns, the first evaluation at
 which MVC's mean return reaches the baseline's final one, and the verdict (that step <= T / 2).
-MVC's run must cover at least T / 2 steps for a "no" to mean anything.
+MVC's run must cover at least T / 2 steps for a "no" to mean anything, and be evaluated at
+T / 2 itself (an ``--eval-every`` that divides it): a crossing between two evaluations counts at
+the later one, so with evaluations only either side of T / 2 a "yes" can read as a "no".
 """
 
 from __future__ import annotations
