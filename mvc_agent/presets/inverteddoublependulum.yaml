@@ -6,8 +6,8 @@
 # `pendulum-short` (`--set noise_decay_steps=8000` repeats them). The paper's decay gave 527.7,
 # 9339.4 and 9351.3 at 30000 steps on seeds 0-2 on the AMX machine, against 4869.2, 9332.2 and
 # 8444.8 with the 8000-step decay, and 5723.1, 9353.7 and 9345.6 on seeds 0-2 of an AMD EPYC,
-# against 3789.8, 1857.0 and 4761.0 (higher on 5 of 6 seeds run on the same CPU); seeds 3 and 4
-# there: 9327.7 and 9355.4. So 6 of 8 runs above 9000 against 1 of 6. The paper's
+# against 3789.8, 1857.0 and 4761.0 (higher on 5 of 6 seeds run on the same CPU); seeds 3 to 6
+# there: 9327.7, 9355.4, 8669.6 and 9347.3. So 7 of 10 runs above 9000 against 1 of 6. The paper's
 # values train the models 2 steps every 40 env steps, which over a 30000-step run is 1500 model
 # updates.
 # Measured (benchmarks/learning_check.py --env InvertedDoublePendulumXi-v0 --config
