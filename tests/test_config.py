@@ -53,7 +53,7 @@ def test_the_short_run_presets_change_only_what_they_document():
     assert load_config("pendulum-short") == short
     assert load_config("halfcheetah") == dataclasses.replace(
         short, normalise=True, model_train_every=1, model_updates=1, random_steps=1000,
-        k_initial=3, transfer_k=3, noise_decay_steps=20000)
+        k_initial=3, transfer_k=3, noise_decay_steps=1000000)
 
 
 @pytest.mark.parametrize("field", FIELDS, ids=[f.name for f in FIELDS])

@@ -8,11 +8,14 @@
 #   action box rather than an untrained planner's few corners.
 # - k_initial: 3 (paper: 0, +1 every 150k steps). With a 6-D action, 200 random starts cover the
 #   box sparsely; three Adam steps refine them. transfer_k: 3 keeps the planner as trained.
-# - noise_decay_steps: 20000. The paper's 10^6 (measured, not yet taken: docs/RESULTS.md
-#   "HalfCheetahXi-v0") gave 1221.6, 1000.3, 780.9, 446.5 at 10k steps on seeds 0-3 against
-#   this decay's 1349.9, 291.0, 408.9, 530.4 (P = 0.69), and 933.6 against 441.4 on seed 1 at
-#   30k. At 50k, seeds 0 and 2: 1535.5 and 1035.6 against 1840.4 and 807.9 (P = 0.50; TD3
-#   956.8, 1035.5, 609.3). Seed 1 at 50k decides it.
+# - noise_decay_steps: 1000000, the paper's (docs/RESULTS.md "HalfCheetahXi-v0"): the OU noise
+#   stays near full strength over these runs. At 50k steps on seeds 0-2: 1535.5, 1004.6, 1035.6
+#   against 1840.4, 509.4, 807.9 with the 20000-step decay this preset had before (P = 0.67);
+#   P(MVC > TD3) = 0.89 [0.56, 1.00] against TD3's 956.8, 1035.5, 609.3, where the 20000-step
+#   decay gave 0.44 [0.00, 1.00]. It trades seed 0's best run for seed 1's slow gait (509.4),
+#   which the longer noise leaves. At 10k on seeds 0-3: 1221.6, 1000.3, 780.9, 446.5 against
+#   1349.9, 291.0, 408.9, 530.4. Every run before this change had 20000
+#   (`--set noise_decay_steps=20000` repeats them).
 # Measured (benchmarks/learning_check.py --env HalfCheetahXi-v0, seed 0, 2 evaluation episodes,
 # docs/RESULTS.md "HalfCheetahXi-v0"): pendulum-short alone -43.6 at 20k steps; with the model
 # schedule, random warm-up and normalise (k = 0) 809.4 at 10k; + k = 3 1406.2 at 7.5k, 1875.3
@@ -24,4 +27,4 @@ model_updates: 1
 random_steps: 1000
 k_initial: 3
 transfer_k: 3
-noise_decay_steps: 20000
+noise_decay_steps: 1000000

@@ -5,6 +5,7 @@
 # HalfCheetah setting, whose learning_starts of 10000 is half this budget).
 mvc:
   preset: halfcheetah
+  noise_decay_steps: 20000  # the preset's decay when this bench ran (it now has 10^6)
 sb3:TD3:
   learning_starts: 1000
   action_noise: {type: normal, sigma: 0.1}
