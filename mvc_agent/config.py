@@ -149,7 +149,7 @@ class MVCConfig:
     """Envs stepped side by side in training, as Stable-Baselines3's `n_envs`: each round plans
     for all of them in one planner call, steps each once, and then does one env step's updates
     (so n times fewer updates per env step, and at most one round of model training per round,
-    when the round reaches a multiple of `model_train_every` env steps); the schedules of k,
+    when the round reaches or passes a multiple of `model_train_every` env steps); the schedules of k,
     noise, random warm-up and model training count env steps. 1 is Algorithm 1 as written."""
 
     def validate(self) -> MVCConfig:

@@ -53,6 +53,7 @@ from mvc_agent.checkpoint import (
     space_to_dict,
 )
 from mvc_agent.config import MVCConfig
+from mvc_envs import same_physics
 from mvc_envs.evaluation import evaluate_policy, side_by_side
 
 TRAIN_STREAM, PLAN_STREAM = 0, 2  # stream 1 is mvc_envs.evaluation.EVAL_STREAM
@@ -287,7 +288,7 @@ class MVC:
             eval_env = gym.make(self.env.spec)
             # The spec has the physics the env was made with; set_xi may have changed them since.
             request = getattr(self.env.unwrapped, "xi_request", None)
-            if request is not None and request != eval_env.unwrapped.xi_request:
+            if request is not None and not same_physics(env_xi(self.env), env_xi(eval_env)):
                 eval_env.unwrapped.set_xi(request)
         eval_envs = side_by_side(eval_env, eval_episodes) if eval_every > 0 else []
         self.run.env_id, self.run.xi = env_id_of(self.env), env_xi(self.env)

@@ -239,7 +239,7 @@ METRIC_NAMES = {"final": "final return", "auc": "AUC (average return over the ph
 
 def _scale(normalised: bool) -> str:
     return ("normalised score (random 0, reference 100)" if normalised
-            else "return (no stated scores to normalise by)")
+            else "return (not normalised: no stated scores for this env and physics)")
 
 
 def stats_sections(summary: Any, phase: str) -> list[tuple[str, list[str], list[list[str]]]]:

@@ -8,8 +8,9 @@ source score of the paper's Table 3; a target uses its own random score and its 
 
 - per task (an env's source or one of its targets) and per agent: IQM and mean with 95 %
   stratified-bootstrap confidence intervals over runs (seeds);
-- aggregated over the tasks an agent ran with the same seeds: the same, bootstrapping runs within
-  each task (rliable's stratified bootstrap);
+- aggregated over the normalised tasks an agent ran, on the seeds it ran on all of them: the
+  same, bootstrapping runs within each task (rliable's stratified bootstrap); a task without
+  stated scores (or of other physics than its id's) stays in raw returns, outside the aggregate;
 - probability of improvement P(X > Y) between two agents over the tasks both ran, with its
   interval;
 - performance profiles: the fraction of runs above each normalised score τ, with intervals.

@@ -457,7 +457,8 @@ class HopperXiEnv(DmcXiEnv):
     | `friction` | sliding friction of every geom (floor included)  | 1       | any geom name      |
 
     A longer thigh or calf carries what hangs below it, and the hopper is raised so that its
-    lowest point starts where it does by default (6 cm above the floor). The root joints are not
+    lowest point in the model's initial (upright) pose is where it is by default, 6 cm above
+    the floor; the task then draws the start angles as the suite does. The root joints are not
     damped. ``dmc`` suite: Hard sets gravity to -15; Harder sets gravity to -20 and doubles the damping of
     the four leg joints (0.05 -> 0.1).
     """

@@ -294,6 +294,8 @@ def test_the_default_eval_env_has_the_physics_set_on_the_training_env():
     heavy = evaluated(changed)
     assert heavy == evaluated(short_env(), eval_env=short_env(mass=3.0, length=0.5))
     assert heavy != evaluated(short_env())
+    # Gravity given as an array is compared as physics, not as a keyword.
+    assert evaluated(short_env(gravity=np.array([0.0, 0.0, -10.0]))) == evaluated(short_env())
 
 
 def test_a_non_box_env_is_refused_with_a_clear_message():

@@ -135,11 +135,23 @@ def test_a_task_without_stated_scores_stays_raw_and_leaves_the_others_normalised
     assert summary.aggregates == []  # one normalised task each: nothing to aggregate
     titles = [title for title, _, _ in __import__("mvc_bench.report").report.stats_sections(
         summary, "transfer")]
-    assert titles[:2] == [
+    assert titles[:2] == [  # (the aggregate's title is checked below)
         "PendulumXi-v0 → hard: transfer, final return, normalised score (random 0, reference 100);"
         " IQM and mean [95 % CI]",
-        "PendulumXi-v0 → harder: transfer, final return, return (no stated scores to normalise by);"
+        "PendulumXi-v0 → harder: transfer, final return, return (not normalised: no stated scores for "
+        "this env and physics);"
         " IQM and mean [95 % CI]"]
+    for rec in records:  # a second normalised task: each agent is aggregated over the two
+        rec["phases"]["hard_again"] = {**rec["phases"]["hard"], "xi": None}
+    summary = stats.summarize(records, "final", reps=100, seed=0)
+    assert [(a.agent, a.tasks, a.runs) for a in summary.aggregates] == [
+        (agent, ["PendulumXi-v0 → hard", "PendulumXi-v0 → hard_again"], 3) for agent in sorted(AGENTS)]
+    (variant_all,) = [a for a in summary.aggregates if a.agent == variant]
+    assert variant_all.mean.point == pytest.approx(hard.mean.point)  # the same scores twice
+    titles = [title for title, _, _ in __import__("mvc_bench.report").report.stats_sections(
+        summary, "transfer")]
+    assert "All normalised tasks of each agent: transfer, final return, normalised score (random 0, " \
+           "reference 100); IQM and mean [95 % CI]" in titles
 
 
 def test_two_benches_under_one_directory_are_refused_not_mixed(results: Path, tmp_path: Path):
