@@ -12,8 +12,9 @@ script says so when the env's resolved physics differ from the checkpoint's. Pri
   the returns' std, correlation; `tail` = weight of the f_V completion of truncated episodes);
 - planner: at evenly spread visited states, the planner's action against `--candidates` random
   ones scored on the true simulator (MuJoCo state restored) by r + gamma f_V(s'): regret, regret
-  over the candidates' spread, share of candidates that beat it, and optimism = the planner's
-  objective minus the true score of its choice.
+  over the candidates' spread, share of candidates that beat it, optimism = the model's
+  objective minus the true score of its choice, the search gap, and with an ensemble f_T the
+  members' disagreement u at the choice and at the random candidates.
 """
 
 from __future__ import annotations
@@ -64,6 +65,10 @@ def main() -> None:
     print(f"planner ({p['states']} states x {p['candidates']} candidates): regret {p['regret']:.3f} "
           f"({p['regret_over_spread']:.2f} of the spread), beaten by {100 * p['share_beaten']:.1f} % "
           f"of candidates, optimism {p['optimism']:+.2f}, search gap {p['search_gap']:+.3f}")
+    if "disagreement_chosen" in p:
+        print(f"ensemble of {len(agent.nets.transition_names)}: disagreement u "
+              f"{p['disagreement_chosen']:.4f} at the choice, {p['disagreement_random']:.4f} at "
+              f"random candidates")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(out, f, indent=1)

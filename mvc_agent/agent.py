@@ -25,7 +25,7 @@ from gymnasium import spaces
 from torch.autograd.graph import increment_version
 
 from mvc_agent.config import MVCConfig, resolve_bf16
-from mvc_agent.networks import MODEL_NETS, VALUE_NETS, MVCNetworks, soft_update
+from mvc_agent.networks import VALUE_NETS, MVCNetworks, soft_update
 from mvc_agent.noise import OrnsteinUhlenbeckNoise
 from mvc_agent.normalisation import RunningMoments
 from mvc_agent.planner import Gate, Planner
@@ -35,7 +35,7 @@ PHASES = ("train", "transfer")
 RETUNABLE = ("transfer_k", "planner_starts", "planner_lr", "planner_action_cost", "planner_horizon",
              "planner_bf16", "value_td", "value_batch_size", "cvi_actions", "value_expectile",
              "value_n_step", "termination_cost", "value_updates_per_step", "tau", "n_envs",
-             "model_train_every", "model_updates")
+             "model_train_every", "model_updates", "disagreement_cost")
 """Config fields a trained agent can take new values of (`MVCAgent.reconfigure`): the planner's
 settings and the value's and the models' update schedules. The others fix network shapes,
 optimisers, buffer or noise."""
@@ -99,7 +99,8 @@ class MVCAgent:
             return torch.optim.Adam(params, lr=lr, **kind)
 
         self.optimizers = {
-            "transition": adam(self.nets.transition.parameters(), lr=config.model_lr),
+            "transition": adam([p for m in self.nets.transition_members for p in m.parameters()],
+                               lr=config.model_lr),
             "reward": adam(self.nets.reward.parameters(), lr=config.model_lr),
             "termination": adam(self.nets.termination.parameters(), lr=config.model_lr),
             "value": adam(self.nets.value.parameters(), lr=config.value_lr),
@@ -141,7 +142,8 @@ class MVCAgent:
     def _new_planner(self, config: MVCConfig) -> Planner:
         return Planner(self.nets, config.planner_starts, config.planner_lr,
                        resolve_bf16(config.planner_bf16, self.device.type),
-                       action_cost=config.planner_action_cost, horizon=config.planner_horizon)
+                       action_cost=config.planner_action_cost, horizon=config.planner_horizon,
+                       disagreement_cost=config.disagreement_cost)
 
     @property
     def noise(self) -> OrnsteinUhlenbeckNoise:
@@ -304,7 +306,7 @@ class MVCAgent:
             for batch in model_batches:
                 if self.moments:
                     backups_done.wait()
-                    self._set_normalisation(MODEL_NETS)
+                    self._set_normalisation(self.nets.model_nets)
                 losses.update(self.update_model(batch, before_step=backups_done.wait))
             return losses
 
@@ -378,7 +380,7 @@ class MVCAgent:
                                generator=self.generator)
         candidates = torch.cat([action[:, None, :], drawn.to(obs.device) * 2.0 - 1.0], dim=1)
         nets, obs = self.nets, obs[:, None, :]
-        bootstrap = nets.value_target(obs + nets.transition(obs, candidates))[..., 0]
+        bootstrap = nets.value_target(obs + nets.change(obs, candidates))[..., 0]
         j = nets.reward(obs, candidates)[..., 0]
         if self.gate is not None:
             p_d = torch.sigmoid(nets.termination(obs, candidates)[..., 0])
@@ -398,7 +400,7 @@ class MVCAgent:
         b = self._to_device(batch)
         obs, action = b["obs"], b["action"]
         losses = {
-            "transition": self.nets.transition.regression_loss(obs, action, b["next_obs"] - obs),
+            "transition": self.nets.transition_loss(obs, action, b["next_obs"] - obs),
             "reward": self.nets.reward.regression_loss(obs, action, b["reward"][:, None]),
         }
         if self.gate is not None:
@@ -460,7 +462,7 @@ class MVCAgent:
             self.noises.append(self._new_noise())
             self.noises[-1].steps = self.noises[0].steps
         del self.noises[config.n_envs:]
-        if any(name.startswith("planner_") for name in changed):
+        if any(name.startswith("planner_") or name == "disagreement_cost" for name in changed):
             self.planner = self._new_planner(config)
 
     def state_dict(self, include_replay: bool = True) -> dict:

@@ -80,6 +80,15 @@ class MVCConfig:
     """Gradient steps per model network in each round."""
     model_batch_size: int = 512
     """Minibatch size of model training, drawn uniformly from the replay buffer."""
+    model_ensemble: int = 1
+    """Members of the transition network f_T, each from its own initial weights and all trained
+    on the same minibatches; the model's s' - s is their mean (1: one f_T, the paper's)."""
+    disagreement_cost: float = 0.0
+    """lambda in J(s, a) - lambda * u(s, a), the objective the planner maximises, u being the
+    variance of f_T's members' predicted changes about their mean, in units of each dimension's
+    std of the change, averaged over the dimensions (`MVCNetworks.disagreement`): a penalty on
+    actions whose outcome the model does not know, so that the planner does not exploit its
+    errors. Needs `model_ensemble` > 1 (not in the paper; 0 is Eq. 4 / Eq. 10 as written)."""
     buffer_size: int = 1_000_000
     """Capacity of the replay buffer (transitions)."""
     adam_fused: bool = False
@@ -178,6 +187,10 @@ class MVCConfig:
         if self.value_n_step > 1 and self.value_td != "replay":
             raise ValueError(f"config field value_n_step > 1 needs value_td 'replay', got "
                              f"value_n_step {self.value_n_step} with value_td {self.value_td!r}")
+        if self.disagreement_cost > 0 and self.model_ensemble < 2:
+            raise ValueError(f"config field disagreement_cost > 0 needs model_ensemble >= 2 (the "
+                             f"spread of one f_T is 0), got disagreement_cost "
+                             f"{self.disagreement_cost} with model_ensemble {self.model_ensemble}")
         return self
 
     def to_dict(self) -> dict[str, Any]:
@@ -210,7 +223,7 @@ _CHOICES: dict[str, tuple[str, ...]] = {
 _RANGES: dict[str, str] = {
     **dict.fromkeys(["model_train_every", "model_updates", "model_batch_size", "buffer_size",
                      "planner_starts", "planner_horizon", "value_updates_per_step", "value_batch_size",
-                     "value_n_step",
+                     "value_n_step", "model_ensemble",
                      "k_increase_every", "noise_decay_steps", "model_lr", "value_lr",
                      "planner_lr", "termination_temperature", "noise_dt", "n_envs"], "(0, inf)"),
     "gamma": "[0, 1]",

@@ -10,8 +10,11 @@
   much of the return that completion weighs on average.
 - **Planner**: at visited states, MuJoCo's state is saved and restored to score the planner's
   action and N random actions under the true simulator, Q(s, a) = r + gamma (1 - done) f_V(s').
-  Regret is the best candidate's Q minus that of the planner's choice; optimism is the planner's
-  own objective J(s, a*) minus Q(s, a*) (how much it believes the model over the simulator).
+  Regret is the best candidate's Q minus that of the planner's choice; optimism is the model's
+  J(s, a*) minus Q(s, a*) (how much the planner believes the model over the simulator; J without
+  the disagreement cost, which is no belief of the model's), and the search gap the best
+  candidate's objective minus the choice's, in the planner's own objective. With an ensemble
+  f_T it also reports the members' disagreement u at the choice and at the random candidates.
 
 `diagnose(model, env)` returns every figure as a dict; `benchmarks/diagnose.py RUN` prints it.
 """
@@ -101,7 +104,7 @@ def model_errors(agent: MVCAgent, episodes: list[Episode]) -> dict:
     def rmse_and_spread(pred: torch.Tensor, true: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         return (pred - true).square().mean(0).sqrt(), true.std(0, unbiased=False)
 
-    rmse, spread = rmse_and_spread(nets.transition(obs, action), delta)
+    rmse, spread = rmse_and_spread(nets.change(obs, action), delta)
     # A dimension whose true change is constant (Reacher's target position never moves) has no
     # spread to normalise by: its RMSE is reported in its own units, outside the mean.
     constant = spread <= CONSTANT_SPREAD
@@ -159,7 +162,8 @@ def planner_regret(agent: MVCAgent, env: gym.Env, episodes: list[Episode], state
     flat = [(e, t) for e in episodes for t in range(len(e.obs))]
     picks = [flat[i] for i in np.linspace(0, len(flat) - 1, min(states, len(flat))).astype(int)]
     gamma, gate = agent.config.gamma, agent.gate
-    regrets, spreads, ranks, optimism, search_gap = [], [], [], [], []
+    regrets, spreads, ranks, optimism, search_gap, u_chosen, u_random = [], [], [], [], [], [], []
+    cost = agent.config.planner_action_cost, agent.config.disagreement_cost
     for e, t in picks:
         obs = _tensor(e.obs[t])[None]
         chosen = _tensor(e.action[t])[None]
@@ -170,12 +174,16 @@ def planner_regret(agent: MVCAgent, env: gym.Env, episodes: list[Episode], state
             next_obs, reward, terminated, _, _ = env.unwrapped.step(agent.to_env_action(a))
             bootstrap = 0.0 if terminated else float(agent.nets.value(_tensor(next_obs)[None])[0, 0])
             q[i] = reward + gamma * bootstrap
-        j = objective(agent.nets, obs, actions, gamma, gate, agent.config.planner_action_cost).numpy()
+        belief = objective(agent.nets, obs, actions, gamma, gate, cost[0]).numpy()
+        j = objective(agent.nets, obs, actions, gamma, gate, *cost).numpy() if cost[1] else belief
+        u = agent.nets.disagreement(obs, actions).numpy()
         regrets.append(q.max() - q[0])
         spreads.append(q.std())
         ranks.append(float((q[1:] > q[0]).mean()))
-        optimism.append(j[0] - q[0])
+        optimism.append(belief[0] - q[0])
         search_gap.append(j.max() - j[0])
+        u_chosen.append(u[0])
+        u_random.append(u[1:].mean())
     regrets, spreads = np.asarray(regrets), np.asarray(spreads)
     return {
         "states": len(picks),
@@ -185,6 +193,9 @@ def planner_regret(agent: MVCAgent, env: gym.Env, episodes: list[Episode], state
         "share_beaten": float(np.mean(ranks)),
         "optimism": float(np.mean(optimism)),
         "search_gap": float(np.mean(search_gap)),
+        **({"disagreement_chosen": float(np.mean(u_chosen)),
+            "disagreement_random": float(np.mean(u_random))}
+           if len(agent.nets.transition_names) > 1 else {}),
     }
 
 

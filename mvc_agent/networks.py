@@ -117,7 +117,6 @@ class StateActionNet(nn.Module):
         return ((self(obs, action) - target) / out.scale).square().mean()
 
 
-MODEL_NETS = ("transition", "reward", "termination")
 VALUE_NETS = ("value", "value_target")
 
 
@@ -128,6 +127,12 @@ class MVCNetworks(nn.Module):
     - `reward(s, a)` predicts r (shape [..., 1]);
     - `termination(s, a)` predicts the logit of P(terminated) (shape [..., 1]);
     - `value(s)` and `value_target(s)` predict V(s) (shape [..., 1]).
+
+    With `model_ensemble` E > 1, f_T is an ensemble: `transition` and E - 1 more members
+    `transition_1` ... `transition_{E-1}` of the same form, each from its own initial weights
+    (drawn after the five networks', so E = 1 draws the same weights as ever). `change(s, a)`, the
+    model's s' - s wherever the agent reads it, is their mean, and `disagreement(s, a)` their
+    spread, which the planner may be told to avoid (`disagreement_cost`).
     """
 
     def __init__(self, obs_dim: int, act_dim: int, config: MVCConfig):
@@ -140,18 +145,57 @@ class MVCNetworks(nn.Module):
         self.value = mlp(obs_dim, list(config.value_hidden), 1, norm)
         self.value_target = copy.deepcopy(self.value)
         self.value_target.requires_grad_(False)
+        for e in range(1, config.model_ensemble):
+            self.add_module(f"transition_{e}", StateActionNet(
+                obs_dim, act_dim, config.transition_hidden, obs_dim, norm, norm))
+        self.transition_names = ("transition",
+                                 *(f"transition_{e}" for e in range(1, config.model_ensemble)))
+        """The names of f_T's members (one unless `model_ensemble` > 1)."""
+        self.model_nets = (*self.transition_names, "reward", "termination")
+        """The names of the (s, a) networks: the model."""
+
+    @property
+    def transition_members(self) -> list[StateActionNet]:
+        """f_T's members, `transition` first."""
+        return [getattr(self, name) for name in self.transition_names]
+
+    def change(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """The model's s' - s: f_T, or the mean of its members' predictions."""
+        if len(self.transition_names) == 1:
+            return self.transition(obs, action)
+        return torch.stack([m(obs, action) for m in self.transition_members]).mean(0)
+
+    def transition_loss(self, obs: torch.Tensor, action: torch.Tensor, target: torch.Tensor):
+        """f_T's regression loss against the true changes `target`: every member's on the same
+        batch, their mean for an ensemble."""
+        losses = [m.regression_loss(obs, action, target) for m in self.transition_members]
+        return losses[0] if len(losses) == 1 else torch.stack(losses).mean()
+
+    def change_scale(self) -> torch.Tensor:
+        """Per state dimension, the unit `disagreement` measures the change in: the std of the
+        true changes seen with `normalise` on, else 1."""
+        _, out = affine_ends(self.transition.net)
+        return out.scale if out is not None else torch.ones(self.obs_dim)
+
+    def disagreement(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """u(s, a): the variance of f_T's members' predictions of s' - s about their mean, each
+        dimension in units of `change_scale`, averaged over the dimensions (shape action[..., 0];
+        0 with one member). Where the members were trained on data they agree; away from it their
+        different initial weights leave them apart."""
+        preds = torch.stack([m(obs, action) for m in self.transition_members])
+        return (preds / self.change_scale()).var(0, correction=0).mean(-1)
 
     @torch.no_grad()
     def set_normalisation(self, obs: tuple, delta: tuple, reward: tuple,
                           nets: tuple[str, ...] | None = None) -> None:
         """Standardise inputs by the (mean, std) of states `obs`; de-standardise the transition's
         and reward's outputs by those of `delta` (s' - s) and `reward`. Needs `normalise`.
-        `nets` names the networks to set (`MODEL_NETS`, `VALUE_NETS`; default: all five)."""
-        for name in nets or MODEL_NETS + VALUE_NETS:
+        `nets` names the networks to set (`model_nets`, `VALUE_NETS`; default: all of them)."""
+        for name in nets or self.model_nets + VALUE_NETS:
             net = getattr(self, name)
             ends = affine_ends(getattr(net, "net", net))
             ends[0].standardise(*obs)
-            if name == "transition":
+            if name in self.transition_names:
                 ends[1].destandardise(*delta)
             elif name == "reward":
                 ends[1].destandardise(*reward)

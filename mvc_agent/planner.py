@@ -1,16 +1,19 @@
 """Action selection of MVC: multi-start Adam on the one-step objective (paper Eq. 4, 8, 10).
 
-    J(s, a) = f_R(s, a) + g(s, a) * gamma * f_V(s + f_T(s, a)) - c * mean(a^2),
+    J(s, a) = f_R(s, a) + g(s, a) * gamma * f_V(s + f_T(s, a)) - c * mean(a^2) - lambda * u(s, a),
     g(s, a) = sigmoid((t - sigmoid(f_D(s, a))) / temperature)   (Eq. 10; g = 1 when not gated)
 
 c, the action cost, is 0 in the paper (and by default); a small c breaks the ties of a flat f_V
-toward gentle actions.
+toward gentle actions. With an ensemble f_T (`model_ensemble`), f_T(s, a) is its members' mean
+and u(s, a) their disagreement (`MVCNetworks.disagreement`); lambda, the disagreement cost, is 0
+in the paper (and by default).
 
 With a horizon H > 1 (not in the paper; 1 by default) the planner looks H steps ahead through
 the learned model: it optimises a sequence a_0 .. a_{H-1} from s_0 = s, s_{t+1} = s_t + f_T(s_t,
 a_t), on
 
-    J_H = sum_t gamma^t G_t (f_R(s_t, a_t) - c * mean(a_t^2)) + gamma^H G_H f_V(s_H),
+    J_H = sum_t gamma^t G_t (f_R(s_t, a_t) - c * mean(a_t^2) - lambda * u(s_t, a_t))
+          + gamma^H G_H f_V(s_H),
     G_t = g(s_0, a_0) ... g(s_{t-1}, a_{t-1}),
 
 and acts with a_0. J_1 is J. A sequence is one action vector of H * act_dim numbers, so the
@@ -54,7 +57,7 @@ class Gate:
 
 def objective(
     nets: MVCNetworks, obs: torch.Tensor, action: torch.Tensor, gamma: float, gate: Gate | None,
-    action_cost: float = 0.0,
+    action_cost: float = 0.0, disagreement_cost: float = 0.0,
 ) -> torch.Tensor:
     """J(s, a) of Eq. 4 / Eq. 10 by plain autograd-friendly forward passes; shape action[..., 0].
 
@@ -68,13 +71,15 @@ def objective(
         total = total + weight * nets.reward(state, a)[..., 0]
         if action_cost:
             cost = cost + weight * (action_cost * a.square().mean(-1))
+        if disagreement_cost:
+            cost = cost + weight * (disagreement_cost * nets.disagreement(state, a))
         if gate is not None:
             done = torch.sigmoid(nets.termination(state, a)[..., 0])
             weight = weight * torch.sigmoid((gate.threshold - done) / gate.temperature)
         weight = gamma * weight
-        state = state + nets.transition(state, a)
+        state = state + nets.change(state, a)
     total = total + weight * nets.value(state)[..., 0]
-    return total - cost if action_cost else total
+    return total - cost if action_cost or disagreement_cost else total
 
 
 Generators = torch.Generator | Sequence[torch.Generator] | None
@@ -113,6 +118,7 @@ def plan_reference(
     generator: Generators = None,
     action_cost: float = 0.0,
     horizon: int = 1,
+    disagreement_cost: float = 0.0,
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """Eager autograd planner: best action (n, act_dim) and its objective (n,) for obs (n, obs_dim).
 
@@ -125,12 +131,13 @@ def plan_reference(
     optimizer = torch.optim.Adam([action], lr=lr, maximize=True)
     for _ in range(k):
         optimizer.zero_grad()
-        objective(nets, obs, action, gamma, gate, action_cost).sum().backward()
+        objective(nets, obs, action, gamma, gate, action_cost, disagreement_cost).sum().backward()
         optimizer.step()
         with torch.no_grad():
             action.clamp_(-1.0, 1.0)
     with torch.no_grad():
-        best, value = _best(action.detach(), objective(nets, obs, action, gamma, gate, action_cost))
+        best, value = _best(action.detach(), objective(nets, obs, action, gamma, gate, action_cost,
+                                                       disagreement_cost))
     return best[:, : nets.act_dim], value
 
 
@@ -292,11 +299,16 @@ class Planner:
         eps: float = 1e-8,
         action_cost: float = 0.0,
         horizon: int = 1,
+        disagreement_cost: float = 0.0,
     ):
         if horizon < 1:
             raise ValueError(f"the planner's horizon must be a whole number >= 1, got {horizon!r}")
         self.nets, self.starts, self.lr, self.bf16 = nets, starts, lr, bf16
         self.betas, self.eps, self.action_cost, self.horizon = betas, eps, action_cost, horizon
+        if disagreement_cost and len(nets.transition_names) < 2:
+            raise ValueError("a disagreement cost needs an ensemble f_T (model_ensemble >= 2); "
+                             "these networks have one transition network")
+        self.disagreement_cost = disagreement_cost
         self._keys: dict[tuple, tuple] = {}
         self._caches: dict[tuple, object] = {}
 
@@ -304,7 +316,7 @@ class Planner:
         """Stacked (and, with `bf16`, cast) weights, each network group cached until its
         parameters change: the value network changes at every env step, the (s, a) networks
         only every `model_train_every` steps, so the two groups are prepared apart."""
-        names = ["transition", "reward"] + (["termination"] if gated else [])
+        names = [*self.nets.transition_names, "reward"] + (["termination"] if gated else [])
         sa = self._cached(("sa", bf16, gated), [getattr(self.nets, n) for n in names],
                           lambda: _state_action_stacks(self.nets, names, bf16))
         value = self._cached(("value", bf16), [self.nets.value],
@@ -337,7 +349,14 @@ class Planner:
             for g, (name, dim) in enumerate(zip(stack.names, stack.out_dims, strict=True)):
                 outs[name] = out[g, :, :dim]
         reward = outs["reward"][:, 0]
-        value, value_hidden = _forward(value_layers, obs + outs["transition"])
+        members = self.nets.transition_names
+        if len(members) == 1:
+            change = outs["transition"]
+        else:
+            change = torch.stack([outs[name] for name in members]).mean(0)
+        if self.disagreement_cost:
+            spread = [(outs[name] - change) / self.nets.change_scale() for name in members]
+        value, value_hidden = _forward(value_layers, obs + change)
         value = value[0, :, 0]
         if gate is None:
             g = None
@@ -348,13 +367,25 @@ class Planner:
             total = reward + g * gamma * value
         if self.action_cost:
             total = total - self.action_cost * action.square().mean(-1)
+        if self.disagreement_cost:
+            total = total - self.disagreement_cost * torch.stack(spread).square().mean((0, 2))
         if not need_grad:
             return total, None
         grad_next = _backward(value_layers, value_hidden, torch.ones_like(value)[None, :, None])[0]
-        upstream = {
-            "transition": grad_next * (gamma if g is None else gamma * g[:, None]),
-            "reward": torch.ones_like(reward)[:, None],
-        }
+        grad_change = grad_next * (gamma if g is None else gamma * g[:, None])
+        upstream = {"reward": torch.ones_like(reward)[:, None]}
+        if len(members) == 1:
+            upstream["transition"] = grad_change
+        else:
+            # Each member moves the mean by 1 / E of its change, and u by 2 / (E * D) of its
+            # deviation from the mean over the scale squared (the mean's own share cancels).
+            for name in members:
+                upstream[name] = grad_change / len(members)
+            if self.disagreement_cost:
+                scale = self.nets.change_scale()
+                pull = 2.0 * self.disagreement_cost / (len(members) * len(scale))
+                for name, dev in zip(members, spread, strict=True):
+                    upstream[name] = upstream[name] - pull * dev / scale
         if g is not None:
             dg = -g * (1 - g) / gate.temperature * done * (1 - done)
             upstream["termination"] = (gamma * value * dg)[:, None]
@@ -408,14 +439,15 @@ class Planner:
         def value_and_grad(a: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
             with torch.enable_grad():
                 a = a.detach().requires_grad_(True)
-                total = objective(self.nets, obs, a, gamma, gate, self.action_cost)
+                total = objective(self.nets, obs, a, gamma, gate, self.action_cost,
+                                  self.disagreement_cost)
                 (grad,) = torch.autograd.grad(total.sum(), a)
             return total.detach(), grad
 
         action = adam_ascent(value_and_grad, action.to(obs.device), k, self.lr, self.betas,
                              self.eps)
         best, value = _best(action, objective(self.nets, obs, action, gamma, gate,
-                                              self.action_cost))
+                                              self.action_cost, self.disagreement_cost))
         return best[:, :act_dim], value
 
     def _plan_chunk(

@@ -125,3 +125,29 @@ def test_diagnose_reports_every_measurement_on_held_out_episodes():
     assert out["value"] == value_errors(agent, runs, agent.config.gamma)
     assert out["planner"] == planner_regret(agent, env, runs, 5, 4, 12345)
     assert out["planner"]["states"] == 5
+
+
+def test_optimism_leaves_the_disagreement_cost_out_and_the_ensembles_spread_is_reported():
+    """f_R = 0, f_V = 0 and members that predict constant changes 0.2 apart in the first
+    dimension: the model believes J = 0 everywhere, so optimism is minus the true reward of each
+    choice, with a disagreement cost or without; u = (0.2 / 2)^2 / 3 at every action."""
+    from dataclasses import replace
+
+    env = gym.make("PendulumXi-v0", max_episode_steps=10)
+    agent = MVCAgent(env.observation_space, env.action_space,
+                     replace(TINY, model_ensemble=2, disagreement_cost=5.0), seed=0)
+    constant_value(agent, 0.0)
+    with torch.no_grad():
+        for net in (*agent.nets.transition_members, agent.nets.reward):
+            for p in net.parameters():
+                p.zero_()
+        linear_layers(agent.nets.transition_1.net)[-1].bias[0] = 0.2
+    episodes = greedy_episodes(agent, env, 1, seed=0)
+    out = planner_regret(agent, env, episodes, states=4, candidates=16, seed=7)
+    picks = np.linspace(0, 9, 4).astype(int)
+    assert out["optimism"] == pytest.approx(-np.mean([episodes[0].reward[t] for t in picks]),
+                                            rel=1e-6)
+    assert out["search_gap"] == pytest.approx(0.0, abs=1e-6)
+    assert out["disagreement_chosen"] == pytest.approx(0.01 / 3, rel=1e-5)
+    assert out["disagreement_random"] == pytest.approx(0.01 / 3, rel=1e-5)
+    assert "disagreement_chosen" not in planner_regret(agent_for(env), env, episodes, 2, 4, 7)
