@@ -85,8 +85,9 @@ class MVCConfig:
     on the same minibatches; the model's s' - s is their mean (1: one f_T, the paper's)."""
     disagreement_cost: float = 0.0
     """lambda in J(s, a) - lambda * u(s, a), the objective the planner maximises, u being the
-    variance of f_T's members' predicted changes about their mean, in units of each dimension's
-    std of the change, averaged over the dimensions (`MVCNetworks.disagreement`): a penalty on
+    variance of f_T's members' predicted changes about their mean, averaged over the dimensions,
+    each in units of its std of the change with `normalise` on and in the state's own units
+    otherwise (`MVCNetworks.disagreement`), so lambda's scale depends on both: a penalty on
     actions whose outcome the model does not know, so that the planner does not exploit its
     errors. Needs `model_ensemble` > 1 (not in the paper; 0 is Eq. 4 / Eq. 10 as written)."""
     buffer_size: int = 1_000_000

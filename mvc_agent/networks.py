@@ -121,9 +121,10 @@ VALUE_NETS = ("value", "value_target")
 
 
 class MVCNetworks(nn.Module):
-    """The five networks of MVC, built from one config.
+    """The networks of MVC, built from one config: five, or more with an ensemble f_T.
 
-    - `transition(s, a)` predicts s' - s;
+    - `transition(s, a)` predicts s' - s (the first member of an ensemble: read the model's
+      prediction with `change`);
     - `reward(s, a)` predicts r (shape [..., 1]);
     - `termination(s, a)` predicts the logit of P(terminated) (shape [..., 1]);
     - `value(s)` and `value_target(s)` predict V(s) (shape [..., 1]).
@@ -175,13 +176,17 @@ class MVCNetworks(nn.Module):
         """Per state dimension, the unit `disagreement` measures the change in: the std of the
         true changes seen with `normalise` on, else 1."""
         _, out = affine_ends(self.transition.net)
-        return out.scale if out is not None else torch.ones(self.obs_dim)
+        if out is not None:
+            return out.scale
+        return torch.ones(self.obs_dim, device=linear_layers(self.transition.net)[0].weight.device)
 
     def disagreement(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """u(s, a): the variance of f_T's members' predictions of s' - s about their mean, each
         dimension in units of `change_scale`, averaged over the dimensions (shape action[..., 0];
         0 with one member). Where the members were trained on data they agree; away from it their
-        different initial weights leave them apart."""
+        different initial weights leave them apart. A dimension whose change never varies (std at
+        `normalisation.MIN_STD`, as Reacher's target) counts like the others, in units of that
+        floor."""
         preds = torch.stack([m(obs, action) for m in self.transition_members])
         return (preds / self.change_scale()).var(0, correction=0).mean(-1)
 

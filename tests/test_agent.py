@@ -427,6 +427,7 @@ def _run_state(model):
     dict(value_td="cvi", value_updates_per_step=3, model_train_every=2),
     dict(value_td="replay", normalise=True, value_n_step=3),  # the value reads no model
     dict(value_td="online"),
+    dict(value_td="cvi", normalise=True, model_ensemble=3, disagreement_cost=1.0, k_initial=2),
 ])
 def test_side_by_side_updates_give_the_serial_numbers_to_the_bit(monkeypatch, fields):
     # InvertedPendulum terminates, so f_D trains and the CVI backup reads it too. Each backup is

@@ -29,6 +29,22 @@ def test_the_fast_planner_on_cuda_matches_the_reference_on_cpu():
     torch.testing.assert_close(value.cpu(), ref_value, rtol=1e-4, atol=1e-4)
 
 
+@pytest.mark.parametrize("normalise", [False, True])
+def test_an_ensemble_with_a_disagreement_cost_plans_on_cuda_as_the_reference_on_cpu(normalise):
+    config = MVCConfig(**{**SMALL, "normalise": normalise, "model_ensemble": 3,
+                          "disagreement_cost": 2.0})
+    model = MVC(gym.make("HalfCheetahXi-v0"), seed=0, config=config, device="cuda")
+    model.learn(30)
+    agent = model.agent
+    obs = torch.randn(6, 17, device="cuda")
+    action, value = agent.planner.plan(obs, 3, 0.99, None, torch.Generator().manual_seed(1))
+    agent.nets.cpu()
+    ref_action, ref_value = plan_reference(agent.nets, obs.cpu(), 3, 0.99, None, 32, 0.1,
+                                           torch.Generator().manual_seed(1), disagreement_cost=2.0)
+    torch.testing.assert_close(action.cpu(), ref_action, rtol=1e-4, atol=1e-4)
+    torch.testing.assert_close(value.cpu(), ref_value, rtol=1e-4, atol=1e-4)
+
+
 @pytest.mark.parametrize("saved_on, loaded_on", [("cuda", "cpu"), ("cpu", "cuda")])
 def test_a_checkpoint_moves_between_devices_with_its_policy(tmp_path, saved_on, loaded_on):
     env = gym.make("InvertedPendulumXi-v0", max_episode_steps=50)

@@ -17,10 +17,13 @@ from mvc_agent.planner import Gate, Planner, objective, plan_reference
 torch.set_num_threads(1)
 
 
-def ensemble(seed=0, members=3, normalise=False, width=32) -> MVCNetworks:
+def ensemble(seed=0, members=3, normalise=False, width=32, other_hidden=None) -> MVCNetworks:
+    """An ensemble of `members` f_T; `other_hidden` gives f_R and f_D other sizes, so that the
+    planner stacks them apart from the members."""
     torch.manual_seed(seed)
-    config = MVCConfig(transition_hidden=[width, width], reward_hidden=[width, width],
-                       termination_hidden=[width, width], value_hidden=[width, width // 2],
+    other = other_hidden or [width, width]
+    config = MVCConfig(transition_hidden=[width, width], reward_hidden=other,
+                       termination_hidden=other, value_hidden=[width, width // 2],
                        normalise=normalise, model_ensemble=members)
     nets = MVCNetworks(5, 3, config)
     if normalise:
@@ -57,11 +60,12 @@ def test_the_change_is_the_members_mean_and_u_their_variance_in_units_of_the_cha
     assert torch.equal(ensemble(members=1).disagreement(obs, a), torch.zeros(4))
 
 
+@pytest.mark.parametrize("other_hidden", [None, [16]], ids=["one stack", "two stacks"])
 @pytest.mark.parametrize("cost", [0.0, 2.5], ids=["no cost", "disagreement cost"])
 @pytest.mark.parametrize("normalise", [False, True], ids=["raw", "normalised"])
 @pytest.mark.parametrize("gate", [None, Gate(0.5, 0.2)])
-def test_hand_written_gradient_of_an_ensemble_equals_autograd(gate, normalise, cost):
-    nets = ensemble(1, normalise=normalise)
+def test_hand_written_gradient_of_an_ensemble_equals_autograd(gate, normalise, cost, other_hidden):
+    nets = ensemble(1, normalise=normalise, other_hidden=other_hidden)
     obs, a = torch.randn(1, 5), torch.rand(40, 3) * 2 - 1
     planner = Planner(nets, bf16=False, disagreement_cost=cost, action_cost=0.3)
     stacks, value_layers = planner._weights(False, gate is not None)
@@ -85,6 +89,20 @@ def test_fast_planner_chooses_the_reference_planners_actions_with_a_disagreement
     fast_a, fast_j = Planner(nets, starts=64, bf16=False, disagreement_cost=4.0).plan(
         obs, 10, 0.99, Gate(), generator=torch.Generator().manual_seed(3))
     assert torch.allclose(fast_a, ref_a, atol=1e-5) and torch.allclose(fast_j, ref_j, atol=1e-5)
+
+
+def test_bf16_planning_of_an_ensemble_returns_the_fp32_objective_of_its_choice():
+    """Wide members take their Adam steps in bf16; the choice is rescored in fp32, so its value
+    is the reference objective of that action, and it lies close to the fp32 planner's."""
+    nets = ensemble(4, width=128, normalise=True)
+    obs = torch.randn(2, 5)
+    action, value = Planner(nets, starts=64, bf16=True, disagreement_cost=4.0).plan(
+        obs, 5, 0.99, generator=torch.Generator().manual_seed(0))
+    exact = objective(nets, obs[:, None], action[:, None], 0.99, None, 0.0, 4.0)[:, 0]
+    assert torch.allclose(value, exact, atol=1e-5)
+    _, fp32 = Planner(nets, starts=64, bf16=False, disagreement_cost=4.0).plan(
+        obs, 5, 0.99, generator=torch.Generator().manual_seed(0))
+    assert torch.allclose(value, fp32, atol=0.05 * fp32.abs().max().item())
 
 
 def two_peaks_one_unknown() -> MVCNetworks:
@@ -177,3 +195,7 @@ def test_an_ensemble_agent_learns_saves_and_loads_to_the_same_actions(tmp_path):
     assert loaded.agent.planner.disagreement_cost == 2.0
     with pytest.raises(ValueError, match=r"cannot change model_ensemble \(agent: 3, asked: 2\)"):
         loaded.agent.reconfigure(replace(TINY, model_ensemble=2))
+    single = MVC(gym.make("PendulumXi-v0"), seed=2, config=replace(TINY, model_ensemble=1,
+                                                                  disagreement_cost=0.0))
+    with pytest.raises(ValueError, match="disagreement_cost > 0 needs model_ensemble >= 2"):
+        single.agent.reconfigure(replace(single.agent.config, disagreement_cost=1.0))
