@@ -8,6 +8,12 @@ at once.
 
     .venv/bin/python benchmarks/train_speed.py [--steps 1000] [--threads 1] [--n-envs 1 8]
         [--config pendulum-short] [--adam] [--update-threads 1 2] [--env PendulumXi-v0]
+        [--ensemble 1 3]
+
+`--ensemble 1 3` also times MVC at k = 3 with each of those numbers of f_T members
+(`model_ensemble`, with a disagreement cost where there are two or more) in 3 interleaved
+rounds of `--steps` planned steps (no random warm-up), and prints each one's median against the
+first's.
 
 `--adam` also times one Adam step of each of the preset's networks with the `foreach`
 implementation the agent uses by default and with `fused=True` (`adam_fused`), prints how far
@@ -97,6 +103,21 @@ def adam_steps(preset: str, repeats: int = 7, calls: int = 200) -> None:
               f"drift {drift:.1e}")
 
 
+def ensemble_rates(members: list[int], steps: int, preset: str, env_id: str) -> None:
+    """MVC's steps/s at k = 3 with each number of f_T members, 3 interleaved rounds."""
+    rates: dict[int, list[float]] = {e: [] for e in members}
+    for _ in range(3):
+        for e in members:
+            rates[e].append(mvc_rate(3, steps, 1, preset, env_id=env_id, model_ensemble=e,
+                                     disagreement_cost=1.0 if e > 1 else 0.0, random_steps=0))
+    first = statistics.median(rates[members[0]])
+    print(f"MVC k=3 steps/s on {env_id} ({preset}), {steps} steps, 3 interleaved rounds:")
+    for e in members:
+        runs = ", ".join(f"{r:.1f}" for r in sorted(rates[e]))
+        print(f"  model_ensemble {e}: {runs}; median {statistics.median(rates[e]):.1f}, "
+              f"{statistics.median(rates[e]) / first:.2f}x model_ensemble {members[0]}'s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000)
@@ -107,9 +128,13 @@ def main() -> None:
     parser.add_argument("--env", default="PendulumXi-v0", help="the env of every rate")
     parser.add_argument("--update-threads", type=int, nargs="+", choices=[1, 2], default=[1],
                         help="MVC's update_threads (2: value and model updates side by side)")
+    parser.add_argument("--ensemble", type=int, nargs="+", default=None,
+                        help="also time these numbers of f_T members (model_ensemble) at k = 3")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)
+    if args.ensemble:
+        ensemble_rates(args.ensemble, args.steps, args.config, args.env)
     if args.adam:
         adam_steps(args.config)
         rates: dict[bool, list[float]] = {False: [], True: []}
