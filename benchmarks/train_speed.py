@@ -2,9 +2,9 @@
 with one env and with `--n-envs` envs side by side.
 
 All three run in this one process on the same env, one after another, so the ratio is fair
-even on a busy machine. MVC uses the `pendulum-short` preset (paper network sizes) or the one
-`--config` names; TD3 uses the RL Zoo's Pendulum settings (on every env) with learning starting
-at once.
+even on a busy machine. Every MVC step is planned: a preset's random warm-up is left out.
+MVC uses the `pendulum-short` preset (paper network sizes) or the one `--config` names; TD3
+uses the RL Zoo's Pendulum settings (on every env) with learning starting at once.
 
     .venv/bin/python benchmarks/train_speed.py [--steps 1000] [--threads 1] [--n-envs 1 8]
         [--config pendulum-short] [--adam] [--update-threads 1 2] [--env PendulumXi-v0]
@@ -12,7 +12,7 @@ at once.
 
 `--ensemble 1 3` also times MVC at k = 3 with each of those numbers of f_T members
 (`model_ensemble`, with a disagreement cost where there are two or more) in 3 interleaved
-rounds of `--steps` planned steps (no random warm-up), and prints each one's median against the
+rounds of `--steps` steps, and prints each one's median against the
 first's.
 
 `--adam` also times one Adam step of each of the preset's networks with the `foreach`
@@ -47,7 +47,9 @@ from mvc_agent import MVC, load_config
 
 def mvc_rate(k: int, steps: int, n_envs: int = 1, preset: str = "pendulum-short",
              update_threads: int = 1, env_id: str = "PendulumXi-v0", **fields) -> float:
-    config = replace(load_config(preset), k_initial=k, k_max=k, n_envs=n_envs, **fields)
+    # Planned steps only: a preset's uniform warm-up steps (`random_steps`) would time no planner.
+    config = replace(load_config(preset), **{"k_initial": k, "k_max": k, "n_envs": n_envs,
+                                             "random_steps": 0, **fields})
     model = MVC(gym.make(env_id), seed=0, config=config, update_threads=update_threads)
     model.learn(50)  # warm-up: first optimiser calls, weight casts
     start = time.perf_counter()
@@ -109,7 +111,7 @@ def ensemble_rates(members: list[int], steps: int, preset: str, env_id: str) -> 
     for _ in range(3):
         for e in members:
             rates[e].append(mvc_rate(3, steps, 1, preset, env_id=env_id, model_ensemble=e,
-                                     disagreement_cost=1.0 if e > 1 else 0.0, random_steps=0))
+                                     disagreement_cost=1.0 if e > 1 else 0.0))
     first = statistics.median(rates[members[0]])
     print(f"MVC k=3 steps/s on {env_id} ({preset}), {steps} steps, 3 interleaved rounds:")
     for e in members:
