@@ -142,7 +142,8 @@ def main() -> None:
         rates: dict[bool, list[float]] = {False: [], True: []}
         for _ in range(3):
             for fused in rates:
-                rates[fused].append(mvc_rate(0, args.steps, 1, args.config, adam_fused=fused))
+                rates[fused].append(mvc_rate(0, args.steps, 1, args.config, env_id=args.env,
+                                              adam_fused=fused))
         runs = {fused: ", ".join(f"{r:.1f}" for r in sorted(rates[fused])) for fused in rates}
         gain = statistics.median(rates[True]) / statistics.median(rates[False])
         print(f"MVC k=0 steps/s, {args.steps} steps, 3 interleaved rounds: foreach {runs[False]}; "
