@@ -160,11 +160,15 @@ class MVCNetworks(nn.Module):
         """f_T's members, `transition` first."""
         return [getattr(self, name) for name in self.transition_names]
 
+    def member_changes(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """Each member's s' - s, stacked: shape (E, ..., obs_dim)."""
+        return torch.stack([m(obs, action) for m in self.transition_members])
+
     def change(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """The model's s' - s: f_T, or the mean of its members' predictions."""
         if len(self.transition_names) == 1:
             return self.transition(obs, action)
-        return torch.stack([m(obs, action) for m in self.transition_members]).mean(0)
+        return self.member_changes(obs, action).mean(0)
 
     def transition_loss(self, obs: torch.Tensor, action: torch.Tensor, target: torch.Tensor):
         """f_T's regression loss against the true changes `target`: every member's on the same
@@ -187,8 +191,11 @@ class MVCNetworks(nn.Module):
         different initial weights leave them apart. A dimension whose change never varies (std at
         `normalisation.MIN_STD`, as Reacher's target) counts like the others, in units of that
         floor."""
-        preds = torch.stack([m(obs, action) for m in self.transition_members])
-        return (preds / self.change_scale()).var(0, correction=0).mean(-1)
+        return self.disagreement_of(self.member_changes(obs, action))
+
+    def disagreement_of(self, changes: torch.Tensor) -> torch.Tensor:
+        """`disagreement` of the members' predictions `changes` (`member_changes`)."""
+        return (changes / self.change_scale()).var(0, correction=0).mean(-1)
 
     @torch.no_grad()
     def set_normalisation(self, obs: tuple, delta: tuple, reward: tuple,

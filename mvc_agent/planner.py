@@ -71,13 +71,17 @@ def objective(
         total = total + weight * nets.reward(state, a)[..., 0]
         if action_cost:
             cost = cost + weight * (action_cost * a.square().mean(-1))
-        if disagreement_cost:
-            cost = cost + weight * (disagreement_cost * nets.disagreement(state, a))
+        if disagreement_cost:  # the members' predictions once, for their spread and their mean
+            changes = nets.member_changes(state, a)
+            cost = cost + weight * (disagreement_cost * nets.disagreement_of(changes))
+            change = changes.mean(0)
+        else:
+            change = nets.change(state, a)
         if gate is not None:
             done = torch.sigmoid(nets.termination(state, a)[..., 0])
             weight = weight * torch.sigmoid((gate.threshold - done) / gate.temperature)
         weight = gamma * weight
-        state = state + nets.change(state, a)
+        state = state + change
     total = total + weight * nets.value(state)[..., 0]
     return total - cost if action_cost or disagreement_cost else total
 
@@ -353,9 +357,11 @@ class Planner:
         if len(members) == 1:
             change = outs["transition"]
         else:
-            change = torch.stack([outs[name] for name in members]).mean(0)
+            preds = torch.stack([outs[name] for name in members])
+            change = preds.mean(0)
         if self.disagreement_cost:
-            spread = [(outs[name] - change) / self.nets.change_scale() for name in members]
+            scale = self.nets.change_scale()
+            spread = (preds - change) / scale  # (E, rows, obs_dim)
         value, value_hidden = _forward(value_layers, obs + change)
         value = value[0, :, 0]
         if gate is None:
@@ -368,7 +374,7 @@ class Planner:
         if self.action_cost:
             total = total - self.action_cost * action.square().mean(-1)
         if self.disagreement_cost:
-            total = total - self.disagreement_cost * torch.stack(spread).square().mean((0, 2))
+            total = total - self.disagreement_cost * spread.square().mean((0, 2))
         if not need_grad:
             return total, None
         grad_next = _backward(value_layers, value_hidden, torch.ones_like(value)[None, :, None])[0]
@@ -382,7 +388,6 @@ class Planner:
             for name in members:
                 upstream[name] = grad_change / len(members)
             if self.disagreement_cost:
-                scale = self.nets.change_scale()
                 pull = 2.0 * self.disagreement_cost / (len(members) * len(scale))
                 for name, dev in zip(members, spread, strict=True):
                     upstream[name] = upstream[name] - pull * dev / scale

@@ -7,6 +7,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch
+from test_planner import tent_networks
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, MVCConfig
@@ -109,18 +110,8 @@ def two_peaks_one_unknown() -> MVCNetworks:
     """f_R: tents of height 1 at a = -0.6 and 2 at a = 0.5 (as in test_planner); f_V = 0; one
     member predicts no change, the other 10 * relu(a - 0.3), so the two disagree only right of
     0.3: at the higher peak u = (10 * 0.2 / 2)^2 = 1."""
-    config = MVCConfig(transition_hidden=[4], reward_hidden=[4, 2], termination_hidden=[4],
-                       value_hidden=[4], model_ensemble=2)
-    nets = MVCNetworks(1, 1, config)
+    nets = tent_networks(model_ensemble=2)
     with torch.no_grad():
-        for p in nets.parameters():
-            p.zero_()
-        first, second, out = linear_layers(nets.reward.net)
-        first.weight[:, 1] = torch.tensor([1.0, -1.0, 1.0, -1.0])
-        first.bias[:] = torch.tensor([0.6, -0.6, -0.5, 0.5])
-        second.weight[:] = torch.tensor([[-5.0, -5.0, 0.0, 0.0], [0.0, 0.0, -10.0, -10.0]])
-        second.bias[:] = 1.0
-        out.weight[:] = torch.tensor([[1.0, 2.0]])
         hidden, out = linear_layers(nets.transition_1.net)
         hidden.weight[0, 1], hidden.bias[0], out.weight[0, 0] = 1.0, -0.3, 10.0
     return nets

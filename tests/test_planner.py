@@ -56,14 +56,15 @@ def test_adam_ascent_matches_torch_optim_adam():
     assert torch.allclose(ours, a.detach(), atol=1e-6)
 
 
-def tent_networks() -> MVCNetworks:
+def tent_networks(**fields) -> MVCNetworks:
     """Networks whose objective is f_R alone: two tents in a, heights 1 at -0.6 and 2 at 0.5.
 
     f_R(a) = relu(1 - 5|a + 0.6|) + 2 relu(1 - 10|a - 0.5|), exact with ReLU layers:
-    |x| = relu(x) + relu(-x), then a second layer takes relu(1 - 5 * |.|).
+    |x| = relu(x) + relu(-x), then a second layer takes relu(1 - 5 * |.|). `fields` are more
+    config fields (an ensemble's, say); every network but f_R is 0.
     """
     config = MVCConfig(transition_hidden=[4], reward_hidden=[4, 2], termination_hidden=[4],
-                       value_hidden=[4])
+                       value_hidden=[4], **fields)
     nets = MVCNetworks(1, 1, config)
     with torch.no_grad():
         for p in nets.parameters():
