@@ -2,14 +2,15 @@
 
     python benchmarks/learning_check.py [--env PendulumXi-v0] [--steps 10000] [--seeds 10]
         [--first-seed 0] [--every 2000] [--episodes 10] [--config pendulum-short] [--set field=value ...]
-        [--target -200] [--json out.json] [--save DIR] [--update-threads 1]
+        [--target -200] [--json out.json] [--save DIR [--save-buffer]] [--update-threads 1]
 
 Every ``--every`` steps the greedy policy (no noise) is evaluated on ``--episodes`` episodes of a
 separate env (the loop's own evaluation seeds: fresh starts, the same at every point). The table
 prints each seed's curve, the mean over seeds, the wall time per seed, and how many seeds end at
 or above ``--target``. ``--set`` overrides config fields (YAML values: ``--set k_initial=3``), so
 one lever can be measured against the preset it changes. ``--save DIR`` keeps each seed's final
-checkpoint as DIR/seed_N (for `benchmarks/diagnose.py`). Threads: 1 per process, or with
+checkpoint as DIR/seed_N (for `benchmarks/diagnose.py`), and with ``--save-buffer`` its replay
+buffer as well (for `mvc transfer --keep-buffer`). Threads: 1 per process, or with
 ``--update-threads 2`` a second one for the model updates (the same numbers, in less time where a
 second core is free).
 """
@@ -41,11 +42,12 @@ def config_with(name: str, overrides: list[str]) -> MVCConfig:
 
 
 def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
-        config: MVCConfig, save: str | None = None, update_threads: int = 1
-        ) -> tuple[list[float], float]:
+        config: MVCConfig, save: str | None = None, update_threads: int = 1,
+        save_buffer: bool = False) -> tuple[list[float], float]:
     """The evaluation curve of one seed and its wall time."""
     start = time.perf_counter()
-    model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads)
+    model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads,
+                save_replay=save_buffer)
     eval_envs = side_by_side(gym.make(env_id), episodes)
     curve = []
     while model.agent.steps < steps:
@@ -71,14 +73,18 @@ def main() -> None:
     parser.add_argument("--target", type=float, default=-200.0)
     parser.add_argument("--json", default=None, help="also write the curves to this file")
     parser.add_argument("--save", default=None, help="keep each seed's checkpoint in DIR/seed_N")
+    parser.add_argument("--save-buffer", action="store_true",
+                        help="with --save, also keep each seed's replay buffer")
     parser.add_argument("--update-threads", type=int, choices=[1, 2], default=1)
     args = parser.parse_args()
+    if args.save_buffer and not args.save:
+        parser.error("--save-buffer keeps the buffer with the checkpoint: give --save DIR as well")
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)
     config = config_with(args.config, args.set)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     results = [run(args.env, s, args.steps, args.every, args.episodes, config, args.save,
-                   args.update_threads) for s in seeds]
+                   args.update_threads, args.save_buffer) for s in seeds]
     curves = [c for c, _ in results]
     points = list(range(args.every, args.every * len(curves[0]) + 1, args.every))
     print(f"MVC ({args.config}{' ' + ' '.join(args.set) if args.set else ''}) from scratch on "
