@@ -148,9 +148,11 @@ class MVCConfig:
     noise_dt: float = 0.01
     """Ornstein-Uhlenbeck time step (as in DDPG's and Stable-Baselines3's OU noise)."""
     noise_decay_steps: int = 1_000_000
-    """Env steps over which the noise scale falls linearly from 1 to noise_final_scale."""
+    """Env steps over which the noise scale falls linearly from 1 to noise_final_scale (not
+    stated in the paper, which decays the noise "with the progress of training": 10^6 steps, the
+    length of its longer runs, is this package's choice)."""
     noise_final_scale: float = 0.1
-    """Noise scale left after noise_decay_steps."""
+    """Noise scale left after noise_decay_steps (not stated in the paper)."""
 
     random_steps: int = 0
     """Uniformly random actions for the first steps of training from scratch (0 in the paper)."""

@@ -17,7 +17,8 @@
 # - value_lr 3e-4: seed 0 351.9, 1927.3, 4869.2; seed 1 290.2, 1487.1, 9332.2; seed 2 503.3,
 #   8435.9, 8444.8 (mean 7548.7 at 30000);
 # - value_lr 1e-3: seed 0 6681.3, 6740.1, 8408.8; seed 1 3220.3, 5874.5, 1711.1; seed 2 682.6,
-#   7526.4, 8435.8 (mean 6185.2).
+#   7526.4, 8435.8 (mean 6185.2); these ran as `--config invertedpendulum` when that preset
+#   was this one at value lr 1e-3, the same config.
 # P(3e-4 > 1e-3) = 0.78 [0.33, 1.00] at 30000 steps: 3e-4 learns slower and ends higher. SB3's
 # TD3 is at 9318-9325 by then. The target of >= 9000 is met by one seed of three. The diagnosis
 # of 1e-3's seed 1 puts the fault in the value: bias +141 and correlation 0.39 with the returns,

@@ -14,7 +14,7 @@
 #   decay's failures, then run on the others): 1000.0, 1000.0, 910.1, 1000.0, 1000.0, 1000.0,
 #   242.7, 1000.0, 1000.0, 1000.0 (8 of 10 at 1000, mean 915.3), against 1000.0, 1000.0, 641.8,
 #   1000.0, 1000.0, 1000.0, 103.6, 296.7, 346.4, 1000.0 with the 8000-step decay (6 of 10, mean
-#   738.9): as high or higher on every seed, P = 0.60 [0.40, 0.80]. Seeds 10 and 11, run at both
+#   738.9): as high or higher on every seed, P = 0.61 [0.40, 0.80]. Seeds 10 and 11, run at both
 #   after the choice: 368.5 and 1000.0 against 74.2 and 1000.0.
 # - value_lr: 3e-4 (`pendulum-short`: 1e-3). The pole falls when f_V, flat across the states one
 #   push reaches, lets its small errors pick the push, and the pushes swing from bound to bound
@@ -33,10 +33,11 @@
 #   10000 (six seeds tie at 1000). Seeds 8 and 9 after the choice: 1000.0 / 1000.0 and
 #   179.1 / 909.0. 5 steps, on seeds 0, 4, 6: 1000.0 / 151.9, 910.4 / 719.7,
 #   904.0 / 1000.0.
-# Measured with the 8000-step noise decay (benchmarks/learning_check.py --env
-# InvertedPendulumXi-v0 --config invertedpendulum --set noise_decay_steps=8000 --steps 10000
-# --every 2500 --seeds 1 --first-seed N --target 1000, 10 evaluation episodes; docs/RESULTS.md
-# "InvertedPendulumXi-v0"), at 10000 steps on seeds 0-7 (chosen on seeds 0-5):
+# Measured with the 8000-step noise decay and 1-step targets (benchmarks/learning_check.py --env
+# InvertedPendulumXi-v0 --config invertedpendulum --set noise_decay_steps=8000 --set
+# value_n_step=1 [--set value_lr=0.001] --steps 10000 --every 2500 --seeds 1 --first-seed N
+# --target 1000, 10 evaluation episodes; docs/RESULTS.md "InvertedPendulumXi-v0"), at 10000 steps
+# on seeds 0-7 (chosen on seeds 0-5), on the AMX machine unless named:
 # - value_lr 3e-4: 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0, 103.6, 296.7 (5 of 8 at 1000);
 # - value_lr 1e-3: 617.0, 623.2, 170.5, 654.2, 79.1, 1000.0, 255.3, 128.9 (1 of 8).
 #   P(3e-4 > 1e-3) = 0.76 [0.50, 0.97]. Neither holds the balance on every seed.
@@ -51,13 +52,13 @@
 # 1.0 ended at 242.1 on seed 2.
 # Not taken: planner_horizon 3 (sequences of 3 actions through the model, k = 0) ended at
 # 1000.0, 1000.0, 1000.0, 748.6, 88.5, 857.7, 333.1, 1000.0, 188.0 on seeds 0-8 (the preset:
-# 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0, 103.6, 296.7, 346.4), P = 0.50 [0.20, 0.70];
+# 1000.0, 1000.0, 641.8, 1000.0, 1000.0, 1000.0, 103.6, 296.7, 346.4), P = 0.46 [0.21, 0.72];
 # horizon 5 ended at 900.6 on seed 2.
 # Not taken: noise_dt 1 (OU noise at full strength within a few steps of a reset and mixing
 # over ~7 steps, where dt 0.01 starts each episode near 0 and drifts over ~667) ended at 732.6
 # and 1000.0 on seeds 2 and 6 (the preset then, 1-step targets on the AMX machine: 910.1 and 242.7); both learnt faster (807.1 and
 # 523.1 at 5000 steps, against 293.1 and 51.3), but seed 2 ended lower.
-# Not taken: termination_cost 100 (c off the reward of each fall in the value's target) ended at
+# Not taken: termination_cost 100 (c off the reward of each fall in the value's target; AMD EPYC) ended at
 # 1000.0, 1000.0, 431.9, 1000.0, 1000.0, 1000.0, 1000.0 on seeds 0, 1, 2, 3, 4, 6, 9 (the
 # preset: 1000.0, 1000.0, 1000.0, 861.5, 1000.0, 918.9, 909.0), P = 0.61 [0.37, 0.86], and was
 # below 170 at 5000 steps on six of them.

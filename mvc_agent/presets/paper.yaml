@@ -1,6 +1,10 @@
-# The paper's hyper-parameters (Appendix C), as the MVCConfig defaults; stated here in full
-# so a reader sees them in one place. Discount, tau, OU theta/dt and the noise decay are not
-# given in the paper; the values below are the DDPG-style choices documented in MVCConfig.
+# The paper's hyper-parameters (Appendix C), as the MVCConfig defaults, with the few choices the
+# paper leaves open, so a reader sees them in one place; every other field keeps its MVCConfig
+# default, which changes nothing the paper specifies. Open in the paper and chosen here (each
+# documented in MVCConfig): the discount, tau, OU theta and dt, and the noise's schedule. The
+# paper says only that the noise "will be decayed with the progress of training"; 10^6 steps,
+# the length of its longer runs, is this package's choice, and RESULTS calls it "the paper's
+# decay" for short.
 gamma: 0.99
 transition_hidden: [512, 512]
 reward_hidden: [512, 512]
@@ -23,4 +27,7 @@ k_max: 10
 transfer_k: 10
 termination: auto
 noise_sigma: 0.15
-noise_decay_steps: 1000000
+noise_theta: 0.15       # not in the paper (DDPG's)
+noise_dt: 0.01
+noise_decay_steps: 1000000   # not in the paper, which decays the noise over training
+noise_final_scale: 0.1
