@@ -34,7 +34,7 @@ import time
 from pathlib import Path
 
 import torch
-from learning_check import _cpu, config_with
+from learning_check import config_with, machine
 
 from mvc_agent import MVC
 from mvc_agent.demo import CONFIG, SOURCE_ENV, STEPS, default_transfer_steps, fine_tune, train_source
@@ -111,7 +111,7 @@ def main() -> None:
               f"{statistics.median(r['transfer_s'] for r in mine):.0f} s")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"config": args.config, "transfer_set": args.transfer_set, "cpu": _cpu(),
+            json.dump({"config": args.config, "transfer_set": args.transfer_set, **machine(),
                        "steps": args.steps, "transfer_steps": transfer_steps, "rows": rows},
                       f, indent=1)
 

@@ -29,6 +29,7 @@ import yaml
 import mvc_envs  # noqa: F401  (registers the ids)
 from mvc_agent import MVC, MVCConfig, load_config
 from mvc_agent.loop import evaluate
+from mvc_bench import runtime
 from mvc_envs.evaluation import side_by_side
 
 
@@ -101,17 +102,14 @@ def main() -> None:
         with open(args.json, "w") as f:
             json.dump({"env": args.env, "config": args.config, "set": args.set, "seeds": seeds,
                        "steps": points, "curves": curves, "wall_s": walls,
-                       "episodes": args.episodes, "cpu": _cpu()}, f, indent=1)
+                       "episodes": args.episodes, **machine()}, f, indent=1)
 
 
-def _cpu() -> str:
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "unknown"
+def machine() -> dict[str, object]:
+    """The CPU fields of a benchmark's JSON: ``cpu`` (the model name, as every file before had
+    it) and ``isa`` (`mvc_bench.runtime.ISA_FLAGS` it has)."""
+    found = runtime.cpu()
+    return {"cpu": found["model"], "isa": found["isa"]}
 
 
 if __name__ == "__main__":

@@ -331,7 +331,7 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
                    else _target_phase(run, phase, directory / SOURCE, pdir, report))
         report(total, "finished")
         metrics["timing"].update(wall_time_s=time.perf_counter() - tic, backend=backend,
-                                 host=platform.node())
+                                 host=platform.node(), cpu=runtime.cpu())
         store.write_json(pdir / "metrics.json", metrics)
         phases[phase] = metrics
         outcome.computed.append(phase)

@@ -8,6 +8,12 @@ command (or worker) runs it. torch is imported here only when the function is ca
 
 from __future__ import annotations
 
+import platform
+
+# The instruction sets that decide how torch's CPU kernels round here: AMX and AVX-512 bf16 run
+# the planner's bf16 GEMMs natively, and the fp32 kernels differ between AVX2 and AVX-512.
+ISA_FLAGS = ("avx2", "fma", "avx512f", "avx512_bf16", "amx_bf16")
+
 
 def apply_run_settings(threads: int = 1) -> dict[str, object]:
     """Set torch's CPU thread count and flush denormals; return the settings applied.
@@ -26,3 +32,25 @@ def apply_run_settings(threads: int = 1) -> dict[str, object]:
     torch.set_num_threads(threads)
     flushed = bool(torch.set_flush_denormal(True))
     return {"threads": threads, "flush_denormal": flushed}
+
+
+def cpu(cpuinfo: str = "/proc/cpuinfo") -> dict[str, object]:
+    """The CPU a result was computed on: its model name and which of `ISA_FLAGS` it has.
+
+    Runs of one config on two CPUs can differ from the first updates on (their fp32 kernels
+    round in another order), so every benchmark record names its CPU. Read from ``cpuinfo``
+    (Linux); elsewhere the model is `platform.processor()` and the flags are unknown (None).
+    """
+    try:
+        with open(cpuinfo) as f:
+            text = f.read()
+    except OSError:
+        return {"model": platform.processor() or "unknown", "isa": None}
+    model, flags = "unknown", set()
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "model name" and model == "unknown":
+            model = value.strip()
+        elif key.strip() == "flags" and not flags:
+            flags = set(value.split())
+    return {"model": model, "isa": [flag for flag in ISA_FLAGS if flag in flags]}

@@ -168,7 +168,7 @@ def load_records(out: Path) -> list[dict[str, Any]]:
 
 
 def strip_timing(data: Any) -> Any:
-    """A copy of a record without its ``timing`` entries (wall times, host, backend)."""
+    """A copy of a record without its ``timing`` entries (wall times, host, CPU, backend)."""
     if isinstance(data, dict):
         return {k: strip_timing(v) for k, v in data.items() if k != "timing"}
     if isinstance(data, list):

@@ -9,7 +9,7 @@ import pytest
 import torch
 
 import mvc_envs
-from mvc_bench import run_transfer, store
+from mvc_bench import run_transfer, runtime, store
 from mvc_bench.agents import load_agent, parse_agent_spec, prepare_transfer
 
 torch.set_num_threads(1)
@@ -49,6 +49,7 @@ def test_custom_agent_runs_the_whole_protocol_with_the_schema(tmp_path: Path):
         assert set(metrics) == store.PHASE_KEYS | ({"variant", "transfer"} if phase != "source"
                                                    else set())
         assert metrics["env_id"] == env_id
+        assert metrics["timing"]["cpu"] == runtime.cpu()  # which CPU computed the phase
         assert metrics["xi"] == _xi(None if phase == "source" else phase)
         assert [p["step"] for p in metrics["curve"]] == [0, 100, 200]
         for point in metrics["curve"]:

@@ -54,6 +54,19 @@ def test_run_settings_set_threads_and_flush_denormals():
             apply_run_settings(bad)
 
 
+def test_a_records_cpu_is_its_model_name_and_the_instruction_sets_that_decide_its_rounding(tmp_path):
+    from mvc_bench.runtime import cpu
+
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel name\t: AMD EPYC 7B13\n"
+                    "flags\t\t: fpu sse2 avx2 fma avx512f\n\nprocessor\t: 1\n"
+                    "model name\t: other\nflags\t\t: amx_bf16\n")
+    assert cpu(str(info)) == {"model": "AMD EPYC 7B13", "isa": ["avx2", "fma", "avx512f"]}
+    info.write_text("processor\t: 0\n")
+    assert cpu(str(info)) == {"model": "unknown", "isa": []}
+    assert cpu(str(tmp_path / "absent"))["isa"] is None
+
+
 def test_ci_runs_the_readmes_test_command_which_lints_before_the_tests():
     from pathlib import Path
 
