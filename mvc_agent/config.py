@@ -1,8 +1,9 @@
 """Hyper-parameters of the MVC agent: one dataclass, presets shipped as YAML.
 
 The defaults are the paper's (Appendix C). Where the paper names no value (discount, soft-update
-rate, OU's theta, the noise decay) the default says so in its docstring. Presets live in
-`mvc_agent/presets/*.yaml`; a user YAML file overrides any field of the preset or of the defaults.
+rate, OU's theta and dt, the noise decay and its final scale) the default says so in its
+docstring. Presets live in `mvc_agent/presets/*.yaml`; a user YAML file overrides any field of the
+preset or of the defaults.
 """
 
 from __future__ import annotations
@@ -146,7 +147,8 @@ class MVCConfig:
     noise_theta: float = 0.15
     """Ornstein-Uhlenbeck mean reversion (not stated in the paper; the DDPG value)."""
     noise_dt: float = 0.01
-    """Ornstein-Uhlenbeck time step (as in DDPG's and Stable-Baselines3's OU noise)."""
+    """Ornstein-Uhlenbeck time step (not stated in the paper; as in DDPG's and Stable-Baselines3's
+    OU noise)."""
     noise_decay_steps: int = 1_000_000
     """Env steps over which the noise scale falls linearly from 1 to noise_final_scale (not
     stated in the paper, which decays the noise "with the progress of training": 10^6 steps, the

@@ -7,9 +7,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON=${PYTHON:-python3}
-if ! "$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))'; then
-  echo "scripts/setup.sh: $("$PYTHON" --version 2>&1) found; the working set (MuJoCo 4.0.1, Shimmy 2.1)" \
-       "needs Python 3.11 or newer: PYTHON=/path/to/python3.11 bash $0" >&2
+recent() { "$1" -c 'import sys; sys.exit(sys.version_info < (3, 11))'; }
+if ! command -v "$PYTHON" >/dev/null; then
+  echo "scripts/setup.sh: no Python interpreter '$PYTHON'; PYTHON=/path/to/python3.11 bash $0" >&2
+  exit 1
+fi
+if ! recent "$PYTHON"; then
+  echo "scripts/setup.sh: $PYTHON is $("$PYTHON" --version 2>&1); the working set (MuJoCo 4.0.1," \
+       "Shimmy 2.1) needs Python 3.11 or newer: PYTHON=/path/to/python3.11 bash $0" >&2
+  exit 1
+fi
+if [ -x .venv/bin/python ] && ! recent .venv/bin/python; then
+  echo "scripts/setup.sh: .venv was made with $(.venv/bin/python --version 2>&1), older than 3.11;" \
+       "remove it (rm -rf .venv) and run again" >&2
   exit 1
 fi
 "$PYTHON" -m venv .venv

@@ -8,20 +8,22 @@
 #   action box rather than an untrained planner's few corners.
 # - k_initial: 3 (paper: 0, +1 every 150k steps). With a 6-D action, 200 random starts cover the
 #   box sparsely; three Adam steps refine them. transfer_k: 3 keeps the planner as trained.
-# - noise_decay_steps: 1000000, the paper's (docs/RESULTS.md "HalfCheetahXi-v0"): the OU noise
-#   stays near full strength over these runs. At 50k steps on seeds 0-2: 1535.5, 1004.6, 1035.6
-#   (AMD EPYC) against 1840.4, 509.4, 807.9 (Intel Xeon with AMX) with the 20000-step decay this preset had before (P = 0.67);
-#   P(MVC > TD3) = 0.89 [0.56, 1.00] against TD3's 956.8, 1035.5, 609.3, where the 20000-step
-#   decay gave 0.44 [0.00, 1.00]. It trades seed 0's best run for seed 1's slow gait (509.4),
-#   which the longer noise leaves. At 10k on seeds 0-3: 1221.6, 1000.3, 780.9, 446.5 against
-#   1349.9, 291.0, 408.9, 530.4 (seeds 0-2 on the AMX machine, seed 3 on the AMD EPYC; the CPU
-#   alone can move a run, as on InvertedDoublePendulum in docs/RESULTS.md). Every run before this change had 20000
+# - noise_decay_steps: 1000000, the `paper` preset's (the paper gives no length; docs/RESULTS.md
+#   "HalfCheetahXi-v0"): the OU noise stays near full strength over these runs. At 50k steps on
+#   seeds 0-2: 1535.5, 1004.6, 1035.6 (AMD EPYC) against 1840.4, 509.4, 807.9 with the
+#   20000-step decay this preset had before (Intel Xeon with AMX; P = 0.67 across the two CPUs).
+#   It trades seed 0's best run for seed 1's slow gait (509.4), which the longer noise leaves.
+#   P(MVC > TD3) = 0.89 [0.56, 1.00] against TD3's 956.8, 1035.5, 609.3 (run on the AMX
+#   machine), where the 20000-step decay gave 0.44 [0.00, 1.00]. At 10k on seeds 0-3: 1221.6,
+#   1000.3, 780.9, 446.5 (all on the AMD EPYC) against 1349.9, 291.0, 408.9, 530.4 (seeds 0-2 on
+#   the AMX machine, seed 3 on the AMD EPYC beside its 446.5). The CPU alone can move a run, as
+#   on InvertedDoublePendulum (docs/RESULTS.md). Every run before this change had 20000
 #   (`--set noise_decay_steps=20000` repeats them).
-# Measured (docs/RESULTS.md "HalfCheetahXi-v0"): pendulum-short alone -43.6 at 20k steps (the
-# `cheetah` bench of commit 89f0dde); then benchmarks/learning_check.py, seed 0, 2 evaluation
-# episodes: with the model
-# schedule, random warm-up and normalise (k = 0) 809.4 at 10k; + k = 3 1406.2 at 7.5k, 1875.3
-# at 10k. The shares of normalise and of the model schedule were not separated.
+# Measured (docs/RESULTS.md "HalfCheetahXi-v0"): pendulum-short alone (noise_decay_steps 20000)
+# -43.6 at 20k steps (the `cheetah` bench of commit 89f0dde); then benchmarks/learning_check.py,
+# seed 0, 2 evaluation episodes: with the model schedule, random warm-up and normalise (k = 0)
+# 809.4 at 10k; + k = 3 1406.2 at 7.5k, 1875.3 at 10k. The shares of normalise and of the model
+# schedule were not separated.
 base: pendulum-short
 normalise: true
 model_train_every: 1

@@ -28,6 +28,6 @@ transfer_k: 10
 termination: auto
 noise_sigma: 0.15
 noise_theta: 0.15       # not in the paper (DDPG's)
-noise_dt: 0.01
+noise_dt: 0.01          # not in the paper
 noise_decay_steps: 1000000   # not in the paper, which decays the noise over training
-noise_final_scale: 0.1
+noise_final_scale: 0.1  # not in the paper
