@@ -13,8 +13,9 @@
 #   seeds 0-2: 1535.5, 1004.6, 1035.6 (AMD EPYC) against 1840.4, 509.4, 807.9 with the
 #   20000-step decay this preset had before (Intel Xeon with AMX; P = 0.67 across the two CPUs).
 #   It trades seed 0's best run for seed 1's slow gait (509.4), which the longer noise leaves.
-#   P(MVC > TD3) = 0.89 [0.56, 1.00] against TD3's 956.8, 1035.5, 609.3 (run on the AMX
-#   machine), where the 20000-step decay gave 0.44 [0.00, 1.00]. At 10k on seeds 0-3: 1221.6,
+#   P(MVC > TD3) = 0.67 [0.11, 1.00] against TD3 on the same CPU (1025.7, 1171.4, 997.7; mean
+#   1191.9 against 1064.9), 0.89 [0.56, 1.00] against TD3 on the AMX machine (956.8, 1035.5,
+#   609.3), where the 20000-step decay (also on the AMX machine) gave 0.44 [0.00, 1.00]. At 10k on seeds 0-3: 1221.6,
 #   1000.3, 780.9, 446.5 (all on the AMD EPYC) against 1349.9, 291.0, 408.9, 530.4 (seeds 0-2 on
 #   the AMX machine, seed 3 on the AMD EPYC beside its 446.5). The CPU alone can move a run, as
 #   on InvertedDoublePendulum (docs/RESULTS.md). Every run before this change had 20000
