@@ -2,7 +2,8 @@
 
     python benchmarks/learning_check.py [--env PendulumXi-v0] [--steps 10000] [--seeds 10]
         [--first-seed 0] [--every 2000] [--episodes 10] [--config pendulum-short] [--set field=value ...]
-        [--target -200] [--json out.json] [--save DIR [--save-buffer]] [--update-threads 1]
+        [--target -200] [--json out.json] [--save DIR [--save-buffer]] [--resume DIR]
+        [--update-threads 1]
 
 Every ``--every`` steps the greedy policy (no noise) is evaluated on ``--episodes`` episodes of a
 separate env (the loop's own evaluation seeds: fresh starts, the same at every point). The table
@@ -10,7 +11,10 @@ prints each seed's curve, the mean over seeds, the wall time per seed, and how m
 or above ``--target``. ``--set`` overrides config fields (YAML values: ``--set k_initial=3``), so
 one lever can be measured against the preset it changes. ``--save DIR`` keeps each seed's final
 checkpoint as DIR/seed_N (for `benchmarks/diagnose.py`), and with ``--save-buffer`` its replay
-buffer as well (for `mvc transfer --keep-buffer`). Threads: 1 per process, or with
+buffer as well (for `mvc transfer --keep-buffer`). ``--resume DIR`` goes on with DIR/seed_N,
+saved with its buffer, to ``--steps`` in all, as if the run had never stopped (its config must
+be the one ``--config`` and ``--set`` give); its curve holds the points after the checkpoint's
+step. Threads: 1 per process, or with
 ``--update-threads 2`` a second one for the model updates (the same numbers, in less time where a
 second core is free).
 """
@@ -21,6 +25,7 @@ import argparse
 import json
 import statistics
 import time
+from dataclasses import fields
 
 import gymnasium as gym
 import torch
@@ -28,6 +33,7 @@ import yaml
 
 import mvc_envs  # noqa: F401  (registers the ids)
 from mvc_agent import MVC, MVCConfig, load_config
+from mvc_agent.checkpoint import CheckpointError
 from mvc_agent.loop import evaluate
 from mvc_bench import runtime
 from mvc_envs.evaluation import side_by_side
@@ -44,21 +50,47 @@ def config_with(name: str, overrides: list[str]) -> MVCConfig:
 
 def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
         config: MVCConfig, save: str | None = None, update_threads: int = 1,
-        save_buffer: bool = False) -> tuple[list[float], float]:
-    """The evaluation curve of one seed and its wall time."""
+        save_buffer: bool = False, resume: str | None = None
+        ) -> tuple[list[int], list[float], float]:
+    """The evaluation curve of one seed, (steps, mean returns), and its wall time."""
     start = time.perf_counter()
-    model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads,
-                save_replay=save_buffer)
+    if resume:
+        model = resumed(f"{resume}/seed_{seed}", env_id, config, update_threads)
+        model.save_replay = save_buffer
+    else:
+        model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads,
+                    save_replay=save_buffer)
     eval_envs = side_by_side(gym.make(env_id), episodes)
-    curve = []
+    points, curve = [], []
     while model.agent.steps < steps:
         model.learn(every, reset_num_timesteps=False)
+        points.append(model.agent.steps)
         curve.append(statistics.mean(evaluate(model.agent, eval_envs, episodes, 0)))
         print(f"  seed {seed} step {model.agent.steps}: {curve[-1]:.1f} "
               f"({time.perf_counter() - start:.0f} s)", flush=True)
     if save:
         model.save(f"{save}/seed_{seed}")
-    return curve, time.perf_counter() - start
+    return points, curve, time.perf_counter() - start
+
+
+def resumed(path: str, env_id: str, config: MVCConfig, update_threads: int) -> MVC:
+    """The run saved at `path`, to go on exactly: refused (SystemExit, naming why) when it was
+    saved without its replay buffer, is of another env, or has another config than `config`."""
+    try:
+        model = MVC.load(path, env=gym.make(env_id), update_threads=update_threads)
+    except CheckpointError as error:
+        raise SystemExit(f"--resume: {error}") from None
+    if model.run.env_id != env_id:
+        raise SystemExit(f"--resume: {path} is a run of {model.run.env_id}, not of {env_id}")
+    if not model.save_replay:
+        raise SystemExit(f"--resume: {path} was saved without its replay buffer, so the run "
+                         f"cannot go on as it was (save it with --save-buffer)")
+    differ = [f"{f.name} (run: {getattr(model.agent.config, f.name)!r}, asked: "
+              f"{getattr(config, f.name)!r})" for f in fields(MVCConfig)
+              if getattr(model.agent.config, f.name) != getattr(config, f.name)]
+    if differ:
+        raise SystemExit(f"--resume: {path} was trained with another config: {', '.join(differ)}")
+    return model
 
 
 def main() -> None:
@@ -76,6 +108,8 @@ def main() -> None:
     parser.add_argument("--save", default=None, help="keep each seed's checkpoint in DIR/seed_N")
     parser.add_argument("--save-buffer", action="store_true",
                         help="with --save, also keep each seed's replay buffer")
+    parser.add_argument("--resume", default=None,
+                        help="go on with each seed's checkpoint DIR/seed_N (saved with its buffer)")
     parser.add_argument("--update-threads", type=int, choices=[1, 2], default=1)
     args = parser.parse_args()
     if args.save_buffer and not args.save:
@@ -85,16 +119,17 @@ def main() -> None:
     config = config_with(args.config, args.set)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     results = [run(args.env, s, args.steps, args.every, args.episodes, config, args.save,
-                   args.update_threads, args.save_buffer) for s in seeds]
-    curves = [c for c, _ in results]
-    points = list(range(args.every, args.every * len(curves[0]) + 1, args.every))
-    print(f"MVC ({args.config}{' ' + ' '.join(args.set) if args.set else ''}) from scratch on "
+                   args.update_threads, args.save_buffer, args.resume) for s in seeds]
+    points = results[0][0]
+    curves = [c for _, c, _ in results]
+    print(f"MVC ({args.config}{' ' + ' '.join(args.set) if args.set else ''}) "
+          f"{'resumed from ' + args.resume if args.resume else 'from scratch'} on "
           f"{args.env}, {args.episodes} evaluation episodes per point")
     print(f"{'steps':>6}" + "".join(f"{f'seed {s}':>9}" for s in seeds) + f"{'mean':>9}")
     for i, step in enumerate(points):
         values = [c[i] for c in curves]
         print(f"{step:>6}" + "".join(f"{v:>9.1f}" for v in values) + f"{statistics.mean(values):>9.1f}")
-    walls = [w for _, w in results]
+    walls = [w for _, _, w in results]
     print(f"wall time per seed: median {statistics.median(walls):.0f} s")
     final = [c[-1] for c in curves]
     print(f"final >= {args.target:g}: {sum(v >= args.target for v in final)}/{len(seeds)} seeds")
@@ -102,7 +137,8 @@ def main() -> None:
         with open(args.json, "w") as f:
             json.dump({"env": args.env, "config": args.config, "set": args.set, "seeds": seeds,
                        "steps": points, "curves": curves, "wall_s": walls,
-                       "episodes": args.episodes, **machine()}, f, indent=1)
+                       "episodes": args.episodes, "resumed_from": args.resume, **machine()},
+                      f, indent=1)
 
 
 def machine() -> dict[str, object]:
