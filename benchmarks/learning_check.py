@@ -55,7 +55,7 @@ def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
     """The evaluation curve of one seed, (steps, mean returns), and its wall time."""
     start = time.perf_counter()
     if resume:
-        model = resumed(f"{resume}/seed_{seed}", env_id, config, update_threads)
+        model = resumed(f"{resume}/seed_{seed}", env_id, config, steps, update_threads)
         model.save_replay = save_buffer
     else:
         model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads,
@@ -73,9 +73,10 @@ def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
     return points, curve, time.perf_counter() - start
 
 
-def resumed(path: str, env_id: str, config: MVCConfig, update_threads: int) -> MVC:
-    """The run saved at `path`, to go on exactly: refused (SystemExit, naming why) when it was
-    saved without its replay buffer, is of another env, or has another config than `config`."""
+def resumed(path: str, env_id: str, config: MVCConfig, steps: int, update_threads: int) -> MVC:
+    """The run saved at `path`, to go on exactly to `steps`: refused (SystemExit, naming why)
+    when it was saved without its replay buffer, is of another env, has another config than
+    `config`, or has its `steps` already."""
     try:
         model = MVC.load(path, env=gym.make(env_id), update_threads=update_threads)
     except CheckpointError as error:
@@ -90,6 +91,9 @@ def resumed(path: str, env_id: str, config: MVCConfig, update_threads: int) -> M
               if getattr(model.agent.config, f.name) != getattr(config, f.name)]
     if differ:
         raise SystemExit(f"--resume: {path} was trained with another config: {', '.join(differ)}")
+    if model.agent.steps >= steps:
+        raise SystemExit(f"--resume: {path} has {model.agent.steps} steps already; --steps is "
+                         f"the total to reach, so give more than that")
     return model
 
 
