@@ -279,36 +279,19 @@ def _check_out(out: Path, resume: bool, overwrite: bool) -> None:
         fail(f"{out} already holds a run; pass --resume to continue it or --overwrite to replace it")
 
 
+RESUME_HINTS = {"physics": "; drop --xi and --variant, or name the run's own",
+                "seed": "; drop --seed", "config": "; drop --config"}
+
+
 def _check_resumed(model: Any, out: Path, env: Any, phase: str, seed: int | None = None,
                    config: Any = None) -> None:
     """--resume continues the run in ``out`` as it was: the same phase, env, physics, seed and
-    config. Naming others is refused (the command that printed "Resume with" names the same)."""
-    from dataclasses import asdict
-
-    from mvc_agent.loop import env_xi
-
-    run = model.run
-    if model.agent.phase != phase:
-        fail(f"--resume: {out} is a {model.agent.phase} run, not a {phase} run")
-    if run.env_id != env.spec.id:
-        fail(f"--resume: {out} runs on {run.env_id}, not on {env.spec.id}")
-    import mvc_envs
-
-    if not mvc_envs.same_physics(run.xi, env_xi(env)):
-        saved, given = mvc_envs.flatten_xi(run.xi), mvc_envs.flatten_xi(env_xi(env))
-        fail(f"--resume: {out} runs with other physics: {_differences(saved, given)}; "
-             "drop --xi and --variant, or name the run's own")
-    if seed is not None and seed != run.seed:
-        fail(f"--resume: {out} runs with seed {run.seed}, not {seed}; drop --seed")
-    if config is not None and config != model.config:
-        fail(f"--resume: {out} runs with another config: "
-             f"{_differences(asdict(model.config), asdict(config))}; drop --config")
-
-
-def _differences(saved: dict, given: dict) -> str:
-    """The entries where two flat dicts differ: ``name is saved, not given``."""
-    return ", ".join(f"{k} is {_num(saved.get(k))}, not {_num(given.get(k))}"
-                     for k in {**saved, **given} if saved.get(k) != given.get(k))
+    config (`MVC.resume_mismatch`). Naming others is refused (the command that printed "Resume
+    with" names the same)."""
+    mismatch = model.resume_mismatch(env, phase, seed, config)
+    if mismatch is not None:
+        field, what = mismatch
+        fail(f"--resume: {out} {what}{RESUME_HINTS.get(field, '')}")
 
 
 def _warn_without_buffer(model: Any, out: Path) -> None:

@@ -1,22 +1,24 @@
-"""MVC from scratch on one env: mean evaluation return against env steps, per seed.
+"""MVC from scratch on one env, or resumed from checkpoints: mean evaluation return against env
+steps, per seed.
 
     python benchmarks/learning_check.py [--env PendulumXi-v0] [--steps 10000] [--seeds 10]
         [--first-seed 0] [--every 2000] [--episodes 10] [--config pendulum-short] [--set field=value ...]
         [--target -200] [--json out.json] [--save DIR [--save-buffer]] [--resume DIR]
         [--update-threads 1]
 
-Every ``--every`` steps the greedy policy (no noise) is evaluated on ``--episodes`` episodes of a
-separate env (the loop's own evaluation seeds: fresh starts, the same at every point). The table
-prints each seed's curve, the mean over seeds, the wall time per seed, and how many seeds end at
-or above ``--target``. ``--set`` overrides config fields (YAML values: ``--set k_initial=3``), so
-one lever can be measured against the preset it changes. ``--save DIR`` keeps each seed's final
-checkpoint as DIR/seed_N (for `benchmarks/diagnose.py`), and with ``--save-buffer`` its replay
-buffer as well (for `mvc transfer --keep-buffer`). ``--resume DIR`` goes on with DIR/seed_N,
-saved with its buffer, to ``--steps`` in all, as if the run had never stopped (its config must
-be the one ``--config`` and ``--set`` give); its curve holds the points after the checkpoint's
-step. Threads: 1 per process, or with
-``--update-threads 2`` a second one for the model updates (the same numbers, in less time where a
-second core is free).
+At every multiple of ``--every`` and at ``--steps`` the greedy policy (no noise) is evaluated on
+``--episodes`` episodes of a separate env (the loop's own evaluation seeds: fresh starts, the
+same at every point). The table prints each seed's curve, the mean over seeds, the wall time per
+seed, and how many seeds end at or above ``--target``. ``--set`` overrides config fields (YAML
+values: ``--set k_initial=3``), so one lever can be measured against the preset it changes.
+``--save DIR`` keeps each seed's final checkpoint as DIR/seed_N (for `benchmarks/diagnose.py`),
+and with ``--save-buffer`` its replay buffer as well (for `mvc transfer --keep-buffer`).
+``--resume DIR`` goes on with DIR/seed_N, saved with its buffer, to ``--steps`` in all (its
+config must be the one ``--config`` and ``--set`` give, and every seed's run must have stopped
+at the same step); its curve holds the points after that step. It repeats the uninterrupted run
+exactly when the checkpoint was saved at an episode's end (a fresh episode starts after loading)
+and at a multiple of ``--every``. Threads: 1 per process, or with ``--update-threads 2`` a
+second one for the model updates (the same numbers, in less time where a second core is free).
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ import argparse
 import json
 import statistics
 import time
-from dataclasses import fields
+from pathlib import Path
 
 import gymnasium as gym
 import torch
@@ -50,20 +52,21 @@ def config_with(name: str, overrides: list[str]) -> MVCConfig:
 
 def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
         config: MVCConfig, save: str | None = None, update_threads: int = 1,
-        save_buffer: bool = False, resume: str | None = None
+        save_buffer: bool = False, model: MVC | None = None
         ) -> tuple[list[int], list[float], float]:
-    """The evaluation curve of one seed, (steps, mean returns), and its wall time."""
+    """The evaluation curve of one seed, (steps, mean returns), and its wall time; `model` goes
+    on with a loaded run (`resumed`) instead of a new one. Evaluations are at the multiples of
+    `every` and at `steps`."""
     start = time.perf_counter()
-    if resume:
-        model = resumed(f"{resume}/seed_{seed}", env_id, config, steps, update_threads)
-        model.save_replay = save_buffer
-    else:
+    if model is None:
         model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads,
                     save_replay=save_buffer)
+    model.save_replay = save_buffer
     eval_envs = side_by_side(gym.make(env_id), episodes)
     points, curve = [], []
     while model.agent.steps < steps:
-        model.learn(every, reset_num_timesteps=False)
+        upto = min(steps, (model.agent.steps // every + 1) * every)
+        model.learn(upto - model.agent.steps, reset_num_timesteps=False)
         points.append(model.agent.steps)
         curve.append(statistics.mean(evaluate(model.agent, eval_envs, episodes, 0)))
         print(f"  seed {seed} step {model.agent.steps}: {curve[-1]:.1f} "
@@ -73,28 +76,34 @@ def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
     return points, curve, time.perf_counter() - start
 
 
-def resumed(path: str, env_id: str, config: MVCConfig, steps: int, update_threads: int) -> MVC:
-    """The run saved at `path`, to go on exactly to `steps`: refused (SystemExit, naming why)
-    when it was saved without its replay buffer, is of another env, has another config than
-    `config`, or has its `steps` already."""
-    try:
-        model = MVC.load(path, env=gym.make(env_id), update_threads=update_threads)
-    except CheckpointError as error:
-        raise SystemExit(f"--resume: {error}") from None
-    if model.run.env_id != env_id:
-        raise SystemExit(f"--resume: {path} is a run of {model.run.env_id}, not of {env_id}")
-    if not model.save_replay:
-        raise SystemExit(f"--resume: {path} was saved without its replay buffer, so the run "
-                         f"cannot go on as it was (save it with --save-buffer)")
-    differ = [f"{f.name} (run: {getattr(model.agent.config, f.name)!r}, asked: "
-              f"{getattr(config, f.name)!r})" for f in fields(MVCConfig)
-              if getattr(model.agent.config, f.name) != getattr(config, f.name)]
-    if differ:
-        raise SystemExit(f"--resume: {path} was trained with another config: {', '.join(differ)}")
-    if model.agent.steps >= steps:
-        raise SystemExit(f"--resume: {path} has {model.agent.steps} steps already; --steps is "
-                         f"the total to reach, so give more than that")
-    return model
+def resumed(directory: str, seeds: list[int], env_id: str, config: MVCConfig, steps: int,
+            update_threads: int) -> dict[int, MVC]:
+    """Each seed's run saved at directory/seed_N, to go on exactly to `steps`, all checked before
+    any trains. Refused (SystemExit, naming why) when one is missing or foreign, was saved
+    without its replay buffer, is not a training run of `env_id`'s physics, seed and `config`
+    (`MVC.resume_mismatch`), has `steps` already, or stopped at another step than the others."""
+    models = {}
+    for seed in seeds:
+        path = f"{directory}/seed_{seed}"
+        try:
+            model = MVC.load(path, env=gym.make(env_id), update_threads=update_threads)
+        except CheckpointError as error:
+            raise SystemExit(f"--resume: {error}") from None
+        mismatch = model.resume_mismatch(gym.make(env_id), "train", seed, config)
+        if mismatch is not None:
+            raise SystemExit(f"--resume: {path} {mismatch[1]}")
+        if not model.save_replay:
+            raise SystemExit(f"--resume: {path} was saved without its replay buffer, so the run "
+                             f"cannot go on as it was (save it with --save-buffer)")
+        if model.agent.steps >= steps:
+            raise SystemExit(f"--resume: {path} has {model.agent.steps} steps already; --steps "
+                             f"is the total to reach, so give more than that")
+        models[seed] = model
+    at = {seed: model.agent.steps for seed, model in models.items()}
+    if len(set(at.values())) > 1:
+        raise SystemExit("--resume: the runs stopped at different steps, so their curves would "
+                         "not share points: " + ", ".join(f"seed {s} at {n}" for s, n in at.items()))
+    return models
 
 
 def main() -> None:
@@ -118,12 +127,18 @@ def main() -> None:
     args = parser.parse_args()
     if args.save_buffer and not args.save:
         parser.error("--save-buffer keeps the buffer with the checkpoint: give --save DIR as well")
+    if args.every <= 0 or args.steps <= 0:
+        parser.error("--steps and --every must be positive")
+    if args.resume and args.save and Path(args.resume).resolve() == Path(args.save).resolve():
+        parser.error("--save DIR would overwrite the checkpoints --resume reads: give another DIR")
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)
     config = config_with(args.config, args.set)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    models = (resumed(args.resume, seeds, args.env, config, args.steps, args.update_threads)
+              if args.resume else {})
     results = [run(args.env, s, args.steps, args.every, args.episodes, config, args.save,
-                   args.update_threads, args.save_buffer, args.resume) for s in seeds]
+                   args.update_threads, args.save_buffer, models.get(s)) for s in seeds]
     points = results[0][0]
     curves = [c for _, c, _ in results]
     print(f"MVC ({args.config}{' ' + ' '.join(args.set) if args.set else ''}) "

@@ -34,7 +34,7 @@ import signal
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -53,7 +53,7 @@ from mvc_agent.checkpoint import (
     space_to_dict,
 )
 from mvc_agent.config import MVCConfig
-from mvc_envs import same_physics
+from mvc_envs import flatten_xi, same_physics
 from mvc_envs.evaluation import evaluate_policy, side_by_side
 
 TRAIN_STREAM, PLAN_STREAM = 0, 2  # stream 1 is mvc_envs.evaluation.EVAL_STREAM
@@ -91,6 +91,15 @@ def env_xi(env: gym.Env) -> dict[str, Any]:
     """The resolved physics parameters of an `mvc_envs` env, or {} for other envs."""
     xi = getattr(env.unwrapped, "xi", None)
     return dict(xi) if isinstance(xi, dict) else {}
+
+
+def differences(saved: dict[str, Any], given: dict[str, Any]) -> str:
+    """The entries where two flat dicts differ: ``name is saved, not given`` (floats to 6
+    significant digits)."""
+    def num(v: object) -> str:
+        return f"{v:.6g}" if isinstance(v, float) else str(v)
+    return ", ".join(f"{k} is {num(saved.get(k))}, not {num(given.get(k))}"
+                     for k in {**saved, **given} if saved.get(k) != given.get(k))
 
 
 def _check_one_env(env: Any) -> None:
@@ -201,6 +210,27 @@ class MVC:
     def config(self) -> MVCConfig:
         """The agent's hyper-parameters."""
         return self.agent.config
+
+    def resume_mismatch(self, env: gym.Env, phase: str, seed: int | None = None,
+                        config: MVCConfig | None = None) -> tuple[str, str] | None:
+        """Why this loaded run cannot go on as it was on `env`, in `phase` ("train" or
+        "transfer"), with `seed` and `config` (None: not checked): the field that differs
+        ("phase", "env", "physics", "seed" or "config") and what differs, e.g. ("seed", "runs
+        with seed 1, not 7"); None when it can."""
+        run = self.run
+        if self.agent.phase != phase:
+            return "phase", f"is a {self.agent.phase} run, not a {phase} run"
+        if run.env_id != env.spec.id:
+            return "env", f"runs on {run.env_id}, not on {env.spec.id}"
+        if not same_physics(run.xi, env_xi(env)):
+            saved, given = flatten_xi(run.xi), flatten_xi(env_xi(env))
+            return "physics", f"runs with other physics: {differences(saved, given)}"
+        if seed is not None and seed != run.seed:
+            return "seed", f"runs with seed {run.seed}, not {seed}"
+        if config is not None and config != self.config:
+            return "config", ("runs with another config: "
+                              f"{differences(asdict(self.config), asdict(config))}")
+        return None
 
     @property
     def metrics(self) -> list[dict[str, Any]]:
