@@ -85,11 +85,12 @@ def resumed(directory: str, seeds: list[int], env_id: str, config: MVCConfig, st
     models = {}
     for seed in seeds:
         path = f"{directory}/seed_{seed}"
+        env = gym.make(env_id)
         try:
-            model = MVC.load(path, env=gym.make(env_id), update_threads=update_threads)
+            model = MVC.load(path, env=env, update_threads=update_threads)
         except CheckpointError as error:
             raise SystemExit(f"--resume: {error}") from None
-        mismatch = model.resume_mismatch(gym.make(env_id), "train", seed, config)
+        mismatch = model.resume_mismatch(env, "train", seed, config)
         if mismatch is not None:
             raise SystemExit(f"--resume: {path} {mismatch[1]}")
         if not model.save_replay:
