@@ -59,8 +59,7 @@ def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
     `every` and at `steps`."""
     start = time.perf_counter()
     if model is None:
-        model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads,
-                    save_replay=save_buffer)
+        model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads)
     model.save_replay = save_buffer
     eval_envs = side_by_side(gym.make(env_id), episodes)
     points, curve = [], []
