@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import gymnasium as gym
 
 from mvc_envs import suites
@@ -48,6 +51,20 @@ REGISTERED_SUITES = ("table2", "dmc", "shift")
 ``dmc/CheetahRunXi-Hard-v0``, ``HopperXi-GravityHalf-v0``, ``dmc/HopperHopXi-FrictionHalf-v0``)."""
 
 
+@dataclass(frozen=True)
+class BatchedEntry:
+    """The ``vector_entry_point`` of a MuJoCo Xi id: ``gym.make_vec(id, num_envs=N, **kw)`` calls
+    it as ``entry(num_envs=N, **kw)`` (the id's own keywords among ``kw``) for a
+    ``mvc_envs.batched.BatchedXiEnv`` of the base id. It imports the batched env on first use."""
+
+    env_id: str
+
+    def __call__(self, **kwargs: Any) -> Any:
+        from mvc_envs.batched import BatchedXiEnv
+
+        return BatchedXiEnv(self.env_id, **kwargs)
+
+
 def reference_id(env_id: str) -> str:
     """The Gymnasium env an Xi env reproduces at default parameters."""
     return ENVS[env_id][1]
@@ -78,5 +95,6 @@ def _register(new_id: str, env_id: str, kwargs: dict) -> str:
             max_episode_steps=ref and ref.max_episode_steps,
             reward_threshold=ref and ref.reward_threshold,
             kwargs=dict(kwargs),
+            vector_entry_point=None if env_id in DMC_ENVS else BatchedEntry(env_id),
         )
     return new_id

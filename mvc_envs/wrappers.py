@@ -314,15 +314,36 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         The step that moves them returns the new values in ``info["xi"]``: the values of the
         physics from the next step on (this step's transition ran on the values before)."""
         obs, reward, terminated, truncated, info = self.env.step(action)
+        self.tick()
+        return obs, reward, terminated, truncated, self._info(info)
+
+    def tick(self) -> bool:
+        """Count one step of the episode; every ``every_steps`` steps move the schedules on and
+        edit the live model. Return whether they moved (the batched env, which steps the
+        simulation itself, calls this for each sub-env's step)."""
         self._steps += 1
         if self.every_steps and self._steps % self.every_steps == 0:
             self._advance()
             self._apply()
-        return obs, reward, terminated, truncated, self._info(info)
+            return True
+        return False
 
     def _info(self, info: dict) -> dict:
         # An inner wrapper's keys stay beside this one's.
         return {**info, "xi": {**info.get("xi", {}), **self._values}}
+
+
+def scheduled_values(env: gym.Env) -> dict[str, Any] | None:
+    """What the ``ScheduledXi`` wrappers around ``env`` put in a step's ``info["xi"]`` (the
+    inner ones' keys beside the outer ones'), or None where there are none."""
+    layers = []
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, ScheduledXi):
+            layers.append(env._values)
+        env = env.env
+    if not layers:
+        return None
+    return {k: v for values in reversed(layers) for k, v in values.items()}
 
 
 class RandomizedXi(ScheduledXi):
