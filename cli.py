@@ -578,9 +578,9 @@ def eval_(
             model = load_agent(spec, str(model_path), target, seed)
         except Exception as exc:  # a third-party load can fail in any way; say which file
             fail(f"cannot load {checkpoint} as {spec.text}: {' '.join(str(exc).split())}")
-    from mvc_envs.evaluation import side_by_side
+    from mvc_envs.evaluation import evaluation_envs
 
-    returns = evaluate(model, side_by_side(target, episodes), episodes, seed)
+    returns = evaluate(model, evaluation_envs(target, episodes), episodes, seed)
     summary = eval_summary(returns)
     result = {"checkpoint": str(checkpoint), "agent": "mvc" if spec is None else spec.text,
               "env_id": target.spec.id, "xi": env_xi(target), "returns": returns, **summary}

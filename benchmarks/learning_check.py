@@ -38,7 +38,7 @@ from mvc_agent import MVC, MVCConfig, load_config
 from mvc_agent.checkpoint import CheckpointError
 from mvc_agent.loop import evaluate
 from mvc_bench import runtime
-from mvc_envs.evaluation import side_by_side
+from mvc_envs.evaluation import evaluation_envs
 
 
 def config_with(name: str, overrides: list[str]) -> MVCConfig:
@@ -61,7 +61,7 @@ def run(env_id: str, seed: int, steps: int, every: int, episodes: int,
     if model is None:
         model = MVC(gym.make(env_id), seed=seed, config=config, update_threads=update_threads)
     model.save_replay = save_buffer
-    eval_envs = side_by_side(gym.make(env_id), episodes)
+    eval_envs = evaluation_envs(gym.make(env_id), episodes)
     points, curve = [], []
     while model.agent.steps < steps:
         upto = min(steps, (model.agent.steps // every + 1) * every)

@@ -54,7 +54,7 @@ from mvc_agent.checkpoint import (
 )
 from mvc_agent.config import MVCConfig
 from mvc_envs import flatten_xi, same_physics
-from mvc_envs.evaluation import evaluate_policy, side_by_side
+from mvc_envs.evaluation import evaluate_policy, evaluation_envs, side_by_side
 
 TRAIN_STREAM, PLAN_STREAM = 0, 2  # stream 1 is mvc_envs.evaluation.EVAL_STREAM
 
@@ -320,7 +320,7 @@ class MVC:
             request = getattr(self.env.unwrapped, "xi_request", None)
             if request is not None and not same_physics(env_xi(self.env), env_xi(eval_env)):
                 eval_env.unwrapped.set_xi(request)
-        eval_envs = side_by_side(eval_env, eval_episodes) if eval_every > 0 else []
+        eval_envs = evaluation_envs(eval_env, eval_episodes) if eval_every > 0 else []
         self.run.env_id, self.run.xi = env_id_of(self.env), env_xi(self.env)
         if len(self.envs) != self.config.n_envs:  # n_envs changed by a new config
             self._make_envs()
@@ -487,13 +487,14 @@ class MVC:
         self.run.episodes += 1
         self._obs[i] = None
 
-    def _evaluate(self, envs: list[gym.Env], episodes: int) -> None:
+    def _evaluate(self, envs: list[gym.Env] | gym.vector.VectorEnv, episodes: int) -> None:
         returns = evaluate(self.agent, envs, episodes, self.seed)
         self.metrics.append({
             "kind": "eval", "phase": self.agent.phase, "step": self.agent.steps,
             "total_step": self.agent.total_steps, "episode": self.run.episodes,
             "eval_mean": float(np.mean(returns)), "eval_std": float(np.std(returns)),
-            "env_id": env_id_of(envs[0]), "wall_time": round(time.time() - self._start_time, 3),
+            "env_id": env_id_of(envs.envs[0] if isinstance(envs, gym.vector.VectorEnv) else envs[0]),
+            "wall_time": round(time.time() - self._start_time, 3),
         })
 
     def _info(self, target: int) -> StepInfo:

@@ -205,7 +205,8 @@ def policy_of(agent: Agent, seed: int) -> Callable[[np.ndarray], Any]:
 def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
     """Returns of ``episodes`` deterministic episodes by the shared protocol
     (``mvc_envs.evaluation.evaluate_policy``, resets seeded from ``seed`` and the episode index);
-    ``env`` is one env or a list of them (``side_by_side``), whose episodes run side by side
+    ``env`` is one env, a list of them (``side_by_side``) or a vector env (``evaluation_envs``),
+    whose episodes run side by side
     with one policy call per step for all, for every agent alike."""
     from mvc_envs.evaluation import evaluate_policy
 
@@ -239,10 +240,10 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
            ) -> tuple[list[dict[str, Any]], dict[str, float]]:
     """Learn ``steps`` steps on the agent's env, evaluating on a fresh env of ``variant``
     (the shared protocol, seeded with the run's seed: the same episodes at every point)."""
-    from mvc_envs.evaluation import side_by_side
+    from mvc_envs.evaluation import evaluation_envs
 
     cfg = run.config
-    eval_envs = side_by_side(task.make(variant), cfg.eval_episodes)
+    eval_envs = evaluation_envs(task.make(variant), cfg.eval_episodes)
     curve: list[dict[str, Any]] = []
     learn_s = eval_s = 0.0
     done = 0
@@ -269,7 +270,7 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
         _learn(agent, chunk, first=done == 0)
         learn_s += time.perf_counter() - tic
         done += chunk
-    for env in eval_envs:
+    for env in eval_envs if isinstance(eval_envs, list) else [eval_envs]:
         env.close()
     log.close()
     return curve, {"learn_time_s": learn_s, "eval_time_s": eval_s}

@@ -134,7 +134,8 @@ class BatchedXiEnv(VectorEnv):
         **kwargs: Any,
     ) -> None:
         if env_id not in gym.registry:
-            raise ValueError(f"unknown env id {env_id!r}; ids with a batched form: {', '.join(batched_ids())}")
+            raise ValueError(f"unknown env id {env_id!r}; ids with a batched form: "
+                             f"{', '.join(batched_ids())}")
         cls = _entry_class(env_id)
         task_cls = task_of(cls) if isinstance(cls, type) else None
         if task_cls is None:
@@ -483,10 +484,3 @@ def _choose_mode(models: Sequence[mujoco.MjModel], requests: Sequence[str],
     if expandable and dynamic <= set(EXPANDED_FIELDS) and dynamic <= set(LIVE_PARAMS):
         return "expand", fields
     return "models", set()
-
-
-def make_batched(env_id: str, xis: Sequence[Mapping[str, Any]], **kwargs: Any) -> BatchedXiEnv:
-    """A ``BatchedXiEnv`` with one sub-env per xi (``num_envs = len(xis)``)."""
-    if not xis:
-        raise ValueError("make_vec needs at least one xi")
-    return BatchedXiEnv(env_id, len(xis), xis=xis, **kwargs)

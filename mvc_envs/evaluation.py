@@ -36,17 +36,20 @@ def episode_seed(seed: int, index: int) -> int:
     return int(np.random.SeedSequence([int(seed), EVAL_STREAM, int(index)]).generate_state(1)[0])
 
 
-def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env], episodes: int,
-                    seed: int) -> list[float]:
+def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env] | gym.vector.VectorEnv,
+                    episodes: int, seed: int) -> list[float]:
     """Returns of ``episodes`` episodes of ``policy``, episode ``i`` reset with
-    ``episode_seed(seed, i)``; with a sequence of envs, ``len(env)`` episodes run side by side.
+    ``episode_seed(seed, i)``; with a sequence of envs, or a vector env (``evaluation_envs``),
+    that many episodes run side by side.
 
     Raises ``ValueError`` for fewer than one episode or env, and for a policy whose batch of
     actions does not have one row per observation.
     """
-    envs = list(env) if isinstance(env, (list, tuple)) else [env]
     if episodes < 1:
         raise ValueError(f"an evaluation needs at least one episode, got {episodes}")
+    if isinstance(env, gym.vector.VectorEnv):
+        return _evaluate_vector(policy, env, episodes, seed)
+    envs = list(env) if isinstance(env, (list, tuple)) else [env]
     if not envs:
         raise ValueError("an evaluation needs at least one env")
     returns = [0.0] * episodes
@@ -64,10 +67,7 @@ def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env], episodes: 
         start(slot)
     while running:
         slots = sorted(running)
-        actions = np.asarray(policy(np.stack([running[s][1] for s in slots])))
-        if actions.ndim == 0 or len(actions) != len(slots):
-            raise ValueError(f"the policy returned actions of shape {actions.shape} for "
-                             f"{len(slots)} observations; expected one row per observation")
+        actions = _actions_for(policy, np.stack([running[s][1] for s in slots]))
         for slot, action in zip(slots, actions, strict=True):
             episode = running[slot][0]
             obs, reward, terminated, truncated, _ = envs[slot].step(action)
@@ -78,6 +78,74 @@ def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env], episodes: 
             else:
                 running[slot][1] = obs
     return returns
+
+
+def _actions_for(policy: Policy, obs: np.ndarray) -> np.ndarray:
+    actions = np.asarray(policy(obs))
+    if actions.ndim == 0 or len(actions) != len(obs):
+        raise ValueError(f"the policy returned actions of shape {actions.shape} for "
+                         f"{len(obs)} observations; expected one row per observation")
+    return actions
+
+
+def _evaluate_vector(policy: Policy, vec: gym.vector.VectorEnv, episodes: int, seed: int) -> list[float]:
+    """``evaluate_policy`` on the sub-envs of a vector env: each slot runs episodes one after
+    the other, reset (``reset_mask``) with its episode's seed; the policy sees the running slots'
+    observations in slot order, as with a sequence of envs, and idle slots step with zeros."""
+    n = vec.num_envs
+    returns = [0.0] * episodes
+    slot_episode = [-1] * n
+    started = 0
+
+    def start(slots: list[int], obs: np.ndarray | None) -> np.ndarray:
+        nonlocal started
+        seeds: list[int | None] = [None] * n
+        mask = np.zeros(n, dtype=bool)
+        for slot in slots:
+            slot_episode[slot] = -1
+            if started < episodes:
+                seeds[slot], slot_episode[slot], mask[slot] = episode_seed(seed, started), started, True
+                started += 1
+        if not mask.any():
+            return obs
+        fresh, _ = vec.reset(seed=seeds, options={"reset_mask": mask})
+        return fresh if obs is None else np.where(mask.reshape(-1, *[1] * (fresh.ndim - 1)), fresh, obs)
+
+    obs = start(list(range(n)), None)
+    actions = np.zeros(vec.action_space.shape, dtype=vec.single_action_space.dtype)
+    while any(e >= 0 for e in slot_episode):
+        slots = [s for s in range(n) if slot_episode[s] >= 0]
+        actions[:] = 0
+        actions[slots] = _actions_for(policy, obs[slots])
+        obs, rewards, terminated, truncated, _ = vec.step(actions)
+        ended = []
+        for slot in slots:
+            returns[slot_episode[slot]] += float(rewards[slot])
+            if terminated[slot] or truncated[slot]:
+                ended.append(slot)
+        if ended:
+            obs = start(ended, obs)
+    return returns
+
+
+def evaluation_envs(env: gym.Env, n: int) -> gym.vector.VectorEnv | list[gym.Env]:
+    """What `evaluate_policy` runs ``n`` episodes of ``env`` on at once: the batched env of
+    ``env``'s id (``mvc_envs.batched``, one call of ``mujoco.batch`` a step for all episodes)
+    where ``env`` is what ``gym.make`` gave for an id that has one, else `side_by_side`."""
+    n = max(1, min(n, 1 << 16))
+    spec = env.spec
+    if n > 1 and spec is not None and not spec.additional_wrappers:
+        from mvc_envs.registration import BatchedEntry
+
+        if isinstance(spec.vector_entry_point, BatchedEntry) and hasattr(env.unwrapped, "xi"):
+            from mvc_envs.batched import BatchedXiEnv
+
+            vec = BatchedXiEnv(spec.id, n, autoreset_mode="Disabled",
+                               max_episode_steps=spec.max_episode_steps, **spec.kwargs)
+            if all(xi == env.unwrapped.xi for xi in vec.xis):
+                return vec
+            vec.close()
+    return side_by_side(env, n)
 
 
 def side_by_side(env: gym.Env, n: int) -> list[gym.Env]:

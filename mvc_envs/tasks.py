@@ -19,7 +19,6 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-import mujoco
 import numpy as np
 
 from mvc_envs import mujoco_envs as v5

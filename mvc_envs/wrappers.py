@@ -6,7 +6,8 @@
   every_steps=100)`` moves parameters along schedules (the Real-World RL suite's), every
   ``period`` episodes and, for live-editable parameters, every N steps within an episode.
 - ``XiObservation(env)`` appends the resolved xi, divided by its defaults, to the observation.
-- ``make_vec(id, xis=[...])`` builds a ``SyncVectorEnv`` with a different xi per sub-env.
+- ``make_vec(id, xis=[...])`` builds a vector env with a different xi per sub-env (the batched
+  env of ``mvc_envs.batched`` for a MuJoCo id).
 
 Keys of a distribution mapping use the same dotted form as ``mvc train --xi``: ``mass`` for a
 scalar form, ``damping.bthigh`` for one element of a mapping form.
@@ -438,13 +439,22 @@ def _scalar_entries(xi: Mapping[str, Any]) -> dict[str, float]:
     return flat
 
 
-def make_vec(env_id: str, xis: Sequence[Mapping[str, Any]], **kwargs: Any) -> gym.vector.SyncVectorEnv:
-    """A ``SyncVectorEnv`` with one sub-env per xi (``gym.make(env_id, **xi, **kwargs)``).
+def make_vec(env_id: str, xis: Sequence[Mapping[str, Any]], **kwargs: Any) -> gym.vector.VectorEnv:
+    """A vector env with one sub-env per xi, sub-env i being ``gym.make(env_id, **kwargs, **xi)``.
 
-    Every xi is checked before the vector env is returned: a bad one raises ``ValueError``.
+    A MuJoCo Xi id gives its batched form (``mvc_envs.batched.BatchedXiEnv``, all sub-envs
+    stepped by ``mujoco.batch``; ``kwargs`` may then also hold its ``num_threads``, ``randomize``,
+    ...); a dm_control id a ``SyncVectorEnv``. Every xi is checked before the vector env is
+    returned: a bad one raises ``ValueError``.
     """
     if not xis:
         raise ValueError("make_vec needs at least one xi")
+    from mvc_envs.registration import BatchedEntry
+
+    if isinstance(gym.spec(env_id).vector_entry_point, BatchedEntry):
+        from mvc_envs.batched import BatchedXiEnv
+
+        return BatchedXiEnv(env_id, len(xis), xis=xis, **kwargs)
     return gym.vector.SyncVectorEnv(
         [lambda xi=dict(xi): gym.make(env_id, **{**kwargs, **xi}) for xi in xis]
     )
