@@ -50,7 +50,7 @@ from mujoco import batch as mjbatch
 
 from mvc_envs.physics import LIVE_PARAMS
 from mvc_envs.registration import BatchedEntry
-from mvc_envs.tasks import Fields, Task, task_of
+from mvc_envs.tasks import Fields, PerEnv, Task, task_of
 from mvc_envs.wrappers import RandomizedXi, ScheduledXi, scheduled_values
 
 EXPANDED_FIELDS = {"gravity": ("opt.gravity",), "damping": ("dof_damping",),
@@ -208,7 +208,8 @@ class BatchedXiEnv(VectorEnv):
                 rows[i] = _field(model, name)
         self._models = models
         self._versions = [e.unwrapped.xi_version for e in self.envs]
-        self._masses = np.stack([m.body_mass for m in models])
+        self._per = PerEnv(np.stack([m.body_mass for m in models]),
+                           np.stack([e.unwrapped.init_qpos for e in self.envs]))
         self._f = Fields(self._batch)
         self._task: Task = task_cls(first)
         for name in self._task.derived:
@@ -254,7 +255,8 @@ class BatchedXiEnv(VectorEnv):
             elif self.physics_mode == "models":
                 rebind = True
             self._models[i] = model
-            self._masses[i] = model.body_mass
+            self._per.body_mass[i] = model.body_mass
+            self._per.init_qpos[i] = env.init_qpos
         if rebind:  # the batch reads caller models afresh only when they are set again
             self._batch.set_models(self._models)
 
@@ -328,7 +330,7 @@ class BatchedXiEnv(VectorEnv):
             f.ctrl[:] = controls
         else:
             f.ctrl[ids] = controls[ids]
-        before = task.before(f, self._masses)
+        before = task.before(f, self._per)
         counts = self._batch.warning[:, self._unstable_rows, 1].sum(axis=1)
         failed = np.zeros(n, dtype=bool)
         if all_step or len(ids):
@@ -339,7 +341,7 @@ class BatchedXiEnv(VectorEnv):
                 self._warn(exc.ids, f"MuJoCo raised: {batch.error(int(exc.ids[0]))}")
         if self._contact_forces:
             self._post_constraint(np.flatnonzero(stepping & ~failed).tolist())
-        out = task.step(f, before, actions, self._masses)
+        out = task.step(f, before, actions, self._per)
         obs = np.asarray(out.obs, dtype=self.single_observation_space.dtype).copy()
         rewards = np.array(out.reward, dtype=np.float64)
         terminated = (np.zeros(n, dtype=bool) if out.terminated is None
@@ -377,6 +379,7 @@ class BatchedXiEnv(VectorEnv):
             rows = np.flatnonzero(ended).tolist()
             finals = {i: _row(infos, i) for i in rows}
             for i in rows:
+                _clear_row(infos, i)  # the step's info moves to final_info, as SyncVectorEnv's
                 infos = self._add_info(infos, {"final_obs": obs[i].copy(), "final_info": finals[i]}, i)
                 obs[i], info = self.envs[i].reset()
                 infos = self._add_info(infos, info, i)
@@ -456,6 +459,17 @@ def _row(infos: dict[str, Any], i: int) -> dict[str, Any]:
     """Sub-env ``i``'s info out of vector infos (the keys its mask marks)."""
     return {k: _row(v, i) if isinstance(v, dict) else v[i] for k, v in infos.items()
             if not k.startswith("_") and infos[f"_{k}"][i]}
+
+
+def _clear_row(infos: dict[str, Any], i: int) -> None:
+    """Take sub-env ``i`` out of vector infos: its masks False, its values zero."""
+    for key, value in infos.items():
+        if key.startswith("_"):
+            value[i] = False
+        elif isinstance(value, dict):
+            _clear_row(value, i)
+        else:
+            value[i] = None if value.dtype == object else 0
 
 
 def _has_limit(env: gym.Env) -> bool:

@@ -112,11 +112,12 @@ def _evaluate_vector(policy: Policy, vec: gym.vector.VectorEnv, episodes: int, s
         return fresh if obs is None else np.where(mask.reshape(-1, *[1] * (fresh.ndim - 1)), fresh, obs)
 
     obs = start(list(range(n)), None)
-    actions = np.zeros(vec.action_space.shape, dtype=vec.single_action_space.dtype)
     while any(e >= 0 for e in slot_episode):
         slots = [s for s in range(n) if slot_episode[s] >= 0]
-        actions[:] = 0
-        actions[slots] = _actions_for(policy, obs[slots])
+        chosen = _actions_for(policy, obs[slots])
+        # The policy's own dtype, as a single env is given it.
+        actions = np.zeros((n, *chosen.shape[1:]), dtype=chosen.dtype)
+        actions[slots] = chosen
         obs, rewards, terminated, truncated, _ = vec.step(actions)
         ended = []
         for slot in slots:

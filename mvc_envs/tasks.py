@@ -38,6 +38,16 @@ class Fields:
 
 
 @dataclass
+class PerEnv:
+    """What differs between the sub-envs' models that a task reads, one row each."""
+
+    body_mass: np.ndarray
+    """(n, nbody): each model's ``body_mass``."""
+    init_qpos: np.ndarray
+    """(n, nq): each single env's ``init_qpos`` (a length edit lifts the robot)."""
+
+
+@dataclass
 class Step:
     """What a task gives for one step of every row."""
 
@@ -77,16 +87,15 @@ class Task:
         self.env = env
         self.dt = env.dt
 
-    def before(self, f: Fields, masses: np.ndarray) -> Any:
-        """What the step needs from the state before the simulation (positions); ``masses`` is
-        each row's ``body_mass``."""
+    def before(self, f: Fields, per: PerEnv) -> Any:
+        """What the step needs from the state before the simulation (positions)."""
         return None
 
     def controls(self, action: np.ndarray) -> np.ndarray:
         """The controls an action sets (v5's ``do_simulation`` writes the action as it is)."""
         return action
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         raise NotImplementedError
 
     def ctrl_cost(self, action: np.ndarray) -> np.ndarray:
@@ -99,7 +108,7 @@ class Forward(Task):
     clip_velocity: ClassVar[bool] = False
     healthy: ClassVar[bool] = False
 
-    def before(self, f: Fields, masses: np.ndarray) -> np.ndarray:
+    def before(self, f: Fields, per: PerEnv) -> np.ndarray:
         return f.qpos[:, 0].copy()
 
     def observe(self, f: Fields) -> np.ndarray:
@@ -119,7 +128,7 @@ class Forward(Task):
             ok &= np.all((low < state) & (state < high), axis=1)
         return ok
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env = self.env
         x_after = f.qpos[:, 0].copy()
         x_velocity = (x_after - before) / self.dt
@@ -133,7 +142,7 @@ class Forward(Task):
             survive = healthy * env._healthy_reward
             reward = (forward + survive) - ctrl
             terminated = ~healthy & bool(env._terminate_when_unhealthy)
-            info["z_distance_from_origin"] = f.qpos[:, 1] - env.init_qpos[1]
+            info["z_distance_from_origin"] = f.qpos[:, 1] - per.init_qpos[:, 1]
             info.update(x_velocity=x_velocity, reward_forward=forward, reward_ctrl=-ctrl,
                         reward_survive=survive)
         else:
@@ -156,10 +165,10 @@ class Walker2d(Hopper):
 
 
 class Swimmer(Task):
-    def before(self, f: Fields, masses: np.ndarray) -> np.ndarray:
+    def before(self, f: Fields, per: PerEnv) -> np.ndarray:
         return f.qpos[:, 0:2].copy()
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env = self.env
         xy_after = f.qpos[:, 0:2].copy()
         xy_velocity = (xy_after - before) / self.dt
@@ -181,10 +190,10 @@ class Ant(Task):
         super().__init__(env)
         self.main_body = env.data.body(env._main_body).id
 
-    def before(self, f: Fields, masses: np.ndarray) -> np.ndarray:
+    def before(self, f: Fields, per: PerEnv) -> np.ndarray:
         return f.xpos[:, self.main_body, :2].copy()
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env, qpos, qvel = self.env, f.qpos, f.qvel
         xy_velocity = (f.xpos[:, self.main_body, :2].copy() - before) / self.dt
         low, high = env._contact_force_range
@@ -230,17 +239,17 @@ class Humanoid(Task):
         return np.concatenate(parts, axis=1)
 
     @staticmethod
-    def mass_center(f: Fields, masses: np.ndarray) -> np.ndarray:
-        """Gymnasium's ``mass_center`` of every row (``masses``: each row's ``body_mass``)."""
-        mass = masses[:, :, None]
-        return (np.sum(mass * f.xipos, axis=1) / np.sum(masses, axis=1)[:, None])[:, 0:2].copy()
+    def mass_center(f: Fields, per: PerEnv) -> np.ndarray:
+        """Gymnasium's ``mass_center`` of every row."""
+        masses = per.body_mass
+        return (np.sum(masses[:, :, None] * f.xipos, axis=1) / np.sum(masses, axis=1)[:, None])[:, 0:2].copy()
 
-    def before(self, f: Fields, masses: np.ndarray) -> np.ndarray:
-        return self.mass_center(f, masses)
+    def before(self, f: Fields, per: PerEnv) -> np.ndarray:
+        return self.mass_center(f, per)
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env, qpos = self.env, f.qpos
-        xy_velocity = (self.mass_center(f, masses) - before) / self.dt
+        xy_velocity = (self.mass_center(f, per) - before) / self.dt
         obs = self.observe(f)
         min_z, max_z = env._healthy_z_range
         healthy = (min_z < qpos[:, 2]) & (qpos[:, 2] < max_z)
@@ -259,10 +268,10 @@ class Humanoid(Task):
 
 
 class HumanoidStandup(Humanoid):
-    def before(self, f: Fields, masses: np.ndarray) -> None:
+    def before(self, f: Fields, per: PerEnv) -> None:
         return None
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env, qpos = self.env, f.qpos
         pos_after = qpos[:, 2].copy()
         uph = (pos_after - 0) / env.model.opt.timestep
@@ -271,7 +280,7 @@ class HumanoidStandup(Humanoid):
         impact = np.clip(env._impact_cost_weight * _squares(f.cfrc_ext), low, high)
         reward = uph - ctrl - impact + 1
         info = {"x_position": qpos[:, 0].copy(), "y_position": qpos[:, 1].copy(),
-                "z_distance_from_origin": qpos[:, 2] - env.init_qpos[2],
+                "z_distance_from_origin": qpos[:, 2] - per.init_qpos[:, 2],
                 "tendon_length": f.ten_length.copy(), "tendon_velocity": f.ten_velocity.copy(),
                 "reward_linup": uph, "reward_quadctrl": -ctrl, "reward_impact": -impact}
         return Step(self.observe(f), reward, None, info)
@@ -284,7 +293,7 @@ class Reacher(Task):
         super().__init__(env)
         self.fingertip, self.target = env.data.body("fingertip").id, env.data.body("target").id
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env, qpos = self.env, f.qpos
         vec = f.xpos[:, self.fingertip] - f.xpos[:, self.target]
         reward_dist = -_norms(vec) * env._reward_dist_weight
@@ -303,7 +312,7 @@ class Pusher(Task):
         super().__init__(env)
         self.tips, self.object, self.goal = (env.data.body(b).id for b in ("tips_arm", "object", "goal"))
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env, xpos = self.env, f.xpos
         tips, obj, goal = xpos[:, self.tips], xpos[:, self.object], xpos[:, self.goal]
         reward_near = -_norms(obj - tips) * env._reward_near_weight
@@ -315,7 +324,7 @@ class Pusher(Task):
 
 
 class InvertedPendulum(Task):
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         obs = np.concatenate([f.qpos, f.qvel], axis=1)
         terminated = ~np.isfinite(obs).all(axis=1) | (np.abs(obs[:, 1]) > 0.2)
         reward = (~terminated).astype(np.int64)
@@ -325,7 +334,7 @@ class InvertedPendulum(Task):
 class InvertedDoublePendulum(Task):
     derived = ("site_xpos", "qfrc_constraint")
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env, qpos, qvel = self.env, f.qpos, f.qvel
         x, y = f.site_xpos[:, 0, 0].copy(), f.site_xpos[:, 0, 2].copy()
         obs = np.concatenate([qpos[:, :1], np.sin(qpos[:, 1:]), np.cos(qpos[:, 1:]),
@@ -343,14 +352,14 @@ class InvertedDoublePendulum(Task):
 class Pendulum(Task):
     """``PendulumXi-v0``: Pendulum-v1's reward and speed clip, in Python floats as its step."""
 
-    def before(self, f: Fields, masses: np.ndarray) -> tuple[list[float], list[float]]:
+    def before(self, f: Fields, per: PerEnv) -> tuple[list[float], list[float]]:
         return f.qpos[:, 0].tolist(), f.qvel[:, 0].tolist()
 
     def controls(self, action: np.ndarray) -> np.ndarray:
         high = self.env.max_torque
         return np.array([min(max(u, -high), high) for u in action[:, 0].tolist()])[:, None]
 
-    def step(self, f: Fields, before: Any, action: np.ndarray, masses: np.ndarray) -> Step:
+    def step(self, f: Fields, before: Any, action: np.ndarray, per: PerEnv) -> Step:
         env = self.env
         thetas, dots = before
         us = f.ctrl[:, 0].tolist()
