@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import warnings
 from typing import Any, ClassVar
 
 import mujoco
@@ -25,8 +26,10 @@ from mvc_envs.physics import (
     body_volume,
     build_model,
     can_edit_live,
+    instability_count,
     model_facts,
     read_xi,
+    unstable_message,
 )
 from mvc_envs.xi import PARAMETERS, PhysicsSchema, normalize_request
 
@@ -188,6 +191,19 @@ class XiEnv(XiParameters):
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
         model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
         return model, mujoco.MjData(model)
+
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        """The step of the env this mixin extends; where MuJoCo's instability warnings rose in it,
+        ``truncated`` is True and ``info["physics_unstable"]`` too, and Python warns once."""
+        before = instability_count(self.data)
+        obs, reward, terminated, truncated, info = super().step(action)
+        if instability_count(self.data) > before:
+            truncated = True
+            info["physics_unstable"] = True
+            if not getattr(self, "_warned_unstable", False):
+                self._warned_unstable = True
+                warnings.warn(unstable_message(self.env_id), RuntimeWarning, stacklevel=2)
+        return obs, reward, terminated, truncated, info
 
     def set_xi(self, request: dict[str, Any]) -> None:
         """Rebuild the model from a new request (all of it; unnamed parameters return to default).

@@ -28,8 +28,9 @@ simulation then runs on its sub-env's own compiled model (``Batch.set_models``).
 in its own order), so it goes through the sub-env's model instead.
 
 A sub-env whose simulation goes unstable (MuJoCo's warnings of a bad ``qpos``, ``qvel`` or
-``qacc`` rise in a step, or MuJoCo raises) is truncated with ``info["physics_unstable"]``, and a
-``RuntimeWarning`` names it once; the other sub-envs go on.
+``qacc`` rise in a step, or MuJoCo raises) is truncated with ``info["physics_unstable"]``, as its
+single env's step is (``XiEnv.step``), and a ``RuntimeWarning`` names it once; the other
+sub-envs go on.
 
 The dm_control ids have no batched form: their tasks run Python per env.
 """
@@ -48,7 +49,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from mujoco import batch as mjbatch
 
-from mvc_envs.physics import LIVE_PARAMS
+from mvc_envs.physics import LIVE_PARAMS, UNSTABLE_WARNINGS, unstable_message
 from mvc_envs.registration import BatchedEntry
 from mvc_envs.tasks import Fields, PerEnv, Task, task_of
 from mvc_envs.wrappers import RandomizedXi, ScheduledXi, scheduled_values
@@ -56,10 +57,6 @@ from mvc_envs.wrappers import RandomizedXi, ScheduledXi, scheduled_values
 EXPANDED_FIELDS = {"gravity": ("opt.gravity",), "damping": ("dof_damping",),
                    "friction": ("geom_friction",)}
 """Live parameters whose edits write only fields that a batch holds per simulation."""
-
-UNSTABLE = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
-            mujoco.mjtWarning.mjWARN_BADQACC)
-"""The warnings of a simulation gone unstable (MuJoCo then resets it inside the step)."""
 
 _INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 
@@ -220,7 +217,7 @@ class BatchedXiEnv(VectorEnv):
             self._f.cfrc_ext = np.zeros((num_envs, *self._scratch.cfrc_ext.shape))
         self._frame_skip = first.frame_skip
         self._state = np.zeros(mujoco.mj_stateSize(models[0], _INTEGRATION))
-        self._unstable_rows = [int(w) for w in UNSTABLE]
+        self._unstable_rows = [int(w) for w in UNSTABLE_WARNINGS]
         self._warned: set[int] = set()
         self._scheduled = any(isinstance(e, ScheduledXi) for e in self.envs)
         self._ticking = bool(schedules) and every_steps is not None
@@ -336,9 +333,9 @@ class BatchedXiEnv(VectorEnv):
         if all_step or len(ids):
             try:
                 batch.step(ids, nstep=self._frame_skip)
-            except mjbatch.SimulationError as exc:
+            except mjbatch.SimulationError as exc:  # those kept their state; the others ran
                 failed[exc.ids] = True
-                self._warn(exc.ids, f"MuJoCo raised: {batch.error(int(exc.ids[0]))}")
+                self._warn(exc.ids, f"; MuJoCo raised: {batch.error(int(exc.ids[0]))}")
         if self._contact_forces:
             self._post_constraint(np.flatnonzero(stepping & ~failed).tolist())
         out = task.step(f, before, actions, self._per)
@@ -355,11 +352,10 @@ class BatchedXiEnv(VectorEnv):
         infos: dict[str, Any] = {}
         if stepping.any():
             infos = self._step_infos(out.info, stepping)
-        if unstable.any():
+        if unstable.any():  # as each single env reports it (XiEnv.step)
             truncated |= unstable
             infos["physics_unstable"], infos["_physics_unstable"] = unstable.copy(), unstable.copy()
-            self._warn(np.flatnonzero(unstable & ~failed), "MuJoCo's warnings of a bad qpos, qvel "
-                       "or qacc rose in this step (it resets such a simulation)")
+            self._warn(np.flatnonzero(unstable & ~failed))
         if self._ticking:
             moved = [i for i in np.flatnonzero(stepping).tolist() if self.envs[i].tick()]
             if moved:
@@ -429,12 +425,12 @@ class BatchedXiEnv(VectorEnv):
         infos["xi"], infos["_xi"] = xi, stepping.copy()
         return infos
 
-    def _warn(self, rows: Any, why: str) -> None:
+    def _warn(self, rows: Any, why: str = "") -> None:
         new = [int(i) for i in rows if int(i) not in self._warned]
         if new:
             self._warned.update(new)
-            warnings.warn(f"{self.env_id}: sub-env(s) {new} went unstable ({why}); truncated, with "
-                          "info['physics_unstable']", RuntimeWarning, stacklevel=3)
+            warnings.warn(unstable_message(self.env_id, f" sub-env(s) {new}") + why, RuntimeWarning,
+                          stacklevel=3)
 
     def render(self) -> tuple[Any, ...] | None:
         """The frames of the sub-envs ``render_envs``, each rendered by its single env at the

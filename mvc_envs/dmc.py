@@ -33,6 +33,7 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from mvc_envs.base import XiParameters
+from mvc_envs.physics import unstable_message
 from mvc_envs.xi import PhysicsSchema
 
 try:
@@ -191,16 +192,35 @@ class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
         return (_flatten(obs) if self.flatten_observation else obs), info
 
     def step(self, action: np.ndarray) -> tuple[Any, float, bool, bool, dict[str, Any]]:
-        """One control step of the task, as Shimmy's step, with the observation flattened."""
-        if not self.flatten_observation:
-            return super().step(action)
-        timestep = self._env.step(action)
+        """One control step of the task, as Shimmy's step, with the observation flattened.
+
+        Where the simulation goes unstable (dm_control raises ``PhysicsError``: MuJoCo's warnings
+        of a bad qpos, qvel or qacc rose), the step is truncated with the observation and reward
+        of the state MuJoCo left, ``info["physics_unstable"]`` is True, and Python warns once."""
+        from dm_control.rl.control import PhysicsError
+
+        try:
+            if not self.flatten_observation:
+                return super().step(action)
+            timestep = self._env.step(action)
+        except PhysicsError:
+            return self._unstable_step()
         # Shimmy's conversion of all but the observation: its copy of the observation dict costs
         # more than flattening it, and the Box is all that is returned.
         _, reward, terminated, truncated, info = dm_env_step2gym_step(timestep._replace(observation=()))
         if self.render_mode == "human":
             self.viewer.render(self.render_mode)
         return _flatten(timestep.observation), reward, terminated, truncated, info
+
+    def _unstable_step(self) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        if not getattr(self, "_warned_unstable", False):
+            self._warned_unstable = True
+            warnings.warn(unstable_message(self.env_id), RuntimeWarning, stacklevel=3)
+        env = self._env
+        observation = env.task.get_observation(env.physics)
+        reward = float(env.task.get_reward(env.physics) or 0.0)
+        obs = _flatten(observation) if self.flatten_observation else dict(observation)
+        return obs, reward, False, True, {"physics_unstable": True}
 
     def render(self) -> np.ndarray | None:
         """Shimmy's render (``physics.render`` with ``render_kwargs``), with a hint where GL is missing."""

@@ -25,69 +25,12 @@ def angle_normalize(x: float) -> float:
     return ((x + math.pi) % (2 * math.pi)) - math.pi
 
 
-class PendulumXiEnv(XiEnv, MujocoEnv, utils.EzPickle):
-    """``Pendulum-v1`` with settable physics (``PendulumXi-v0``).
-
-    A uniform rod of mass ``m`` and length ``l`` swings on a hinge at one end; theta = 0 is
-    upright. The dynamics equal classic Pendulum's, theta'' = 3 g / (2 l) sin(theta) +
-    3 u / (m l^2), integrated by MuJoCo's semi-implicit Euler with dt = 0.05, then the speed limit
-    |theta_dot| <= 8 is applied as Pendulum-v1 applies it (the position update uses the clipped
-    speed). Observation, reward, reset distribution and the 200-step limit are those of
-    ``Pendulum-v1``.
-
-    ## Action space
-    ``Box(-2.0, 2.0, (1,), float32)``: the torque at the hinge, N*m (clipped to the range).
-
-    ## Observation space
-    ``Box([-1, -1, -8], [1, 1, 8], (3,), float32)``: cos(theta), sin(theta), theta_dot.
-
-    ## Reward
-    ``-(theta^2 + 0.1 theta_dot^2 + 0.001 u^2)``, theta normalised to [-pi, pi), before the step.
-
-    ## Starting state
-    theta ~ U(-pi, pi), theta_dot ~ U(-1, 1); ``options={"x_init": ..., "y_init": ...}`` changes
-    the bounds, as in ``Pendulum-v1``.
-
-    ## Episode end
-    Never terminates; truncated after 200 steps (the ``TimeLimit`` added by ``gym.make``).
-
-    ## Arguments
-    | Parameter     | Default | Meaning                                                     |
-    |---------------|---------|-------------------------------------------------------------|
-    | `gravity`     | -10     | z-component of gravity, m/s^2 (Pendulum-v1's ``g=10``); or a 3-vector |
-    | `mass`        | 1       | mass of the rod, kg (mapping key: ``rod``)                  |
-    | `length`      | 1       | length of the rod, m (mapping key: ``rod``)                 |
-    | `damping`     | 0       | hinge damping, N*m*s/rad (mapping key: ``hinge``); Pendulum-v1 has none |
-    | `render_mode` | None    | ``"human"``, ``"rgb_array"`` or ``"depth_array"``           |
-    | `width`, `height` | 480 | render size, pixels                                         |
-    """
+class PendulumTask(MujocoEnv, utils.EzPickle):
+    """Pendulum-v1's task on a MuJoCo model of the rod: step, reward, observation, reset."""
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 20}
-    env_id = "PendulumXi-v0"
-    physics = PhysicsSchema(
-        params=("gravity", "mass", "length", "damping"),
-        mass_bodies=("rod",),
-        links={"rod": "rod"},
-        damping_joints=("hinge",),
-        scalar_doc={
-            "gravity": "z-component of gravity (Pendulum-v1's g=10 is -10)",
-            "mass": "mass of the rod",
-            "length": "length of the rod",
-            "damping": "damping of the hinge (Pendulum-v1 has none)",
-        },
-    )
     max_speed = 8.0
     max_torque = 2.0
-
-    def fixed_keywords(self) -> dict[str, Any]:
-        """The model file, one MuJoCo step per env step, the observation space, the camera."""
-        high = np.array([1.0, 1.0, self.max_speed], dtype=np.float32)
-        return {
-            "model_path": MODEL_PATH,
-            "frame_skip": 1,
-            "observation_space": spaces.Box(low=-high, high=high, dtype=np.float32),
-            "default_camera_config": {"distance": 5.0, "elevation": 0.0, "azimuth": 90.0},
-        }
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         """Apply a torque for one 0.05 s step."""
@@ -125,3 +68,65 @@ class PendulumXiEnv(XiEnv, MujocoEnv, utils.EzPickle):
             float(options.get("y_init", DEFAULT_Y)),
         )
         return super().reset(seed=seed, options=options)
+
+
+class PendulumXiEnv(XiEnv, PendulumTask):
+    """``Pendulum-v1`` with settable physics (``PendulumXi-v0``).
+
+    A uniform rod of mass ``m`` and length ``l`` swings on a hinge at one end; theta = 0 is
+    upright. The dynamics equal classic Pendulum's, theta'' = 3 g / (2 l) sin(theta) +
+    3 u / (m l^2), integrated by MuJoCo's semi-implicit Euler with dt = 0.05, then the speed limit
+    |theta_dot| <= 8 is applied as Pendulum-v1 applies it (the position update uses the clipped
+    speed). Observation, reward, reset distribution and the 200-step limit are those of
+    ``Pendulum-v1``.
+
+    ## Action space
+    ``Box(-2.0, 2.0, (1,), float32)``: the torque at the hinge, N*m (clipped to the range).
+
+    ## Observation space
+    ``Box([-1, -1, -8], [1, 1, 8], (3,), float32)``: cos(theta), sin(theta), theta_dot.
+
+    ## Reward
+    ``-(theta^2 + 0.1 theta_dot^2 + 0.001 u^2)``, theta normalised to [-pi, pi), before the step.
+
+    ## Starting state
+    theta ~ U(-pi, pi), theta_dot ~ U(-1, 1); ``options={"x_init": ..., "y_init": ...}`` changes
+    the bounds, as in ``Pendulum-v1``.
+
+    ## Episode end
+    Never terminates; truncated after 200 steps (the ``TimeLimit`` added by ``gym.make``).
+
+    ## Arguments
+    | Parameter     | Default | Meaning                                                     |
+    |---------------|---------|-------------------------------------------------------------|
+    | `gravity`     | -10     | z-component of gravity, m/s^2 (Pendulum-v1's ``g=10``); or a 3-vector |
+    | `mass`        | 1       | mass of the rod, kg (mapping key: ``rod``)                  |
+    | `length`      | 1       | length of the rod, m (mapping key: ``rod``)                 |
+    | `damping`     | 0       | hinge damping, N*m*s/rad (mapping key: ``hinge``); Pendulum-v1 has none |
+    | `render_mode` | None    | ``"human"``, ``"rgb_array"`` or ``"depth_array"``           |
+    | `width`, `height` | 480 | render size, pixels                                         |
+    """
+
+    env_id = "PendulumXi-v0"
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "length", "damping"),
+        mass_bodies=("rod",),
+        links={"rod": "rod"},
+        damping_joints=("hinge",),
+        scalar_doc={
+            "gravity": "z-component of gravity (Pendulum-v1's g=10 is -10)",
+            "mass": "mass of the rod",
+            "length": "length of the rod",
+            "damping": "damping of the hinge (Pendulum-v1 has none)",
+        },
+    )
+
+    def fixed_keywords(self) -> dict[str, Any]:
+        """The model file, one MuJoCo step per env step, the observation space, the camera."""
+        high = np.array([1.0, 1.0, self.max_speed], dtype=np.float32)
+        return {
+            "model_path": MODEL_PATH,
+            "frame_skip": 1,
+            "observation_space": spaces.Box(low=-high, high=high, dtype=np.float32),
+            "default_camera_config": {"distance": 5.0, "elevation": 0.0, "azimuth": 90.0},
+        }

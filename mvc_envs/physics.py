@@ -337,6 +337,25 @@ def fold_total_mass(spec: mujoco.MjSpec, scale: float) -> None:
             geom.mass = geom.mass * scale
 
 
+UNSTABLE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+                     mujoco.mjtWarning.mjWARN_BADQACC)
+"""MuJoCo's warnings of a simulation gone unstable (it then resets the state inside the step)."""
+
+
+def instability_count(data: Any) -> int:
+    """How many times ``data``'s simulation went unstable (``UNSTABLE_WARNINGS``) so far."""
+    warning = data.warning
+    return sum(int(warning[w].number) for w in UNSTABLE_WARNINGS)
+
+
+def unstable_message(env: str, where: str = "") -> str:
+    """The warning an env gives, once, when its simulation goes unstable."""
+    return (f"{env}{where}: the simulation went unstable (MuJoCo found a NaN, Inf or huge value in "
+            "qpos, qvel or qacc and reset the state); the step is truncated, with "
+            "info['physics_unstable'] = True. Physics this extreme is outside what the model can "
+            "simulate at its timestep")
+
+
 # --- the one path: request -> model --------------------------------------------------------------
 
 

@@ -52,7 +52,7 @@ def assert_same_infos(mine: dict, theirs: dict, where: str) -> None:
 
 
 def assert_same_run(env_id: str, xis: list[dict], steps: int, threads: int, wrap=None,
-                    seed: int = 3, mode: str | None = None, **kwargs) -> tuple[BatchedXiEnv, int]:
+                    seed: int | list = 3, mode: str | None = None, **kwargs) -> tuple[BatchedXiEnv, int]:
     """Step the batched env and a SyncVectorEnv of the single envs with the same random actions;
     every output equal. Returns the batched env and how many episodes ended."""
     extra = {"autoreset_mode": AutoresetMode(mode)} if mode else {}
@@ -208,27 +208,18 @@ def test_bad_input_is_refused_with_the_reason(call, message):
         call()
 
 
-def test_an_unstable_sub_env_is_truncated_and_the_others_go_on():
+def test_an_unstable_sub_env_is_truncated_as_its_single_env_and_the_others_go_on():
     xis = [{}, {"gravity": -1e6}, {}]
-    vec = BatchedXiEnv("HalfCheetahXi-v0", 3, xis=xis, num_threads=2)
-    singles = [gym.make("HalfCheetahXi-v0", **xi) for xi in xis]
-    obs, _ = vec.reset(seed=[5, 0, 6])
-    for env, seed in zip(singles, [5, 0, 6], strict=True):
-        env.reset(seed=seed)
-    rng = np.random.default_rng(0)
-    with pytest.warns(RuntimeWarning, match=r"sub-env\(s\) \[1\] went unstable"):
-        for _ in range(20):
-            actions = rng.uniform(-1, 1, (3, 6)).astype(np.float32)
-            obs, rewards, terminated, truncated, info = vec.step(actions)
-            for i in (0, 2):
-                ref = singles[i].step(actions[i])
-                np.testing.assert_array_equal(obs[i], ref[0])
-                assert rewards[i] == ref[1]
-            if truncated[1]:
-                break
-    assert truncated.tolist() == [False, True, False] and not terminated.any()
-    assert info["physics_unstable"].tolist() == [False, True, False]
-    assert info["_physics_unstable"].tolist() == [False, True, False]
+    with pytest.warns(RuntimeWarning, match=r"sub-env\(s\) \[1\]: the simulation went unstable"):
+        vec, _ = assert_same_run("HalfCheetahXi-v0", xis, 30, threads=2, seed=[5, 0, 6])
+    assert vec._autoreset.tolist() == [False, False, False]  # ended, then reset by NEXT_STEP
+    # The single env truncates too, says why, and warns once (XiEnv.step).
+    env = gym.make("HalfCheetahXi-v0", gravity=-1e6)
+    env.reset(seed=0)
+    with pytest.warns(RuntimeWarning, match="HalfCheetahXi-v0: the simulation went unstable") as caught:
+        steps = [env.step(np.full(6, 0.5, np.float32)) for _ in range(3)]
+    assert len(caught) == 1
+    assert steps[0][3] is True and steps[0][4]["physics_unstable"] is True
 
 
 def test_sb3_agents_train_on_the_view_as_on_dummyvecenv():

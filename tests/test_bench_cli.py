@@ -10,9 +10,9 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
-from cli import app
 from mvc_bench import store
 from mvc_bench.report import summarize, summarize_source
+from mvc_cli import app
 
 runner = CliRunner()
 TINY = "test_bench_agents:make_tiny_agent"

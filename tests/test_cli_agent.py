@@ -12,8 +12,8 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
-from cli import app
 from mvc_agent.checkpoint import read_manifest
+from mvc_cli import app
 
 runner = CliRunner()
 torch.set_num_threads(1)
@@ -286,7 +286,7 @@ def test_resume_goes_on_with_the_runs_own_seed_config_and_target(source, tiny, t
 
 def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "cli", "train", "PendulumXi-v0", "--steps", "100000",
+    cmd = [sys.executable, "-m", "mvc_cli", "train", "PendulumXi-v0", "--steps", "100000",
            "--config", str(tiny), "--out", str(out), "--eval-every", "-1", "--eval-episodes", "1"]
     env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -311,7 +311,7 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
 
 def test_ctrl_c_in_the_demo_saves_nothing_of_the_unfinished_phase(tmp_path, tiny):
     out = tmp_path / "demo"
-    cmd = [sys.executable, "-m", "cli", "demo", "--steps", "100000", "--config", str(tiny),
+    cmd = [sys.executable, "-m", "mvc_cli", "demo", "--steps", "100000", "--config", str(tiny),
            "--out", str(out), "--episodes", "1", "--update-threads", "1"]
     env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -389,7 +389,7 @@ def _help(*command: str, columns: int = 80) -> str:
 
 
 def test_target_env_rule():
-    from cli import target_env_id
+    from mvc_cli.common import target_env_id
 
     trained = {"env_id": "PendulumXi-v0"}
     tuned = {"env_id": "PendulumXi-Harder-v0", "source_env_id": "PendulumXi-v0"}
@@ -426,7 +426,7 @@ def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
     table = mvc("eval", harder, "--xi", "mass=1.5", "--episodes", 1).output
     assert "on PendulumXi-v0 (mass=1.5)" in " ".join(table.split())
     # And --help says so, in full, at 80 columns.
-    from cli import _TARGET_RULE
+    from mvc_cli.common import _TARGET_RULE
 
     assert " ".join(_TARGET_RULE.split()) in _help("eval")
     assert "otherwise --variant and --xi apply to the env the run started from" in _help("transfer")

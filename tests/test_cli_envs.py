@@ -4,7 +4,7 @@ import json
 
 from typer.testing import CliRunner
 
-from cli import app
+from mvc_cli import app
 
 runner = CliRunner()
 

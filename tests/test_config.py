@@ -11,9 +11,9 @@ import torch
 from gymnasium import spaces
 from typer.testing import CliRunner
 
-from cli import app
 from mvc_agent import MVCConfig, load_config, preset_names
 from mvc_agent.config import _describe
+from mvc_cli import app
 
 FIELDS = dataclasses.fields(MVCConfig)
 HINTS = typing.get_type_hints(MVCConfig)

@@ -322,7 +322,7 @@ def test_variants_are_registered_from_the_dmc_suite():
 
 
 def test_mvc_suite_dmc_states_each_change_from_default_to_target():
-    from cli import app
+    from mvc_cli import app
 
     result = CliRunner().invoke(app, ["suite", "dmc"], env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
@@ -335,7 +335,7 @@ def test_mvc_suite_dmc_states_each_change_from_default_to_target():
 
 
 def test_mvc_envs_shows_a_dmc_id_with_its_reference():
-    from cli import app
+    from mvc_cli import app
 
     result = CliRunner().invoke(app, ["envs", "dmc/WalkerWalkXi-Harder-v0", "--json"])
     assert result.exit_code == 0, result.output
@@ -389,7 +389,7 @@ def test_rendering_headless_without_mujoco_gl_says_what_to_set():
 
 def test_mvc_bench_runs_sb3_and_mvc_on_a_dmc_id(tmp_path: Path):
     """Through the CLI only (``cli.app``), so it holds wherever the bench's code lives."""
-    from cli import app
+    from mvc_cli import app
 
     suite_file = tmp_path / "dmc_short.yaml"
     suite_file.write_text(

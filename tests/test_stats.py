@@ -11,8 +11,8 @@ import pytest
 from rliable import metrics
 from typer.testing import CliRunner
 
-from cli import app
 from mvc_bench import stats, store
+from mvc_cli import app
 
 runner = CliRunner()
 AGENTS = ("myagents:make_fast_agent_variant", "myagents:make_fast_agent_baseline")

@@ -161,7 +161,7 @@ def test_transfer_traces_round_trip_through_json_and_png(tmp_path):
 
 
 def test_cli_toy_writes_results(tmp_path):
-    from cli import app
+    from mvc_cli import app
 
     result = CliRunner().invoke(
         app,
@@ -181,7 +181,7 @@ def test_cli_toy_writes_results(tmp_path):
     ],
 )
 def test_cli_toy_rejects_bad_input_with_one_line(args, message):
-    from cli import app
+    from mvc_cli import app
 
     result = CliRunner().invoke(app, ["toy", *args])
     assert result.exit_code == 2

@@ -1,0 +1,308 @@
+"""`mvc train`, `mvc transfer`, `mvc eval` and `mvc demo`: the MVC agent's commands."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from mvc_cli.common import (
+    _DEVICE_HELP,
+    _TARGET_RULE,
+    _THREADS_HELP,
+    _UPDATE_THREADS_HELP,
+    _VARIANT_HELP,
+    _XI_HELP,
+    SEED_MAX,
+    _agent_env,
+    _check_out,
+    _check_positive,
+    _check_resumed,
+    _check_schedule,
+    _finish,
+    _kwargs,
+    _learn_with_progress,
+    _load_model,
+    _resume_command,
+    _torch_setup,
+    _warn_without_buffer,
+    app,
+    console,
+    err_console,
+    fail,
+    target_env_id,
+)
+
+
+@app.command()
+def train(
+    env_id: Annotated[str, typer.Argument(help="Env id, e.g. PendulumXi-v0 or Pendulum-v1.")],
+    steps: Annotated[int, typer.Option(help="Env steps to train (the total, also when resuming).")],
+    out: Annotated[Path, typer.Option(help="Run directory for the checkpoint and metrics.csv.")],
+    xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
+    variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
+    seed: Annotated[int | None, typer.Option(
+        min=0, max=SEED_MAX, help="Random seed of the run (default 0).")] = None,
+    config: Annotated[str | None, typer.Option(
+        help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file; default: the "
+             "env's task preset (presets/<task>.yaml) if there is one, else the paper's values.")] = None,
+    device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
+    eval_every: Annotated[int, typer.Option(
+        help="Evaluate every N steps (0: at the start and the end only; -1: never).")] = 5000,
+    eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
+    resume: Annotated[bool, typer.Option("--resume", help="Continue the run saved in --out.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Replace a run already in --out.")] = False,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
+    update_threads: Annotated[int, typer.Option(help=_UPDATE_THREADS_HELP)] = 2,
+) -> None:
+    """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
+    _check_schedule(steps, eval_every, eval_episodes)
+    _check_out(out, resume, overwrite)
+    from mvc_agent import MVC, load_config
+    from mvc_agent.agent import resolve_device
+    from mvc_agent.config import preset_for
+
+    _torch_setup(threads, update_threads)
+    env, eval_env = _agent_env(env_id, variant, xi), _agent_env(env_id, variant, xi)
+    if config is None and not resume:
+        config = preset_for(env.spec.id)
+        console.print(f"config: the {config} preset for {env.spec.id} (--config picks another)"
+                      if config else f"config: the paper's values (no preset for {env.spec.id})")
+    try:
+        resolve_device(device)
+        cfg = load_config(config)
+    except ValueError as exc:
+        fail(str(exc))
+    if resume:
+        model = _load_model(out, env, device, update_threads)
+        _check_resumed(model, out, env, "train", seed, cfg if config is not None else None)
+    else:
+        try:
+            model = MVC(env, seed=0 if seed is None else seed, config=cfg, device=device,
+                        save_replay=save_buffer, update_threads=update_threads)
+        except ValueError as exc:
+            fail(str(exc))
+    if resume:
+        _warn_without_buffer(model, out)
+    model.save_replay = model.save_replay or save_buffer
+    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes, f"train {env.spec.id}",
+                         logdir=out / "tensorboard")
+    _finish(model, out, _resume_command("train"))
+
+
+@app.command()
+def transfer(
+    checkpoint: Annotated[Path, typer.Argument(help="Checkpoint directory of the source run.")],
+    steps: Annotated[int, typer.Option(help="Fine-tuning env steps on the target.")],
+    out: Annotated[Path, typer.Option(help="Run directory for the fine-tuned checkpoint.")],
+    env_id: Annotated[str | None, typer.Argument(
+        help="Target env id; default: the checkpoint's source env, with --variant / --xi.")] = None,
+    xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
+    variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
+    seed: Annotated[int | None, typer.Option(
+        min=0, max=SEED_MAX, help="Random seed; default: the checkpoint's.")] = None,
+    device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
+    eval_every: Annotated[int, typer.Option(
+        help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only; "
+             "-1: never).")] = 1000,
+    eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
+    keep_buffer: Annotated[bool, typer.Option(
+        "--keep-buffer", help="Fine-tune with the checkpoint's replay buffer (saved with "
+        "--save-buffer) instead of an empty one.")] = False,
+    resume: Annotated[bool, typer.Option(
+        "--resume", help="Continue the transfer run saved in --out.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Replace a run already in --out.")] = False,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
+    update_threads: Annotated[int, typer.Option(help=_UPDATE_THREADS_HELP)] = 2,
+) -> None:
+    """Fine-tune a checkpoint on a target env: empty replay buffer (or the source's, with
+    --keep-buffer), fresh noise, k = transfer_k.
+
+    The target: ENV_ID if given; otherwise --variant and --xi apply to the env the run started
+    from (for a checkpoint that is itself a transfer, its source env). One of them is needed.
+    """
+    _check_schedule(steps, eval_every, eval_episodes)
+    from mvc_agent.agent import resolve_device
+    from mvc_agent.checkpoint import CheckpointError, read_manifest
+
+    try:
+        manifest = read_manifest(checkpoint)
+        resolve_device(device)
+    except (CheckpointError, ValueError) as exc:
+        fail(str(exc))
+    if keep_buffer and not resume and not manifest.get("has_replay"):
+        fail(f"--keep-buffer: {checkpoint} was saved without its replay buffer; save the source "
+             "with --save-buffer, or fine-tune from an empty buffer without --keep-buffer")
+    target_id = target_env_id(manifest, env_id, variant, xi)
+    if target_id is None:
+        fail("give the target: an ENV_ID, or --variant hard|harder (and/or --xi) of the "
+             f"checkpoint's env {manifest.get('source_env_id') or manifest['env_id']}")
+    _check_out(out, resume, overwrite)
+    _torch_setup(threads, update_threads)
+    env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
+    if resume:
+        model = _load_model(out, env, device, update_threads)
+        _check_resumed(model, out, env, "transfer", seed)
+    else:
+        model = _load_model(checkpoint, env, device, update_threads)
+        if seed is not None:
+            model.set_random_seed(seed)
+        model.prepare_transfer(keep_replay=keep_buffer)
+        model.save_replay = save_buffer
+        # A fresh run (prepare_transfer starts the metrics afresh): its episodes count from 0.
+        model.run.episodes = 0
+    if resume:
+        _warn_without_buffer(model, out)
+    model.save_replay = model.save_replay or save_buffer
+    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes,
+                         f"transfer {env.spec.id}", logdir=out / "tensorboard")
+    _finish(model, out, _resume_command("transfer"))
+
+
+@app.command("eval")
+def eval_(
+    checkpoint: Annotated[Path, typer.Argument(
+        help="An MVC checkpoint directory, or a bench phase directory (or its model file).")],
+    env: Annotated[str | None, typer.Option(help="Env id. " + _TARGET_RULE)] = None,
+    variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
+    xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
+    agent: Annotated[str | None, typer.Option(
+        help="Agent spec of the checkpoint (sb3:TD3, mypkg:make, ...); default: the one the "
+             "bench recorded beside it, else mvc.")] = None,
+    episodes: Annotated[int, typer.Option(help="Evaluation episodes (deterministic).")] = 10,
+    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the evaluation episodes.")] = 0,
+    device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
+    json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
+) -> None:
+    """Evaluate a checkpoint of any agent: returns of deterministic episodes (no exploration
+    noise), by the same protocol as training and the bench."""
+    import json
+
+    from rich.table import Table
+
+    from mvc_agent.loop import env_xi, eval_summary
+    from mvc_bench import store
+    from mvc_bench.agents import load_agent, parse_agent_spec
+    from mvc_bench.protocol import evaluate
+
+    _check_positive("--episodes", episodes)
+    _torch_setup(threads)
+    try:
+        phase = store.find_phase(checkpoint)
+        if phase is not None:  # a bench checkpoint: its spec and envs are recorded beside it
+            phase_dir, metrics, start = phase
+            manifest = {"env_id": metrics["env_id"], "source_env_id": start}
+            spec = parse_agent_spec(agent or metrics["agent"]["spec"], metrics["agent"]["kwargs"])
+            model_path = phase_dir / store.CHECKPOINT
+        elif agent not in (None, "mvc"):
+            spec = parse_agent_spec(agent)
+            if env is None:
+                fail(f"{checkpoint} has no bench record beside it: give its env with --env")
+            manifest, model_path = {"env_id": env}, checkpoint
+        else:
+            spec = None
+    except ValueError as exc:
+        fail(str(exc))
+    if spec is None:  # an MVC checkpoint directory of train / transfer
+        from mvc_agent.checkpoint import CheckpointError, read_manifest
+
+        try:
+            manifest = read_manifest(checkpoint)
+        except CheckpointError as exc:
+            fail(str(exc))
+    named = target_env_id(manifest, env, variant, xi)
+    target = _agent_env(named or manifest["env_id"], variant, xi)
+    if phase is not None and named is None:
+        from mvc_bench.stats import registered_physics
+
+        if not registered_physics(manifest["env_id"], metrics.get("xi")):
+            fail(f"{checkpoint} ran on {manifest['env_id']} with other physics than its registered "
+                 f"ones (a custom suite's target): give them with --xi, or name an env with --env")
+    if spec is None:
+        model = _load_model(checkpoint, target, device)
+    else:
+        try:
+            model = load_agent(spec, str(model_path), target, seed)
+        except Exception as exc:  # a third-party load can fail in any way; say which file
+            fail(f"cannot load {checkpoint} as {spec.text}: {' '.join(str(exc).split())}")
+    from mvc_envs.evaluation import evaluation_envs
+
+    returns = evaluate(model, evaluation_envs(target, episodes), episodes, seed)
+    summary = eval_summary(returns)
+    result = {"checkpoint": str(checkpoint), "agent": "mvc" if spec is None else spec.text,
+              "env_id": target.spec.id, "xi": env_xi(target), "returns": returns, **summary}
+    if json_out:
+        print(json.dumps(result))
+        return
+    physics = f" ({_kwargs(_parse_xi(xi))})" if xi else ""
+    table = Table(title=f"{checkpoint} on {target.spec.id}{physics}")
+    for col in ("episodes", "mean", "std", "min", "max"):
+        table.add_column(col, justify="right")
+    table.add_row(str(episodes), *(f"{summary[c]:.1f}" for c in ("mean", "std", "min", "max")))
+    console.print(table)
+
+
+def _parse_xi(xi: list[str]) -> dict:
+    import mvc_envs
+
+    return mvc_envs.parse_xi(xi)
+
+
+@app.command()
+def demo(
+    steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 5000,
+    transfer_steps: Annotated[int | None, typer.Option(
+        help="Fine-tuning steps on PendulumXi-Harder-v0; default: three fifths of --steps.")] = None,
+    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Random seed.")] = 0,
+    episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 5,
+    out: Annotated[Path | None, typer.Option(
+        help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
+    overwrite: Annotated[bool, typer.Option("--overwrite", help="Replace runs already in --out.")] = False,
+    config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum",
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
+    update_threads: Annotated[int, typer.Option(help=_UPDATE_THREADS_HELP)] = 2,
+) -> None:
+    """Train on PendulumXi-v0, transfer to PendulumXi-Harder-v0, print zero-shot vs fine-tuned."""
+    import tempfile
+
+    from rich.table import Table
+
+    _check_positive("--steps", steps)
+    _check_positive("--episodes", episodes)
+    from mvc_agent.demo import default_transfer_steps, run_demo
+
+    transfer_steps = default_transfer_steps(steps) if transfer_steps is None else transfer_steps
+    _check_positive("--transfer-steps", transfer_steps)
+    _torch_setup(threads, update_threads)
+    from mvc_agent import load_config
+
+    if out is not None:
+        for d in (out / "source", out / "transfer"):
+            _check_out(d, False, overwrite)
+    try:
+        cfg = load_config(config)
+    except ValueError as exc:
+        fail(str(exc))
+    root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))
+    try:
+        result = run_demo(root, steps=steps, transfer_steps=transfer_steps, seed=seed,
+                          episodes=episodes, config=cfg, learn=_learn_with_progress,
+                          update_threads=update_threads)
+    except KeyboardInterrupt:
+        kept = f"; {root / 'source'} holds the trained source" if (root / "source").exists() else ""
+        err_console.print(f"[yellow]interrupted[/]: the unfinished phase was not saved{kept}",
+                          highlight=False)
+        raise typer.Exit(code=130) from None
+    table = Table(title=f"MVC on Pendulum, seed {seed}: mean return over {episodes} episodes")
+    for col, justify in (("agent", "left"), ("env", "left"), ("steps", "right"), ("return", "right")):
+        table.add_column(col, justify=justify)
+    for agent, env_id, n, value in result.rows():
+        table.add_row(agent, env_id, str(n), f"{value:.1f}")
+    console.print(table)
+    console.print(f"checkpoints: {result.source_dir}, {result.target_dir}", soft_wrap=True)

@@ -1,0 +1,237 @@
+"""`mvc bench`, `mvc plot` and `mvc report`: the transfer benchmark for any agent."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from mvc_cli.common import (
+    _THREADS_HELP,
+    SEED_MAX,
+    _check_positive,
+    _check_writable,
+    _print_command,
+    _torch_setup,
+    app,
+    console,
+    err_console,
+    fail,
+)
+
+
+@app.command()
+def bench(
+    agent: Annotated[list[str], typer.Option(
+        "--agent", metavar="SPEC",
+        help="Repeatable: mvc, sb3:TD3, sb3-contrib:TRPO, mypkg.agents:make_agent.")],
+    out: Annotated[Path, typer.Option("--out", metavar="DIR",
+                                      help="Results directory (resumed if it exists).")],
+    suite: Annotated[str, typer.Option(help="Suite name or suite YAML file.")] = "table2",
+    env: Annotated[list[str] | None, typer.Option(
+        "--env", metavar="ENV_ID", help="Repeatable env id of the suite (default: all).")] = None,
+    variant: Annotated[list[str] | None, typer.Option(
+        "--variant", metavar="NAME", help="Repeatable target of the task (default: all).")] = None,
+    seeds: Annotated[int, typer.Option(help="Number of seeds: 0 .. seeds-1.")] = 3,
+    source_steps: Annotated[int, typer.Option(help="Training steps on the source.")] = 20_000,
+    target_steps: Annotated[int, typer.Option(help="Fine-tuning steps per target.")] = 20_000,
+    eval_every: Annotated[int | None, typer.Option(
+        help="Evaluate every this many steps (default: target steps / 10).")] = None,
+    eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    agent_config: Annotated[Path | None, typer.Option(
+        help="YAML file: agent spec -> constructor keywords.")] = None,
+    source_from: Annotated[Path | None, typer.Option(
+        help="Results directory whose source checkpoints to start from.")] = None,
+    keep_replay_buffer: Annotated[bool, typer.Option(
+        "--keep-replay-buffer",
+        help="Carry the source replay buffer to the targets.")] = False,
+    backend: Annotated[str, typer.Option(help="local or ray.")] = "local",
+    ray_address: Annotated[str | None, typer.Option(
+        help="Join a Ray cluster: auto or HOST:PORT (implies --backend ray).")] = None,
+    threads: Annotated[int, typer.Option(help=_THREADS_HELP + " Per run, on every worker.")] = 1,
+) -> None:
+    """Run the transfer benchmark: train on the source, fine-tune on each target, evaluate."""
+    from mvc_bench.agents import load_agent_config
+    from mvc_bench.protocol import ProtocolConfig, plan_suite_bench, run_bench
+
+    if ray_address is not None:
+        backend = "ray"
+    if backend not in ("local", "ray"):
+        fail(f"--backend must be local or ray, not {backend!r}")
+    if seeds < 1:
+        fail(f"--seeds must be at least 1, got {seeds}")
+    _check_positive("--target-steps", target_steps)
+    _check_positive("--eval-episodes", eval_episodes)
+    if eval_every is not None:
+        _check_positive("--eval-every", eval_every)
+    _check_writable("--out", out)
+    _torch_setup(threads)
+    if source_from is None and source_steps < 1:
+        fail(f"--source-steps must be positive, got {source_steps}")
+    try:
+        config = ProtocolConfig(
+            source_steps=0 if source_from is not None else source_steps,
+            target_steps=target_steps,
+            eval_every=eval_every if eval_every is not None else max(1, target_steps // 10),
+            eval_episodes=eval_episodes,
+            keep_replay_buffer=keep_replay_buffer,
+            torch_threads=threads,
+        )
+        runs = plan_suite_bench(
+            suite, env or [], agent, list(range(seeds)), config, variants=variant,
+            agent_config=load_agent_config(None if agent_config is None else str(agent_config)),
+            source_from=source_from,
+        )
+    except ValueError as exc:
+        fail(str(exc))
+
+    import shlex
+    import sys
+
+    from mvc_bench.progress import LiveProgress
+    from mvc_bench.store import finished_phases
+
+    total = sum(config.source_steps + config.target_steps * len(run.variants) for run in runs)
+    with LiveProgress(console) as live:
+        overall = live.add(f"bench {out}: {len(runs)} runs", total=total)
+        current: dict[str, int] = {}
+        finished: list[int] = [0]  # steps of the phases done, this call or before
+
+        def progress(event: Any) -> None:
+            label = (f"{event.env_id} · {event.agent} · seed {event.seed} · {event.phase} "
+                     f"({event.phase_index + 1}/{event.phases})")
+            if event.status in ("finished", "reused"):
+                if "id" in current:
+                    live.remove(current.pop("id"))
+                finished[0] += event.total
+                if event.status == "reused":
+                    live.update(overall, skip=event.total)
+                else:
+                    live.update(overall, done=finished[0])
+                return
+            if "id" not in current:
+                current["id"] = live.add(label, total=max(event.total, 1), done=event.done)
+            live.update(current["id"], done=event.done, note=event.status)
+            live.update(overall, done=finished[0] + event.done)
+
+        def done(outcome: Any) -> None:
+            rec = outcome.record
+            order = ["source", *sorted(set(rec["phases"]) - {"source"})]
+            scores = ", ".join(f"{p} {rec['phases'][p]['final_return']:.1f}" for p in order)
+            console.print(f"done: {rec['env_id']} · {rec['agent']['spec']} · seed {rec['seed']}: "
+                          f"final {scores} (computed: {', '.join(outcome.computed) or 'nothing'})",
+                          highlight=False)
+            if backend == "ray":  # no per-phase progress from the workers
+                steps = sum(m["steps"] for m in rec["phases"].values())
+                finished[0] += steps
+                live.update(overall, done=finished[0])
+
+        try:
+            results = run_bench(runs, out, backend=backend, ray_address=ray_address,
+                                on_run_done=done, on_progress=progress)
+        except (ValueError, RuntimeError) as exc:
+            fail(str(exc))
+        except KeyboardInterrupt:
+            interrupted = True
+        else:
+            interrupted = False
+    if interrupted:
+        err_console.print(
+            f"[yellow]interrupted[/]: the {finished_phases(out)} finished phases in {out} are "
+            "kept (a finished phase is never run again); the phase that was running starts over. "
+            "Resume with:", highlight=False)
+        _print_command(shlex.join(["mvc", "bench", *sys.argv[2:]]))
+        raise typer.Exit(code=130)
+    console.print(
+        f"{len(results.records)} runs in {out}: {len(results.computed)} phases computed, "
+        f"{len(results.reused)} reused",
+    )
+
+
+@app.command()
+def plot(
+    results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
+    out: Annotated[Path | None, typer.Option(
+        help="Directory for the PNGs (default: the results directory).")] = None,
+    metric: Annotated[str, typer.Option(
+        help="Score of the interval and profile figures: final, auc or zero_shot.")] = "final",
+    reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
+    seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the bootstrap.")] = 0,
+) -> None:
+    """Draw a results directory: the curves (one PNG per env, one panel per phase), and rliable's
+    interval estimates and performance profile of the normalised target scores."""
+    from mvc_bench import stats
+    from mvc_bench.plot import plot_results, plot_statistics
+    from mvc_bench.store import load_records
+
+    if metric not in stats.METRICS:
+        fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {metric!r}")
+    _check_positive("--reps", reps)
+    directory = out if out is not None else results
+    try:
+        records = load_records(results)
+    except ValueError as exc:
+        fail(str(exc))
+    if not records:
+        fail(f"no finished runs under {results}")
+    _check_writable("--out" if out is not None else "RESULTS", directory)
+    paths = plot_results(records, directory)
+    paths += plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
+    for path in paths:
+        console.print(f"wrote {path}", soft_wrap=True)
+
+
+@app.command()
+def report(
+    results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
+    threshold: Annotated[float, typer.Option(
+        help="Steps-to-threshold level, as a fraction of each run's source score.")] = 0.9,
+    metric: Annotated[list[str] | None, typer.Option(
+        help="Repeatable: final, auc or zero_shot, for the interval estimates "
+             "(default: final and auc).")] = None,
+    reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
+    seed: Annotated[int, typer.Option(
+        min=0, max=SEED_MAX, help="Seed of the bootstrap (the same seed, the same intervals).")] = 0,
+    out: Annotated[Path | None, typer.Option(
+        help="Markdown file to write (default: RESULTS/report.md).")] = None,
+) -> None:
+    """Print and write the tables: IQM and mean of normalised scores with 95 % bootstrap
+    intervals and the probability of improvement (rliable), per task and over tasks; then per
+    seed from scratch (final, AUC) and transfer (zero-shot, final, AUC, steps to threshold)."""
+    from mvc_bench import stats
+    from mvc_bench.report import (
+        markdown,
+        rich_tables,
+        stats_markdown,
+        stats_tables,
+        summarize,
+        summarize_source,
+    )
+    from mvc_bench.store import load_records
+
+    if not 0.0 < threshold <= 1.0:
+        fail(f"--threshold must be in (0, 1], got {threshold}")
+    metrics = metric or ["final", "auc"]
+    for name in metrics:
+        if name not in stats.METRICS:
+            fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {name!r}")
+    _check_positive("--reps", reps)
+    path = out if out is not None else results / "report.md"
+    try:
+        records = load_records(results)
+    except ValueError as exc:
+        fail(str(exc))
+    if not records:
+        fail(f"no finished runs under {results}")
+    _check_writable("--out" if out is not None else "RESULTS", path, directory=False)
+    summaries = [("from scratch", stats.summarize(records, m, targets=False, reps=reps, seed=seed))
+                 for m in metrics if m != "zero_shot"]
+    summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]
+    summaries = [(phase, s) for phase, s in summaries if s.tasks]
+    rows, sources = summarize(records, threshold), summarize_source(records)
+    for table in [*stats_tables(summaries), *rich_tables(rows, sources)]:
+        console.print(table)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources))
+    console.print(f"wrote {path}", soft_wrap=True)
