@@ -3,7 +3,7 @@ seed, its wall time, and the demo's targets (trained >= -200; fine-tuned at leas
 than zero-shot).
 
     .venv/bin/python benchmarks/demo_seeds.py [--seeds 5] [--first-seed 0] [--bf16 on off]
-        [--steps 5000] [--transfer-steps 3000] [--config pendulum] [--threads 1] [--update-threads 1]
+        [--steps 5000] [--target-steps 3000] [--config pendulum] [--threads 1] [--update-threads 1]
         [--json out.json] [--sources DIR] [--transfer-set FIELD=VALUE ...]
 
 Each seed runs the two phases of `mvc_agent.demo` with the demo's defaults (5000 source steps,
@@ -48,7 +48,7 @@ def main() -> None:
     parser.add_argument("--bf16", nargs="+", choices=["on", "off"], default=["on", "off"])
     parser.add_argument("--config", default=CONFIG)
     parser.add_argument("--steps", type=int, default=STEPS, help="source steps")
-    parser.add_argument("--transfer-steps", type=int, default=None,
+    parser.add_argument("--target-steps", type=int, default=None,
                         help="fine-tuning steps (default: three fifths of --steps, as mvc demo)")
     parser.add_argument("--json", default=None)
     parser.add_argument("--threads", type=int, default=1, help="torch threads (as mvc demo --threads)")

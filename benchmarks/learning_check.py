@@ -31,11 +31,11 @@ from pathlib import Path
 
 import gymnasium as gym
 import torch
-import yaml
 
 import mvc_envs  # noqa: F401  (registers the ids)
 from mvc_agent import MVC, MVCConfig, load_config
 from mvc_agent.checkpoint import CheckpointError
+from mvc_agent.config import with_overrides
 from mvc_agent.loop import evaluate
 from mvc_bench import runtime
 from mvc_envs.evaluation import evaluation_envs
@@ -43,11 +43,7 @@ from mvc_envs.evaluation import evaluation_envs
 
 def config_with(name: str, overrides: list[str]) -> MVCConfig:
     """The preset or file `name` with `field=value` overrides (values read as YAML)."""
-    values = {}
-    for item in overrides:
-        field, _, value = item.partition("=")
-        values[field] = yaml.safe_load(value)
-    return MVCConfig.from_dict(values, load_config(name))
+    return with_overrides(load_config(name), overrides)
 
 
 def run(env_id: str, seed: int, steps: int, every: int, episodes: int,

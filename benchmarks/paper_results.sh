@@ -55,7 +55,7 @@ invpend10k() {  # the same with the `invertedpendulum` preset at its budget: 10k
 invpend10k_keep() {  # MVC of invpend10k fine-tuned on Hard with the source's replay buffer kept (one process)
     "$MVC" bench --env InvertedPendulumXi-v0 --variant hard --agent mvc \
         --agent-config "$DATA/table3_invpend10k/agents.yaml" --seeds 3 --source-steps 10000 \
-        --target-steps 2000 --eval-every 1000 --eval-episodes 10 --keep-replay-buffer \
+        --target-steps 2000 --eval-every 1000 --eval-episodes 10 --keep-buffer \
         --out results/invpend10k_keep
 }
 

@@ -395,3 +395,41 @@ def _load_config(name_or_path: str, chain: tuple[str, ...]) -> MVCConfig:
                          f"({' -> '.join((*chain, _link(base_name)))})")
     base = _load_config(base_name, chain)
     return MVCConfig.from_dict(values, base)
+
+
+def with_overrides(config: MVCConfig, assignments: list[str] | tuple[str, ...]) -> MVCConfig:
+    """``config`` with ``field=value`` assignments applied (``mvc train --set transfer_k=10``),
+    each value read as YAML (``10``, ``0.5``, ``replay``, ``[256, 256]``). Raises ValueError for
+    a malformed assignment, an unknown field or a bad value, naming it."""
+    values: dict[str, Any] = {}
+    for text in assignments:
+        name, sep, raw = text.partition("=")
+        if not sep or not name.strip():
+            raise ValueError(f"--set needs FIELD=VALUE, got {text!r}")
+        try:
+            values[name.strip()] = yaml.safe_load(raw) if raw.strip() else None
+        except yaml.YAMLError as exc:
+            raise ValueError(f"--set {text}: the value is not YAML ({' '.join(str(exc).split())})") from None
+    return MVCConfig.from_dict(values, config) if values else config
+
+
+def config_bases(name_or_path: str | None) -> list[str]:
+    """The chain of ``base:`` a preset or config file starts from, nearest first (empty for
+    none), so that a command can say what a config is built on."""
+    chain: list[str] = []
+    current = name_or_path
+    while current is not None and len(chain) < 32:
+        path = Path(current)
+        if path.suffix in (".yaml", ".yml") or path.exists():
+            text = path.read_text() if path.is_file() else ""
+        elif current in preset_names():
+            text = (resources.files("mvc_agent") / "presets" / f"{current}.yaml").read_text()
+        else:
+            break
+        data = yaml.safe_load(text) or {}
+        current = data.get("base") if isinstance(data, dict) else None
+        if isinstance(current, str):
+            chain.append(current)
+        else:
+            break
+    return chain

@@ -487,8 +487,8 @@ def _check_source_checkpoints(runs: list[RunSpec]) -> None:
         if not store.checkpoint_files(source_checkpoint(run)):
             raise ValueError(f"--source-from: no checkpoint in {source_checkpoint(run)}")
         if run.config.keep_replay_buffer and not (source_checkpoint(run) / store.REPLAY_BUFFER).is_file():
-            raise ValueError(f"--keep-replay-buffer with --source-from: {source_checkpoint(run)} has no "
-                             f"{store.REPLAY_BUFFER}; run that bench with --keep-replay-buffer, or "
+            raise ValueError(f"--keep-buffer with --source-from: {source_checkpoint(run)} has no "
+                             f"{store.REPLAY_BUFFER}; run that bench with --keep-buffer, or "
                              "fine-tune without it")
 
 

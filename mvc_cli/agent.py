@@ -9,6 +9,7 @@ import typer
 
 from mvc_cli.common import (
     _DEVICE_HELP,
+    _SET_HELP,
     _TARGET_RULE,
     _THREADS_HELP,
     _UPDATE_THREADS_HELP,
@@ -20,6 +21,7 @@ from mvc_cli.common import (
     _check_positive,
     _check_resumed,
     _check_schedule,
+    _config,
     _finish,
     _kwargs,
     _learn_with_progress,
@@ -37,7 +39,7 @@ from mvc_cli.common import (
 
 @app.command()
 def train(
-    env_id: Annotated[str, typer.Argument(help="Env id, e.g. PendulumXi-v0 or Pendulum-v1.")],
+    env_id: Annotated[str, typer.Option("--env", help="Env id, e.g. PendulumXi-v0 or Pendulum-v1.")],
     steps: Annotated[int, typer.Option(help="Env steps to train (the total, also when resuming).")],
     out: Annotated[Path, typer.Option(help="Run directory for the checkpoint and metrics.csv.")],
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
@@ -45,8 +47,10 @@ def train(
     seed: Annotated[int | None, typer.Option(
         min=0, max=SEED_MAX, help="Random seed of the run (default 0).")] = None,
     config: Annotated[str | None, typer.Option(
-        help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file; default: the "
-             "env's task preset (presets/<task>.yaml) if there is one, else the paper's values.")] = None,
+        help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file (its base: key "
+             "names the preset it starts from); default: the env's task preset (presets/<task>.yaml) "
+             "if there is one, else the paper's values.")] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", metavar="FIELD=VALUE", help=_SET_HELP)] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(
         help="Evaluate every N steps (0: at the start and the end only; -1: never).")] = 5000,
@@ -61,7 +65,7 @@ def train(
     """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
     _check_schedule(steps, eval_every, eval_episodes)
     _check_out(out, resume, overwrite)
-    from mvc_agent import MVC, load_config
+    from mvc_agent import MVC
     from mvc_agent.agent import resolve_device
     from mvc_agent.config import preset_for
 
@@ -73,12 +77,12 @@ def train(
                       if config else f"config: the paper's values (no preset for {env.spec.id})")
     try:
         resolve_device(device)
-        cfg = load_config(config)
+        cfg = _config(config, set_)
     except ValueError as exc:
         fail(str(exc))
     if resume:
         model = _load_model(out, env, device, update_threads)
-        _check_resumed(model, out, env, "train", seed, cfg if config is not None else None)
+        _check_resumed(model, out, env, "train", seed, cfg if config is not None or set_ else None)
     else:
         try:
             model = MVC(env, seed=0 if seed is None else seed, config=cfg, device=device,
@@ -98,8 +102,8 @@ def transfer(
     checkpoint: Annotated[Path, typer.Argument(help="Checkpoint directory of the source run.")],
     steps: Annotated[int, typer.Option(help="Fine-tuning env steps on the target.")],
     out: Annotated[Path, typer.Option(help="Run directory for the fine-tuned checkpoint.")],
-    env_id: Annotated[str | None, typer.Argument(
-        help="Target env id; default: the checkpoint's source env, with --variant / --xi.")] = None,
+    env_id: Annotated[str | None, typer.Option(
+        "--env", help="Target env id; default: the checkpoint's source env, with --variant / --xi.")] = None,
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
     seed: Annotated[int | None, typer.Option(
@@ -113,6 +117,9 @@ def transfer(
     keep_buffer: Annotated[bool, typer.Option(
         "--keep-buffer", help="Fine-tune with the checkpoint's replay buffer (saved with "
         "--save-buffer) instead of an empty one.")] = False,
+    set_: Annotated[list[str] | None, typer.Option(
+        "--set", metavar="FIELD=VALUE", help=_SET_HELP + " Only the planner's and the value "
+        "update's fields can change on a trained agent.")] = None,
     resume: Annotated[bool, typer.Option(
         "--resume", help="Continue the transfer run saved in --out.")] = False,
     overwrite: Annotated[bool, typer.Option(
@@ -146,10 +153,10 @@ def transfer(
     _torch_setup(threads, update_threads)
     env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
     if resume:
-        model = _load_model(out, env, device, update_threads)
+        model = _load_model(out, env, device, update_threads, set_)
         _check_resumed(model, out, env, "transfer", seed)
     else:
-        model = _load_model(checkpoint, env, device, update_threads)
+        model = _load_model(checkpoint, env, device, update_threads, set_)
         if seed is not None:
             model.set_random_seed(seed)
         model.prepare_transfer(keep_replay=keep_buffer)
@@ -174,7 +181,8 @@ def eval_(
     agent: Annotated[str | None, typer.Option(
         help="Agent spec of the checkpoint (sb3:TD3, mypkg:make, ...); default: the one the "
              "bench recorded beside it, else mvc.")] = None,
-    episodes: Annotated[int, typer.Option(help="Evaluation episodes (deterministic).")] = 10,
+    episodes: Annotated[int, typer.Option(
+        "--eval-episodes", help="Evaluation episodes (deterministic).")] = 10,
     seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the evaluation episodes.")] = 0,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
@@ -191,7 +199,7 @@ def eval_(
     from mvc_bench.agents import load_agent, parse_agent_spec
     from mvc_bench.protocol import evaluate
 
-    _check_positive("--episodes", episodes)
+    _check_positive("--eval-episodes", episodes)
     _torch_setup(threads)
     try:
         phase = store.find_phase(checkpoint)
@@ -233,7 +241,12 @@ def eval_(
             fail(f"cannot load {checkpoint} as {spec.text}: {' '.join(str(exc).split())}")
     from mvc_envs.evaluation import evaluation_envs
 
-    returns = evaluate(model, evaluation_envs(target, episodes), episodes, seed)
+    try:
+        returns = evaluate(model, evaluation_envs(target, episodes), episodes, seed)
+    except KeyboardInterrupt:
+        err_console.print(f"[yellow]interrupted[/]: the evaluation of {checkpoint} was stopped; "
+                          "nothing was written", highlight=False)
+        raise typer.Exit(code=130) from None
     summary = eval_summary(returns)
     result = {"checkpoint": str(checkpoint), "agent": "mvc" if spec is None else spec.text,
               "env_id": target.spec.id, "xi": env_xi(target), "returns": returns, **summary}
@@ -258,13 +271,15 @@ def _parse_xi(xi: list[str]) -> dict:
 def demo(
     steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 5000,
     transfer_steps: Annotated[int | None, typer.Option(
-        help="Fine-tuning steps on PendulumXi-Harder-v0; default: three fifths of --steps.")] = None,
+        "--target-steps", help="Fine-tuning steps on PendulumXi-Harder-v0; default: three fifths "
+        "of --steps.")] = None,
     seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Random seed.")] = 0,
-    episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 5,
+    episodes: Annotated[int, typer.Option("--eval-episodes", help="Episodes per evaluation.")] = 5,
     out: Annotated[Path | None, typer.Option(
         help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
     overwrite: Annotated[bool, typer.Option("--overwrite", help="Replace runs already in --out.")] = False,
     config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum",
+    set_: Annotated[list[str] | None, typer.Option("--set", metavar="FIELD=VALUE", help=_SET_HELP)] = None,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP)] = 1,
     update_threads: Annotated[int, typer.Option(help=_UPDATE_THREADS_HELP)] = 2,
 ) -> None:
@@ -274,19 +289,18 @@ def demo(
     from rich.table import Table
 
     _check_positive("--steps", steps)
-    _check_positive("--episodes", episodes)
+    _check_positive("--eval-episodes", episodes)
     from mvc_agent.demo import default_transfer_steps, run_demo
 
     transfer_steps = default_transfer_steps(steps) if transfer_steps is None else transfer_steps
-    _check_positive("--transfer-steps", transfer_steps)
+    _check_positive("--target-steps", transfer_steps)
     _torch_setup(threads, update_threads)
-    from mvc_agent import load_config
 
     if out is not None:
         for d in (out / "source", out / "transfer"):
             _check_out(d, False, overwrite)
     try:
-        cfg = load_config(config)
+        cfg = _config(config, set_)
     except ValueError as exc:
         fail(str(exc))
     root = out or Path(tempfile.mkdtemp(prefix="mvc-demo-"))

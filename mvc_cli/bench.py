@@ -18,6 +18,7 @@ from mvc_cli.common import (
     console,
     err_console,
     fail,
+    plural,
 )
 
 
@@ -44,7 +45,7 @@ def bench(
     source_from: Annotated[Path | None, typer.Option(
         help="Results directory whose source checkpoints to start from.")] = None,
     keep_replay_buffer: Annotated[bool, typer.Option(
-        "--keep-replay-buffer",
+        "--keep-buffer",
         help="Carry the source replay buffer to the targets.")] = False,
     backend: Annotated[str, typer.Option(help="local or ray.")] = "local",
     ray_address: Annotated[str | None, typer.Option(
@@ -94,7 +95,7 @@ def bench(
 
     total = sum(config.source_steps + config.target_steps * len(run.variants) for run in runs)
     with LiveProgress(console) as live:
-        overall = live.add(f"bench {out}: {len(runs)} runs", total=total)
+        overall = live.add(f"bench {out}: {plural(len(runs), 'run')}", total=total)
         current: dict[str, int] = {}
         finished: list[int] = [0]  # steps of the phases done, this call or before
 
@@ -144,7 +145,7 @@ def bench(
         _print_command(shlex.join(["mvc", "bench", *sys.argv[2:]]))
         raise typer.Exit(code=130)
     console.print(
-        f"{len(results.records)} runs in {out}: {len(results.computed)} phases computed, "
+        f"{plural(len(results.records), 'run')} in {out}: {plural(len(results.computed), 'phase')} computed, "
         f"{len(results.reused)} reused",
     )
 

@@ -16,8 +16,30 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            print(f"mvc {version('mvc-transfer')}")
+        except PackageNotFoundError:  # run from a checkout that was never installed
+            print("mvc (not installed)")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                       help="Print the version and exit.")) -> None:
+    """Perturbable-physics environments and the MVC agent: train, transfer, evaluate, benchmark."""
+
+
 console = Console()
 err_console = Console(stderr=True)
+
+
+def plural(n: int, noun: str) -> str:
+    """``1 run``, ``2 runs``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def fail(message: str) -> NoReturn:
@@ -101,13 +123,25 @@ def _agent_env(env_id: str, variant: str | None, xi: list[str] | None) -> Any:
     except ValueError as exc:
         fail(str(exc))
     if env_id not in gym.registry:
-        fail(f"unknown env id {env_id!r}; `mvc envs` lists the Xi ids (any registered Gymnasium "
-             "id works too)")
+        fail(unknown_id(env_id))
     try:
         env = make_env(env_id, variant, params)
     except (ValueError, gym.error.Error) as exc:
         fail(str(exc))
     return env
+
+
+def unknown_id(env_id: str) -> str:
+    """The error for an id nobody registered, with the closest registered ids."""
+    import difflib
+
+    import gymnasium as gym
+
+    ids = {i.lower(): i for i in gym.registry}
+    close = [ids[c] for c in difflib.get_close_matches(env_id.lower(), list(ids), n=3, cutoff=0.8)]
+    hint = f"; did you mean {' or '.join(close)}?" if close else ""
+    return (f"unknown env id {env_id!r}{hint} (`mvc envs` lists the Xi ids; any registered "
+            "Gymnasium id works too)")
 
 
 _TARGET_RULE = ("Which env: ENV_ID if given; otherwise --variant and --xi apply to the env the run "
@@ -144,7 +178,8 @@ def _check_writable(flag: str, path: Path, directory: bool = True) -> None:
 
     if path.exists() and path.is_dir() != directory:
         fail(f"{flag} {path} is {'a file, not a directory' if directory else 'a directory, not a file'}")
-    ancestor = path if path.exists() else path.parent
+    # An existing file is replaced: what must be writable is the directory it is in.
+    ancestor = path if path.exists() and directory else path.parent
     while not ancestor.exists():
         ancestor = ancestor.parent
     if not ancestor.is_dir():
@@ -188,11 +223,33 @@ def _warn_without_buffer(model: Any, out: Path) -> None:
                           "repeat an uninterrupted run", highlight=False)
 
 
-def _load_model(path: Path, env: Any, device: str, update_threads: int = 1) -> Any:
+_SET_HELP = ("Config field FIELD=VALUE over the preset (the value read as YAML), e.g. "
+             "transfer_k=10 (repeatable).")
+
+
+def _config(name: str | None, assignments: list[str] | None) -> Any:
+    """The config a command runs with: a preset or file, its ``base:`` chain said, then ``--set``."""
+    from mvc_agent.config import config_bases, load_config, with_overrides
+
+    cfg = load_config(name)
+    bases = config_bases(name)
+    if bases:
+        console.print(f"config: {name}, based on {' <- '.join(bases)}", highlight=False, soft_wrap=True)
+    return with_overrides(cfg, assignments or [])
+
+
+def _load_model(path: Path, env: Any, device: str, update_threads: int = 1,
+                assignments: list[str] | None = None) -> Any:
+    """Load a checkpoint (``--set`` fields applied to its config, where the agent can take them)."""
     from mvc_agent import MVC, CheckpointError
+    from mvc_agent.checkpoint import read_manifest
+    from mvc_agent.config import MVCConfig, with_overrides
 
     try:
-        return MVC.load(path, env=env, device=device, update_threads=update_threads)
+        config = None
+        if assignments:
+            config = with_overrides(MVCConfig.from_dict(read_manifest(path)["config"]), assignments)
+        return MVC.load(path, env=env, device=device, config=config, update_threads=update_threads)
     except (CheckpointError, ValueError) as exc:
         fail(str(exc))
 

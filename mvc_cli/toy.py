@@ -16,7 +16,7 @@ from mvc_cli.common import (
 def toy(
     seeds: int = typer.Option(10, "--seeds", help="REINFORCE runs, seeds 0..N-1."),
     out: str = typer.Option(
-        "docs", "--out", help="Folder for toy_transfer.png; the traces go to OUT/data/toy_transfer.json."
+        "runs/toy", "--out", help="Folder for toy_transfer.png; the traces go to OUT/data/toy_transfer.json."
     ),
     pg_iterations: int = typer.Option(20_000, "--pg-iterations", help="REINFORCE iterations."),
     vi_iterations: int = typer.Option(10_000, "--vi-iterations", help="Value-iteration sweeps."),

@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import functools
 import inspect
+import os
 import warnings
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import mujoco
@@ -31,7 +33,7 @@ from mvc_envs.physics import (
     read_xi,
     unstable_message,
 )
-from mvc_envs.xi import PARAMETERS, PhysicsSchema, normalize_request
+from mvc_envs.xi import PARAMETERS, PhysicsSchema, merge_xi, normalize_request
 
 
 @functools.cache
@@ -121,17 +123,32 @@ class XiParameters:
         """The physics keywords this env was built from (what the user asked for)."""
         return _copy(self._xi_request)
 
-    def update_xi(self, request: dict[str, Any]) -> bool:
-        """Apply a new request, in place where it can be: return whether it was.
+    def update_xi(self, request: Mapping[str, Any] | None = None, /, *, rebuild: bool = False,
+                  **params: Any) -> bool:
+        """Change some physics parameters and keep the others; return whether it was in place.
 
-        Where the request differs from the current one only in the values of gravity, damping,
-        friction or mass (same forms, same element names), the live model is edited in place
-        (``physics.LiveEditor``): no recompile, and the state is kept, so this also serves changes
-        within an episode. Otherwise the model is rebuilt as ``set_xi`` does (the state is reset;
-        call ``reset`` afterwards). A bad request raises ``ValueError`` and changes nothing.
+        The change (a mapping, keywords, or both: ``update_xi(gravity=-5)``) is merged over the
+        current request, entry by entry for mapping forms (``merge_xi``); ``None`` returns a
+        parameter to its default. Where it changes only live values (gravity, damping,
+        friction, mass; ``physics.can_edit_live``), the live model is edited in place: no
+        recompile, and the state is kept, so this also serves changes within an episode (True).
+        A change that needs a recompile (length, density, a parameter back to its default, a
+        per-geom friction newly named) raises ``ValueError`` saying so, unless ``rebuild=True``:
+        then the model is rebuilt as ``set_xi`` does (the state is reset; call ``reset``
+        afterwards) and the result is False. A bad request raises ``ValueError`` and changes
+        nothing.
         """
+        merged = merge_xi(self._xi_request, {**(request or {}), **params})
+        request = {k: v for k, v in merged.items() if v is not None}
         checked = self._check(request)
         if not can_edit_live(self._xi_checked, checked):
+            if not rebuild:
+                changed = sorted(k for k in set(checked) | set(self._xi_checked)
+                                 if checked.get(k) != self._xi_checked.get(k))
+                raise ValueError(
+                    f"changing {', '.join(changed) or 'nothing'} of {self.env_id} this way needs the "
+                    f"model recompiled (live: the values of {', '.join(LIVE_PARAMS)} in the forms "
+                    "already set); pass rebuild=True, or call set_xi, then reset")
             self.set_xi(request)
             return False
         editor = getattr(self, "_editor", None)
@@ -204,6 +221,17 @@ class XiEnv(XiParameters):
                 self._warned_unstable = True
                 warnings.warn(unstable_message(self.env_id), RuntimeWarning, stacklevel=2)
         return obs, reward, terminated, truncated, info
+
+    def render(self) -> Any:
+        """``MujocoEnv.render``, with what to set where no OpenGL context can be made."""
+        try:
+            return super().render()
+        except mujoco.FatalError as exc:
+            if os.environ.get("MUJOCO_GL"):
+                raise
+            raise RuntimeError(
+                f"{self.env_id} found no OpenGL context to render with: without a display, set "
+                "MUJOCO_GL=egl (or osmesa) in the environment before the env is made") from exc
 
     def set_xi(self, request: dict[str, Any]) -> None:
         """Rebuild the model from a new request (all of it; unnamed parameters return to default).

@@ -499,22 +499,29 @@ LIVE_PARAMS = ("gravity", "damping", "friction", "mass")
 
 
 def can_edit_live(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
-    """Whether ``new`` differs from ``old`` (both checked requests) only in the values of live
-    parameters, with the same forms and the same mapping keys: then ``LiveEditor`` applies it.
-    Checked requests hold plain dicts, lists and floats (``normalize_request``)."""
-    if set(old) != set(new):
-        return False
-    for param, value in new.items():
-        before = old[param]
+    """Whether ``new`` follows from ``old`` (both checked requests) by edits ``LiveEditor`` makes
+    as a recompile would: the other parameters unchanged; a live parameter added (but a per-geom
+    friction, whose ``priority`` and ``condim`` are set at build) or changed in value in the same
+    form, a mapping of damping or mass also naming more elements. A live parameter dropped (back
+    to its default) is not. Checked requests hold plain dicts, lists and floats
+    (``normalize_request``)."""
+    for param in set(old) | set(new):
+        before, value = old.get(param), new.get(param)
         if param not in LIVE_PARAMS:
             if value != before:
+                return False
+        elif value is None:
+            return False
+        elif before is None:
+            if param == "friction" and isinstance(value, dict):
                 return False
         elif isinstance(value, dict) != isinstance(before, dict) or (
             isinstance(value, list) != isinstance(before, list)
         ):
             return False
-        elif isinstance(value, dict) and set(value) != set(before):
-            return False
+        elif isinstance(value, dict):
+            if set(value) != set(before) if param == "friction" else not set(value) >= set(before):
+                return False
     return True
 
 

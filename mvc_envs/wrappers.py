@@ -25,7 +25,7 @@ import gymnasium as gym
 import numpy as np
 
 from mvc_envs.physics import LIVE_PARAMS
-from mvc_envs.xi import flatten_xi, merge_xi, unflatten_xi
+from mvc_envs.xi import check_support, flatten_xi, merge_xi, unflatten_xi
 
 XI_STREAM = 3
 """The random stream of the physics draws: ``default_rng([seed, XI_STREAM])`` at ``reset(seed)``,
@@ -34,12 +34,28 @@ draw independently). Not the reset seed's own stream, which the env's start stat
 (``EVAL_STREAM`` is 1)."""
 
 
+def _check_range(kind: str, low: float, high: float) -> None:
+    values = (low, high)
+    if not all(isinstance(v, Real) and not isinstance(v, bool) and math.isfinite(v) for v in values):
+        raise ValueError(f"{kind} needs finite numbers, got low={low!r}, high={high!r}")
+    if not low < high:
+        raise ValueError(f"{kind} needs low < high, got low={low}, high={high}")
+
+
 @dataclass(frozen=True)
 class Uniform:
-    """Uniform on [low, high]."""
+    """Uniform on [low, high] (``low < high``, both finite)."""
 
     low: float
     high: float
+
+    def __post_init__(self) -> None:
+        _check_range("Uniform", self.low, self.high)
+
+    @property
+    def support(self) -> tuple[float, float]:
+        """The smallest and largest values it draws."""
+        return self.low, self.high
 
     def sample(self, rng: np.random.Generator) -> float:
         """Draw one value."""
@@ -54,8 +70,14 @@ class LogUniform:
     high: float
 
     def __post_init__(self) -> None:
-        if not (self.low > 0 and self.high > 0):
-            raise ValueError(f"LogUniform needs low > 0 and high > 0, got {self.low}, {self.high}")
+        _check_range("LogUniform", self.low, self.high)
+        if not self.low > 0:
+            raise ValueError(f"LogUniform needs low > 0, got {self.low}")
+
+    @property
+    def support(self) -> tuple[float, float]:
+        """The smallest and largest values it draws."""
+        return self.low, self.high
 
     def sample(self, rng: np.random.Generator) -> float:
         """Draw one value."""
@@ -72,6 +94,13 @@ class Choice:
         if not values:
             raise ValueError("Choice needs at least one value")
         object.__setattr__(self, "values", tuple(values))
+
+    @property
+    def support(self) -> tuple[float, float] | None:
+        """The smallest and largest values, where all are numbers."""
+        if all(_is_scalar(v) for v in self.values):
+            return min(self.values), max(self.values)
+        return None
 
     def sample(self, rng: np.random.Generator) -> Any:
         """Draw one value."""
@@ -123,6 +152,11 @@ class Schedule:
         if self.std < 0:
             raise ValueError(f"schedule std must be >= 0, got {self.std}")
 
+    @property
+    def support(self) -> tuple[float, float]:
+        """The smallest and largest values it takes."""
+        return self.min, self.max
+
     def first(self, rng: np.random.Generator) -> tuple[float, float]:
         """The value and direction (+1 up, -1 down, for ``saw_wave``) of the first episode."""
         return float(self.start), 1.0
@@ -159,6 +193,10 @@ class _Draw:
     """A distribution as a schedule: a fresh draw every time."""
 
     distribution: Any
+
+    @property
+    def support(self) -> tuple[float, float] | None:
+        return getattr(self.distribution, "support", None)
 
     def first(self, rng: np.random.Generator) -> tuple[Any, float]:
         return self.distribution.sample(rng), 1.0
@@ -249,6 +287,9 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
             if not (hasattr(schedule, "first") and hasattr(schedule, "advance")):
                 raise ValueError(f"schedule for {key!r} must be a Schedule or a distribution "
                                  f"(with .sample(rng)), got {schedule!r}")
+            support = getattr(schedule, "support", None)
+            if support is not None:  # caught here, not at a later reset
+                check_support(key, *support, what=repr(getattr(schedule, "distribution", schedule)))
         self.schedules = schedules
         self._per_element = _per_element(list(schedules))
         self.period, self.every_steps = period, every_steps
@@ -292,7 +333,7 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         if gravity is not None and not _is_scalar(gravity) and _is_scalar(update.get("gravity")):
             # A scalar is the z-component; the request's x and y (a list, tuple or array) stay.
             update["gravity"] = [*(float(g) for g in list(gravity)[:2]), update["gravity"]]
-        return self.env.unwrapped.update_xi(merge_xi(base, update))
+        return self.env.unwrapped.update_xi(merge_xi(base, update), rebuild=True)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Take the schedules' values for this episode, apply them, then reset the env."""

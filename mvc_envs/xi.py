@@ -103,6 +103,17 @@ def _check_value(param: str, value: Any, where: str) -> float:
     return value
 
 
+def check_support(param: str, low: float, high: float, what: str) -> None:
+    """``ValueError`` where values in ``[low, high]`` (a distribution's or a schedule's range)
+    fall outside what ``param`` may take (mass, length and density > 0, damping and friction
+    >= 0), naming the parameter; ``param`` may be a dotted key (``damping.bthigh``)."""
+    name = param.partition(".")[0]
+    if name in _POSITIVE and low <= 0:
+        raise ValueError(f"{param}: {what} reaches {low}, and {name} must be > 0 ({PARAMETERS[name]})")
+    if name in _NON_NEGATIVE and low < 0:
+        raise ValueError(f"{param}: {what} reaches {low}, and {name} must be >= 0 ({PARAMETERS[name]})")
+
+
 def normalize_request(
     request: Mapping[str, Any], schema: PhysicsSchema, valid_names: Mapping[str, Iterable[str]], env: str
 ) -> dict[str, Any]:

@@ -200,7 +200,7 @@ def test_agent_config_may_name_other_agents_but_not_misspelt_ones(tmp_path: Path
                                  "--out", str(out), "--variant", "hard", "--seeds", "1"])
     assert result.exit_code == 0, result.output
     text = " ".join(result.output.split())
-    assert "1 runs in" in text and "2 phases computed, 0 reused" in text
+    assert "1 run in" in text and "2 phases computed, 0 reused" in text
 
 
 MVC_TINY = ("{transition_hidden: [16], reward_hidden: [16], termination_hidden: [16], "
@@ -258,23 +258,23 @@ def test_eval_takes_any_bench_checkpoint_by_its_recorded_agent_spec(results_dir:
     curve = store.read_json(run / "hard" / "metrics.json")["curve"]
     # The bench's last evaluation, repeated: the same spec, env, seed and protocol.
     for path in (run / "hard", run / "hard" / "model"):
-        result = runner.invoke(app, ["eval", str(path), "--episodes", "1", "--seed", "1", "--json"])
+        result = runner.invoke(app, ["eval", str(path), "--eval-episodes", "1", "--seed", "1", "--json"])
         assert result.exit_code == 0, result.output
         report = json.loads(result.output)
         assert (report["agent"], report["env_id"]) == (TINY, "PendulumXi-Hard-v0")
         assert report["returns"] == curve[-1]["returns"]
     # The target rule: --variant applies to the env the run started from.
-    result = runner.invoke(app, ["eval", str(run / "hard"), "--variant", "harder", "--episodes",
+    result = runner.invoke(app, ["eval", str(run / "hard"), "--variant", "harder", "--eval-episodes",
                                  "1", "--json"])
     assert json.loads(result.output)["env_id"] == "PendulumXi-Harder-v0"
     # A model file without its record needs the spec and the env.
     alone = tmp_path / "alone" / "model"
     alone.parent.mkdir()
     alone.write_bytes((run / "hard" / "model").read_bytes())
-    result = runner.invoke(app, ["eval", str(alone), "--agent", TINY, "--episodes", "1"])
+    result = runner.invoke(app, ["eval", str(alone), "--agent", TINY, "--eval-episodes", "1"])
     assert result.exit_code == 2 and "give its env with --env" in " ".join(result.stderr.split())
     result = runner.invoke(app, ["eval", str(alone), "--agent", TINY, "--env", "PendulumXi-Hard-v0",
-                                 "--episodes", "1", "--seed", "1", "--json"])
+                                 "--eval-episodes", "1", "--seed", "1", "--json"])
     assert json.loads(result.output)["returns"] == curve[-1]["returns"]
 
 
@@ -333,7 +333,7 @@ def test_ctrl_c_says_what_was_kept_and_the_command_that_resumes(tmp_path: Path, 
     assert command in result.stderr.splitlines()  # one line to paste, whatever the width
     monkeypatch.setitem(test_bench_agents.INTERRUPT, "stop_at", None)
     resumed = runner.invoke(app, args)
-    assert resumed.exit_code == 0 and "1 phases computed, 1 reused" in " ".join(resumed.output.split())
+    assert resumed.exit_code == 0 and "1 phase computed, 1 reused" in " ".join(resumed.output.split())
 
 
 def test_bench_writes_each_phases_evaluations_to_tensorboard(results_dir: Path):

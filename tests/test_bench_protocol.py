@@ -178,7 +178,7 @@ def test_source_from_keeps_the_earlier_runs_buffer_and_refuses_a_run_without_one
     source = Path("PendulumXi-v0") / "mvc" / "seed_0" / "source" / store.REPLAY_BUFFER
     assert (tmp_path / "b" / source).read_bytes() == (tmp_path / "a" / source).read_bytes()
     (tmp_path / "a" / source).unlink()
-    with pytest.raises(ValueError, match="--keep-replay-buffer with --source-from: .* has no "
+    with pytest.raises(ValueError, match="--keep-buffer with --source-from: .* has no "
                                          "replay_buffer.pkl"):
         run_transfer("mvc", TASK, source_steps=200, out=tmp_path / "c", source_from=tmp_path / "a",
                      **common)

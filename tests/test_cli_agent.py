@@ -47,7 +47,7 @@ def mvc(*args):
 @pytest.fixture(scope="module")
 def source(tmp_path_factory, tiny) -> Path:
     out = tmp_path_factory.mktemp("runs") / "source"
-    result = mvc("train", "PendulumXi-v0", "--steps", 220, "--seed", 1, "--config", tiny,
+    result = mvc("train", "--env", "PendulumXi-v0", "--steps", 220, "--seed", 1, "--config", tiny,
                  "--out", out, "--eval-every", 200, "--eval-episodes", 1, "--save-buffer")
     assert result.exit_code == 0, result.output
     return out
@@ -65,7 +65,7 @@ def test_train_writes_a_checkpoint_with_metrics(source):
 def test_train_progress_keeps_steps_rate_and_eta_at_80_columns(tiny, tmp_path):
     import re
 
-    result = runner.invoke(app, ["train", "PendulumXi-v0", "--steps", 30, "--config", str(tiny),
+    result = runner.invoke(app, ["train", "--env", "PendulumXi-v0", "--steps", 30, "--config", str(tiny),
                                  "--out", str(tmp_path / "run"), "--eval-every", -1,
                                  "--eval-episodes", 1], env={**ENV, "COLUMNS": "80"})
     assert result.exit_code == 0, result.output
@@ -89,18 +89,18 @@ def test_transfer_to_a_variant_then_eval_as_json(source, tmp_path):
     lines = (out / "metrics.csv").read_text().splitlines()[1:]
     assert [line.split(",")[2] for line in lines] == ["0", "25", "50"]  # zero-shot included
 
-    result = mvc("eval", out, "--episodes", 2, "--json")
+    result = mvc("eval", out, "--eval-episodes", 2, "--json")
     assert result.exit_code == 0, result.output
     report = json.loads(result.output)
     assert report["env_id"] == "PendulumXi-Harder-v0" and len(report["returns"]) == 2
     assert report["mean"] == pytest.approx(sum(report["returns"]) / 2)
     # The same protocol as learn's evaluations: the run's seed and one episode give the return
     # the run recorded after its last step.
-    result = mvc("eval", out, "--episodes", 1, "--seed", 1, "--json")
+    result = mvc("eval", out, "--eval-episodes", 1, "--seed", 1, "--json")
     last = float(lines[-1].split(",")[7])
     assert json.loads(result.output)["returns"] == [pytest.approx(last, rel=1e-12)]
     # The variant is relative to the env the run started from.
-    result = mvc("eval", out, "--variant", "hard", "--episodes", 1, "--json")
+    result = mvc("eval", out, "--variant", "hard", "--eval-episodes", 1, "--json")
     assert json.loads(result.output)["env_id"] == "PendulumXi-Hard-v0"
 
 
@@ -117,7 +117,7 @@ def test_transfer_keeps_the_source_buffer_only_with_keep_buffer(source, tmp_path
 
 
 def test_keep_buffer_from_a_checkpoint_saved_without_one_is_refused(tiny, tmp_path):
-    result = mvc("train", "PendulumXi-v0", "--steps", 10, "--config", tiny, "--out",
+    result = mvc("train", "--env", "PendulumXi-v0", "--steps", 10, "--config", tiny, "--out",
                  tmp_path / "bare", "--eval-every", -1, "--eval-episodes", 1)
     assert result.exit_code == 0, result.output
     result = mvc("transfer", tmp_path / "bare", "--variant", "hard", "--steps", 10, "--out",
@@ -127,7 +127,7 @@ def test_keep_buffer_from_a_checkpoint_saved_without_one_is_refused(tiny, tmp_pa
 
 
 def test_transfer_by_env_id_and_xi(source, tmp_path):
-    result = mvc("transfer", source, "PendulumXi-v0", "--xi", "mass=1.5", "--steps", 10,
+    result = mvc("transfer", source, "--env", "PendulumXi-v0", "--xi", "mass=1.5", "--steps", 10,
                  "--out", tmp_path / "xi", "--eval-every", -1, "--eval-episodes", 1)
     assert result.exit_code == 0, result.output
     assert read_manifest(tmp_path / "xi")["xi"]["mass"] == {"rod": 1.5}
@@ -136,7 +136,7 @@ def test_transfer_by_env_id_and_xi(source, tmp_path):
 def test_demo_prints_what_the_library_pipeline_measures(tmp_path, tiny):
     from mvc_agent.demo import run_demo
 
-    result = mvc("demo", "--steps", 40, "--transfer-steps", 20, "--episodes", 1,
+    result = mvc("demo", "--steps", 40, "--target-steps", 20, "--eval-episodes", 1,
                  "--config", tiny, "--out", tmp_path / "cli")
     assert result.exit_code == 0, result.output
     assert read_manifest(tmp_path / "cli" / "transfer")["env_id"] == "PendulumXi-Harder-v0"
@@ -196,8 +196,8 @@ def bad_inputs(source, tiny, tmp_path):
     a_file.write_text("kept")
     numbered = tmp_path / "numbered.yaml"
     numbered.write_text("3: foo\ntrue: 1\n")
-    train = ["train", "PendulumXi-v0", "--steps", 5, "--config", tiny]
-    resume = ["train", "PendulumXi-v0", "--steps", 300, "--out", source, "--resume"]
+    train = ["train", "--env", "PendulumXi-v0", "--steps", 5, "--config", tiny]
+    resume = ["train", "--env", "PendulumXi-v0", "--steps", 300, "--out", source, "--resume"]
     return [
         ([*train, "--out", a_file / "run"], "a_file is a file, so"),
         ([*train, "--xi", "render_mode=1", "--out", tmp_path / "n"],
@@ -207,13 +207,15 @@ def bad_inputs(source, tiny, tmp_path):
         ([*resume, "--seed", 7], "runs with seed 1, not 7; drop --seed"),
         ([*resume, "--config", "pendulum"], "runs with another config: transition_hidden is [16]"),
         (["demo", "--out", a_file / "demo", "--steps", 6000], "a_file is a file, so"),
-        (["train", "Nope-v0", "--steps", 5, "--out", tmp_path / "a"],
-         "unknown env id 'Nope-v0'; `mvc envs` lists the Xi ids"),
+        (["train", "--env", "Nope-v0", "--steps", 5, "--out", tmp_path / "a"],
+         "unknown env id 'Nope-v0' (`mvc envs` lists the Xi ids"),
+        (["train", "--env", "Pendulumxi-v0", "--steps", 5, "--out", tmp_path / "a"],
+         "unknown env id 'Pendulumxi-v0'; did you mean PendulumXi-v0"),
         ([*train, "--variant", "hardest", "--out", tmp_path / "b"],
          "PendulumXi-v0 has no variant 'hardest'; valid: hard, harder"),
         ([*train, "--xi", "mass", "--out", tmp_path / "c"], "bad xi assignment"),
         ([*train, "--xi", "mass=-1", "--out", tmp_path / "d"], "mass must be > 0 (kg), got -1.0"),
-        (["train", "PendulumXi-v0", "--steps", 0, "--out", tmp_path / "e"],
+        (["train", "--env", "PendulumXi-v0", "--steps", 0, "--out", tmp_path / "e"],
          "--steps must be a positive number, got 0"),
         ([*train, "--config", "nope", "--out", tmp_path / "f"], "unknown config preset"),
         ([*train, "--out", source], "already holds a run"),
@@ -224,15 +226,15 @@ def bad_inputs(source, tiny, tmp_path):
          "corrupt"),
         (["transfer", foreign, "--variant", "hard", "--steps", 5, "--out", tmp_path / "j"],
          "not an MVC checkpoint"),
-        (["transfer", source, "InvertedPendulumXi-v0", "--steps", 5, "--out", tmp_path / "k"],
+        (["transfer", source, "--env", "InvertedPendulumXi-v0", "--steps", 5, "--out", tmp_path / "k"],
          "observations of shape"),
         (["transfer", source, "--steps", 5, "--out", tmp_path / "l"], "give the target"),
         (["transfer", source, "--variant", "hard", "--steps", -3, "--out", tmp_path / "m"],
          "--steps must be a positive number, got -3"),
         (["eval", source, "--env", "InvertedPendulumXi-v0"], "observations of shape"),
         (["eval", foreign], "not an MVC checkpoint"),
-        (["eval", source, "--episodes", 0], "--episodes must be a positive number, got 0"),
-        (["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "n", "--update-threads", 3],
+        (["eval", source, "--eval-episodes", 0], "--eval-episodes must be a positive number, got 0"),
+        (["train", "--env", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "n", "--update-threads", 3],
          "--update-threads must be 1 or 2, got 3"),
         (["demo", "--steps", 5, "--config", tiny, "--update-threads", 0],
          "--update-threads must be 1 or 2, got 0"),
@@ -240,9 +242,9 @@ def bad_inputs(source, tiny, tmp_path):
           "--seed", -1], "Invalid value for '--seed'"),
         (["eval", source, "--seed", -1], "Invalid value for '--seed'"),
         (["demo", "--steps", 5, "--config", tiny, "--seed", -1], "Invalid value for '--seed'"),
-        (["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "p", "--config", numbered],
+        (["train", "--env", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "p", "--config", numbered],
          "unknown config field(s) 3, True"),
-        (["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "q", "--config", tmp_path],
+        (["train", "--env", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "q", "--config", tmp_path],
          "is a directory"),
     ]
 
@@ -274,7 +276,7 @@ def test_resume_goes_on_with_the_runs_own_seed_config_and_target(source, tiny, t
     # --eval-every 0: the zero-shot evaluation and one at the end of each call, no others.
     rows = [line.split(",") for line in (out / "metrics.csv").read_text().splitlines()[1:]]
     assert [int(r[2]) for r in rows if r[0] == "eval"] == [0, 3, 5]
-    train = ["train", "PendulumXi-v0", "--config", tiny, "--seed", 4, "--out", tmp_path / "run",
+    train = ["train", "--env", "PendulumXi-v0", "--config", tiny, "--seed", 4, "--out", tmp_path / "run",
              "--eval-every", 0, "--eval-episodes", 1]
     assert mvc(*train, "--steps", 3).exit_code == 0
     result = mvc(*train, "--steps", 4, "--resume")
@@ -286,11 +288,12 @@ def test_resume_goes_on_with_the_runs_own_seed_config_and_target(source, tiny, t
 
 def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "mvc_cli", "train", "PendulumXi-v0", "--steps", "100000",
+    cmd = [sys.executable, "-m", "mvc_cli", "train", "--env", "PendulumXi-v0", "--steps", "100000",
            "--config", str(tiny), "--out", str(out), "--eval-every", "-1", "--eval-episodes", "1"]
     env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, cwd=Path(__file__).parents[1])
+    assert "based on pendulum-short" in proc.stdout.readline()  # the config's base: is said
     assert "Ctrl-C" in proc.stdout.readline()  # the loop is about to start
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
@@ -303,7 +306,7 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     steps = manifest["counters"]["steps"]
     assert manifest["has_replay"]  # needed to resume exactly
     assert steps > 0 and steps % 200 == 0  # the episode in progress was finished first
-    result = mvc("train", "PendulumXi-v0", "--steps", steps + 30, "--config", tiny, "--out", out,
+    result = mvc("train", "--env", "PendulumXi-v0", "--steps", steps + 30, "--config", tiny, "--out", out,
                  "--resume", "--eval-every", "-1", "--eval-episodes", "1")
     assert result.exit_code == 0, result.output
     assert read_manifest(out)["counters"]["steps"] == steps + 30
@@ -312,10 +315,11 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
 def test_ctrl_c_in_the_demo_saves_nothing_of_the_unfinished_phase(tmp_path, tiny):
     out = tmp_path / "demo"
     cmd = [sys.executable, "-m", "mvc_cli", "demo", "--steps", "100000", "--config", str(tiny),
-           "--out", str(out), "--episodes", "1", "--update-threads", "1"]
+           "--out", str(out), "--eval-episodes", "1", "--update-threads", "1"]
     env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, cwd=Path(__file__).parents[1])
+    assert "based on pendulum-short" in proc.stdout.readline()
     assert "Ctrl-C" in proc.stdout.readline()  # the source's loop is about to start
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
@@ -342,7 +346,7 @@ def test_every_command_applies_the_run_settings_before_a_network_runs(source, ti
 
     monkeypatch.setattr(mvc_bench.runtime, "apply_run_settings", record)
     commands = [
-        ["train", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "a", "--threads", 2],
+        ["train", "--env", "PendulumXi-v0", "--steps", 5, "--out", tmp_path / "a", "--threads", 2],
         ["transfer", source, "--variant", "hard", "--steps", 5, "--out", tmp_path / "b",
          "--threads", 2],
         ["eval", source, "--threads", 2],
@@ -412,18 +416,18 @@ def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
     manifest = read_manifest(again)
     assert (manifest["env_id"], manifest["xi"]["mass"], manifest["xi"]["length"]) == (
         "PendulumXi-v0", {"rod": 1.5}, {"rod": 1.0})
-    report = json.loads(mvc("eval", harder, "--xi", "mass=1.5", "--episodes", 1, "--json").output)
+    report = json.loads(mvc("eval", harder, "--xi", "mass=1.5", "--eval-episodes", 1, "--json").output)
     assert (report["env_id"], report["xi"]["mass"], report["xi"]["length"]) == (
         "PendulumXi-v0", {"rod": 1.5}, {"rod": 1.0})
     # With neither, eval uses the checkpoint's own env; an explicit env always wins.
-    assert json.loads(mvc("eval", harder, "--episodes", 1, "--json").output)["env_id"] == (
+    assert json.loads(mvc("eval", harder, "--eval-episodes", 1, "--json").output)["env_id"] == (
         "PendulumXi-Harder-v0")
     report = json.loads(mvc("eval", harder, "--env", "PendulumXi-Hard-v0", "--xi", "length=1.5",
-                            "--episodes", 1, "--json").output)
+                            "--eval-episodes", 1, "--json").output)
     assert (report["env_id"], report["xi"]["mass"], report["xi"]["length"]) == (
         "PendulumXi-Hard-v0", {"rod": 2.0}, {"rod": 1.5})
     # The table's title names the physics asked for.
-    table = mvc("eval", harder, "--xi", "mass=1.5", "--episodes", 1).output
+    table = mvc("eval", harder, "--xi", "mass=1.5", "--eval-episodes", 1).output
     assert "on PendulumXi-v0 (mass=1.5)" in " ".join(table.split())
     # And --help says so, in full, at 80 columns.
     from mvc_cli.common import _TARGET_RULE
@@ -440,7 +444,7 @@ def test_transfer_and_eval_pick_their_env_by_the_same_rule(source, tmp_path):
 def test_train_without_config_takes_the_tasks_preset_and_says_which(tmp_path, env_id, preset):
     from mvc_agent import load_config
 
-    result = mvc("train", env_id, "--steps", 3, "--eval-every", -1, "--eval-episodes", 1,
+    result = mvc("train", "--env", env_id, "--steps", 3, "--eval-every", -1, "--eval-episodes", 1,
                  "--out", tmp_path / "run")
     assert result.exit_code == 0, result.output
     said = f"the {preset} preset for {env_id}" if preset else f"the paper's values (no preset for {env_id})"
@@ -475,7 +479,7 @@ def test_train_writes_tensorboard_scalars_of_its_metrics(source):
 def test_overwrite_starts_the_tensorboard_log_afresh(tmp_path, tiny):
     pytest.importorskip("tensorboard")
     out = tmp_path / "run"
-    train = ["train", "PendulumXi-v0", "--config", tiny, "--out", out, "--eval-every", 0,
+    train = ["train", "--env", "PendulumXi-v0", "--config", tiny, "--out", out, "--eval-every", 0,
              "--eval-episodes", 1]
     assert mvc(*train, "--steps", 30, "--seed", 1).exit_code == 0
     assert mvc(*train, "--steps", 20, "--seed", 2, "--overwrite").exit_code == 0

@@ -70,8 +70,8 @@ def test_a_yaml_with_a_wrong_type_is_exit_2_without_a_traceback(field, tmp_path)
     value = wrong_type(HINTS[field.name])
     path = tmp_path / "bad.yaml"
     path.write_text(f"{field.name}: {value}\n")
-    result = CliRunner().invoke(app, ["train", "PendulumXi-v0", "--steps", "5", "--config", str(path),
-                                      "--out", str(tmp_path / "run")], env={"COLUMNS": "200"})
+    result = CliRunner().invoke(app, ["train", "--env", "PendulumXi-v0", "--steps", "5", "--config",
+                                      str(path), "--out", str(tmp_path / "run")], env={"COLUMNS": "200"})
     assert result.exit_code == 2, result.output
     assert "Traceback" not in result.output and isinstance(result.exception, SystemExit)
     assert f"config field {field.name} must be {_describe(HINTS[field.name])}" in " ".join(

@@ -305,7 +305,7 @@ def test_live_edits_within_an_episode_equal_dm_controls_own():
         assert reward == timestep.reward
     np.testing.assert_array_equal(obs, _flat(timestep.observation))
     assert env.xi["gravity"] == -15.0 and env.xi["damping"]["right_knee"] == 0.3
-    assert env.update_xi({"gravity": -15.0, "density": 900.0}) is False  # density recompiles
+    assert env.update_xi({"density": 900.0}, rebuild=True) is False  # density recompiles
     assert env.xi["density"]["torso"] == pytest.approx(900.0)
 
 

@@ -196,17 +196,40 @@ def test_a_scalar_mass_in_closed_form_equals_mj_setconst(env_id):
         assert not np.array_equal(model.dof_invweight0, before["dof_invweight0"])
 
 
+def test_update_xi_merges_a_partial_request_and_never_rebuilds_silently():
+    env = gym.make("PendulumXi-v0", mass=2, length=2).unwrapped
+    model = env.model
+    # Keywords or a mapping, merged over the request: mass and length stay (was: False, and
+    # mass and length silently back to 1).
+    assert env.update_xi(gravity=-5) is True and env.model is model
+    assert (env.xi["mass"], env.xi["length"], env.xi["gravity"]) == ({"rod": 2.0}, {"rod": 2.0}, -5.0)
+    assert env.update_xi({"damping": 0.1}, mass=3) is True
+    assert env.xi_request == {"mass": 3, "length": 2, "gravity": -5, "damping": 0.1}
+    # A change that needs a recompile says so, and changes nothing, unless rebuild=True.
+    with pytest.raises(ValueError, match="changing length of PendulumXi-v0 this way needs the model "
+                                         "recompiled.*pass rebuild=True"):
+        env.update_xi(length=1.5)
+    assert env.xi["length"] == {"rod": 2.0} and env.model is model
+    assert env.update_xi(length=1.5, gravity=None, rebuild=True) is False and env.model is not model
+    assert env.xi["length"] == {"rod": 1.5} and env.xi["gravity"] == -10.0 and env.xi["mass"] == {"rod": 3.0}
+
+
 def test_update_xi_recompiles_when_the_structure_changes():
     env = gym.make("HalfCheetahXi-v0", gravity=-12.0).unwrapped
     model = env.model
-    assert not env.update_xi({"gravity": -12.0, "damping": {"bthigh": 8.0}})  # a new parameter
-    assert env.model is not model and env.xi["damping"]["bthigh"] == 8.0
-    assert not env.update_xi({"gravity": -12.0, "damping": {"bshin": 8.0}})  # another element
-    assert env.xi["damping"]["bthigh"] == 6.0
-    assert not env.update_xi({"gravity": -12.0, "damping": {"bshin": 8.0}, "density": 500.0})
+    assert env.update_xi({"damping": {"bthigh": 8.0}})  # a new live parameter: in place
+    assert env.model is model and env.xi["damping"]["bthigh"] == 8.0
+    assert env.update_xi({"damping": {"bshin": 8.0}})  # another element: merged, in place
+    assert env.xi["damping"]["bthigh"] == 8.0 and env.xi["damping"]["bshin"] == 8.0
+    fresh = gym.make("HalfCheetahXi-v0", gravity=-12.0, damping={"bthigh": 8.0, "bshin": 8.0}).unwrapped
+    assert env.xi == fresh.xi
+    assert not env.update_xi({"density": 500.0}, rebuild=True)
+    assert env.model is not model
     with pytest.raises(ValueError, match=r"damping\['bshin'\] must be >= 0"):
-        env.update_xi({"gravity": -12.0, "damping": {"bshin": -1.0}, "density": 500.0})
+        env.update_xi({"damping": {"bshin": -1.0}})
     assert env.xi["damping"]["bshin"] == 8.0
+    with pytest.raises(ValueError, match="changing friction of HalfCheetahXi-v0 this way needs the model"):
+        env.update_xi(friction={"ffoot": 0.2})  # a per-geom friction raises priorities at build
     clone = __import__("pickle").loads(__import__("pickle").dumps(env))
     assert clone.xi == env.xi
 

@@ -4,7 +4,16 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from mvc_envs import Choice, LogUniform, RandomizedXi, ScheduledXi, Uniform, XiObservation, make_vec
+from mvc_envs import (
+    Choice,
+    LogUniform,
+    RandomizedXi,
+    Schedule,
+    ScheduledXi,
+    Uniform,
+    XiObservation,
+    make_vec,
+)
 from mvc_envs.wrappers import XI_STREAM
 
 
@@ -155,14 +164,14 @@ def test_stacked_wrappers_each_change_their_own_keys_and_report_all():
 def test_stacked_wrappers_draw_independently_and_a_single_one_keeps_its_stream():
     # Both see reset(seed); without a stream of its own, the outer one's uniform numbers would
     # be the inner one's, and its damping an affine function of the inner mass.
-    inner = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.0, 1.0)})
+    inner = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.5, 1.5)})
     env = RandomizedXi(inner, {"damping.hinge": Uniform(0.0, 1.0)})
-    single = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.0, 1.0)})
+    single = RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(0.5, 1.5)})
     draws = []
     for seed in range(20):
         xi = env.reset(seed=seed)[1]["xi"]
         draws.append((xi["mass"], xi["damping.hinge"]))
-        expected = np.random.default_rng([seed, XI_STREAM]).uniform(0.0, 1.0)
+        expected = np.random.default_rng([seed, XI_STREAM]).uniform(0.5, 1.5)
         assert xi["mass"] == single.reset(seed=seed)[1]["xi"]["mass"] == expected
         assert xi["damping.hinge"] == np.random.default_rng([seed, XI_STREAM, 1]).uniform(0.0, 1.0)
     mass, damping = np.array(draws).T
@@ -215,3 +224,21 @@ def test_a_seed_gives_the_same_model_bits_whatever_came_before():
     b.reset(seed=0)
     for field in ("body_mass", "body_inertia", "dof_M0", "body_invweight0"):
         np.testing.assert_array_equal(getattr(a.unwrapped.model, field), getattr(b.unwrapped.model, field))
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: Uniform(20, 10), "Uniform needs low < high, got low=20, high=10"),
+    (lambda: LogUniform(2, 1), "LogUniform needs low < high"),
+    (lambda: Uniform(0, float("nan")), "Uniform needs finite numbers"),
+    (lambda: RandomizedXi(gym.make("PendulumXi-v0"), {"mass": Uniform(-5, 2)}),
+     r"mass: Uniform\(low=-5, high=2\) reaches -5, and mass must be > 0"),
+    (lambda: RandomizedXi(gym.make("HalfCheetahXi-v0"), {"damping.bthigh": Choice([1.0, -2.0])}),
+     "damping.bthigh: .* reaches -2.0, and damping must be >= 0"),
+    (lambda: ScheduledXi(gym.make("PendulumXi-v0"), {"length": Schedule("drift_neg", 1.0, -1.0, 2.0, 0.1)}),
+     "length: .* reaches -1.0, and length must be > 0"),
+])
+def test_distributions_are_checked_when_built_naming_the_parameter(build, message):
+    # Before: Uniform(-5, 2) for mass was taken, and a later reset crashed; Uniform(20, 10) gave
+    # numpy's traceback at the first draw.
+    with pytest.raises(ValueError, match=message):
+        build()

@@ -1,4 +1,4 @@
-# HalfCheetahXi-v0 and its variants, runs of 10^4 to 10^5 steps (`mvc train HalfCheetahXi-v0`
+# HalfCheetahXi-v0 and its variants, runs of 10^4 to 10^5 steps (`mvc train --env HalfCheetahXi-v0`
 # picks it). It starts from `pendulum-short` (replay TD, value lr 1e-3, tau 0.005) and changes:
 # - normalise: true. The 17 state dimensions span two orders of magnitude (joint angles ~0.1,
 #   velocities ~10); standardised inputs and targets let f_T learn every dimension's change.

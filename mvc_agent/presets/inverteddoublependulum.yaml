@@ -1,4 +1,4 @@
-# InvertedDoublePendulumXi-v0 and its variants (`mvc train InvertedDoublePendulumXi-v0` picks it):
+# InvertedDoublePendulumXi-v0 and its variants (`mvc train --env InvertedDoublePendulumXi-v0` picks it):
 # the `invertedpendulum` levers but its 10-step value targets. These are normalise, models trained
 # every step, 1000 random warm-up steps, k = 0 from scratch, transfer_k 3, value_lr 3e-4 and the
 # paper's noise decay over 10^6 steps; the value keeps 1-step targets (value_n_step: 1), which

@@ -1,4 +1,4 @@
-# InvertedPendulumXi-v0 and its variants (`mvc train InvertedPendulumXi-v0` picks it): the
+# InvertedPendulumXi-v0 and its variants (`mvc train --env InvertedPendulumXi-v0` picks it): the
 # `halfcheetah` levers at k = 0, and a slower value fit to 10-step targets. It starts from `pendulum-short` and changes:
 # - random_steps: 1000. With `pendulum-short` seed 1 pushed at full force from the first step and
 #   never left the bound (every evaluation 2 steps long); uniform warm-up actions show the models

@@ -1,4 +1,4 @@
-# PendulumXi-v0 and its variants (`mvc train PendulumXi-v0` picks it): `pendulum-short` with the
+# PendulumXi-v0 and its variants (`mvc train --env PendulumXi-v0` picks it): `pendulum-short` with the
 # value learnt by the backup of Continuous Value Iteration (the paper's Eq. 1) through the learnt
 # model, the models trained every step so that the backup reads an accurate model early, and
 # model networks of 2 x 256 instead of the paper's 2 x 512.

@@ -1,4 +1,4 @@
-# ReacherXi-v0 and its variants, runs of 10^4 steps (`mvc train ReacherXi-v0` picks it). It
+# ReacherXi-v0 and its variants, runs of 10^4 steps (`mvc train --env ReacherXi-v0` picks it). It
 # starts from `invertedpendulum` (normalise, models trained every step, 1000 random warm-up
 # steps, k = 0 from scratch, transfer_k 3) and changes the value update to the pendulum's:
 # - value_td: cvi, value_batch_size: 64, cvi_actions: 8. f_V(s) is fit to the model's backup,
