@@ -38,7 +38,7 @@ from learning_check import config_with, machine
 
 from mvc_agent import MVC
 from mvc_agent.demo import CONFIG, SOURCE_ENV, STEPS, default_transfer_steps, fine_tune, train_source
-from mvc_agent.loop import make_env
+from mvc_envs import make_env
 
 
 def main() -> None:

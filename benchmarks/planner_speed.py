@@ -158,7 +158,7 @@ def batch_speed(repeats: int, dtypes: tuple[bool, ...]) -> None:
 def visited_states(path: str, n: int) -> tuple[MVCNetworks, torch.Tensor, str]:
     """A trained run's networks and `n` states its env id visits under the run's noisy policy."""
     from mvc_agent.checkpoint import load_checkpoint
-    from mvc_agent.loop import make_env
+    from mvc_envs import make_env
 
     agent, _, manifest = load_checkpoint(path)
     env = make_env(manifest["env_id"])  # its default physics: the states only need to be typical

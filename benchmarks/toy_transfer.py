@@ -4,6 +4,7 @@ Regenerates ``docs/toy_transfer.png`` and ``docs/data/toy_transfer.json`` (the t
 default setting: REINFORCE with 10 episodes per iteration, unclipped actions, seeds 0..9), and
 ``docs/data/toy_transfer_sensitivity.json``: how often REINFORCE escapes to the new path when the
 batch size or the action clipping is changed. Prints every number ``docs/RESULTS.md`` quotes.
+The computing is ``mvc_bench.toy``'s (as for ``mvc toy``); this script only prints and writes.
 
     .venv/bin/python benchmarks/toy_transfer.py [--seeds 10] [--out docs]
 """
@@ -18,26 +19,6 @@ from pathlib import Path
 import numpy as np
 
 from mvc_bench import toy
-
-
-def summarise(traces: toy.TransferTraces) -> dict:
-    """The figures quoted in the results: where mu(s0) ends and how often it crossed over."""
-    mu_s0 = traces.pg.mu[:, :, toy.S0]
-    return {
-        "episodes_per_iteration": traces.config["episodes_per_iteration"],
-        "clip_actions": traces.target.clip_actions,
-        "final_mu_s0_mean": round(float(mu_s0[:, -1].mean()), 4),
-        "final_mu_s0_min": round(float(mu_s0[:, -1].min()), 4),
-        "final_mu_s0_max": round(float(mu_s0[:, -1].max()), 4),
-        "final_sigma_s0_mean": round(float(traces.pg.sigma[:, -1, toy.S0].mean()), 4),
-        "largest_mu_s0_seen": round(float(mu_s0.max()), 4),
-        "final_expected_return_mean": round(float(np.mean([
-            toy.expected_return(traces.target, mu, sigma)[toy.S0]
-            for mu, sigma in zip(traces.pg.mu[:, -1], traces.pg.sigma[:, -1], strict=True)
-        ])), 4),
-        "escaped": int(traces.escaped().sum()),
-        "seeds": len(traces.pg.seeds),
-    }
 
 
 def main() -> None:
@@ -57,7 +38,7 @@ def main() -> None:
     for name, optimum in (("source", traces.source_optimum), ("target", traces.target_optimum)):
         print(f"{name} (f1, f2) = ({getattr(traces, name).f1}, {getattr(traces, name).f2}): "
               f"V* = {optimum['V']}, a* = {optimum['a']}")
-    default = summarise(traces)
+    default = toy.summarise(traces)
     print(f"REINFORCE, {args.seeds} seeds, {traces.config['pg_iterations']} iterations x "
           f"{traces.config['episodes_per_iteration']} episodes, lr {traces.config['pg_step_size']}: "
           f"final mu(s0) mean {default['final_mu_s0_mean']} "
@@ -72,14 +53,7 @@ def main() -> None:
           f"{np.round(traces.vi.values[-1], 4).tolist()}")
     print(f"wrote {png}, {data} ({seconds:.1f} s)")
 
-    rows = [default]
-    for episodes, clip in ((1, False), (100, False), (10, True)):
-        variant = toy.transfer_traces(
-            seeds=args.seeds, episodes=episodes, vi_iterations=1,
-            source=toy.ToyMDP(0.7, 0.8, clip_actions=clip),
-            target=toy.ToyMDP(0.8, 0.7, clip_actions=clip),
-        )
-        rows.append(summarise(variant))
+    rows = [default, *toy.sensitivity(args.seeds)]
     print("sensitivity (same seeds, 20000 iterations each):")
     for row in rows:
         print(f"  episodes {row['episodes_per_iteration']:>3}, clip_actions {row['clip_actions']!s:>5}: "

@@ -12,7 +12,7 @@ Public entry points:
 from mvc_agent.agent import MVCAgent
 from mvc_agent.checkpoint import CheckpointError
 from mvc_agent.config import MVCConfig, load_config, preset_names
-from mvc_agent.loop import MVC, evaluate, make_env
+from mvc_agent.loop import MVC, evaluate
 
 __all__ = ["MVC", "CheckpointError", "MVCAgent", "MVCConfig", "evaluate", "load_config",
-           "make_env", "preset_names"]
+           "preset_names"]

@@ -10,9 +10,10 @@ A run directory holds
     replay-<tag>.pt         the replay buffer (only when asked for)
     metrics.csv             every episode and evaluation, a readable copy of the metrics
 
-Saving writes the data files under new names first and replaces the manifest last with
-`os.replace`, so an interrupted save leaves the previous checkpoint whole; files no manifest
-names are removed afterwards. Loading checks the format version and the files' hashes and uses
+Saving writes the data files under new names first and replaces the manifest last, each file
+through `mvc_envs.making.write_atomic` (a temporary file, fsynced, then `os.replace`), so an
+interrupted save leaves the previous checkpoint whole; files no manifest names are removed
+afterwards. Loading checks the format version and the files' hashes and uses
 `torch.load(weights_only=True)`; every failure is a `CheckpointError` with a readable message.
 """
 
@@ -22,11 +23,9 @@ import csv
 import hashlib
 import io
 import json
-import os
-import platform
+import os  # noqa: F401 - write_atomic's os.replace; tests/test_checkpoint.py patches it through here
 import uuid
 from dataclasses import dataclass, field
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +36,7 @@ from gymnasium import spaces
 from mvc_agent.agent import MVCAgent
 from mvc_agent.config import MVCConfig
 from mvc_agent.replay import ReplayBuffer
+from mvc_envs.making import library_versions, write_atomic
 
 FORMAT = "mvc-checkpoint"
 FORMAT_VERSION = 1
@@ -75,17 +75,6 @@ def space_from_dict(data: dict[str, Any]) -> spaces.Box:
                       np.array(data["high"], dtype=data["dtype"]), dtype=data["dtype"])
 
 
-def library_versions() -> dict[str, str]:
-    """Versions of the package and of the libraries a run's numbers depend on."""
-    versions = {"python": platform.python_version()}
-    for name in ("mvc-transfer", "torch", "gymnasium", "mujoco", "numpy"):
-        try:
-            versions[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            versions[name] = "not installed"
-    return versions
-
-
 def is_checkpoint(directory: str | Path) -> bool:
     """Whether `directory` holds a checkpoint manifest."""
     return (Path(directory) / MANIFEST).is_file()
@@ -99,26 +88,13 @@ def _sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
-def _write_atomic(path: Path, write) -> None:
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
-    try:
-        with open(tmp, "wb") as handle:
-            write(handle)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
 def write_metrics_csv(path: Path, rows: list[dict[str, Any]]) -> None:
     """Write metric rows to a CSV file atomically."""
     out = io.StringIO()
     writer = csv.DictWriter(out, fieldnames=METRIC_FIELDS, extrasaction="ignore")
     writer.writeheader()
     writer.writerows(rows)
-    text = out.getvalue().encode()
-    _write_atomic(path, lambda handle: handle.write(text))
+    write_atomic(path, out.getvalue().encode())
 
 
 def save_checkpoint(
@@ -135,7 +111,7 @@ def save_checkpoint(
         files[f"replay-{tag}.pt"] = agent.replay.state_dict()
     hashes = {}
     for name, payload in files.items():
-        _write_atomic(directory / name, lambda handle, p=payload: torch.save(p, handle))
+        write_atomic(directory / name, lambda handle, p=payload: torch.save(p, handle))
         hashes[name] = _sha256(directory / name)
     manifest = {
         "format": FORMAT,
@@ -154,8 +130,7 @@ def save_checkpoint(
         "files": hashes,
         "versions": library_versions(),
     }
-    text = json.dumps(manifest, indent=2, sort_keys=True).encode()
-    _write_atomic(directory / MANIFEST, lambda handle: handle.write(text))
+    write_atomic(directory / MANIFEST, json.dumps(manifest, indent=2, sort_keys=True).encode())
     # The files of earlier saves, and of saves a crash cut short; no other file is touched.
     for pattern in ("state-*.pt", "replay-*.pt", ".state-*.pt.*.tmp", ".replay-*.pt.*.tmp"):
         for old in directory.glob(pattern):
@@ -218,7 +193,7 @@ def save_replay(path: str | Path, replay: ReplayBuffer) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     state = replay.state_dict()
-    _write_atomic(path, lambda handle: torch.save(state, handle))
+    write_atomic(path, lambda handle: torch.save(state, handle))
     return path
 
 

@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from mvc_agent.config import MVCConfig, load_config
-from mvc_agent.loop import MVC, make_env
+from mvc_agent.loop import MVC
+from mvc_envs import make_env
 
 SOURCE_ENV = "PendulumXi-v0"
 TARGET_ENV = "PendulumXi-Harder-v0"

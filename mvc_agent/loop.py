@@ -53,44 +53,10 @@ from mvc_agent.checkpoint import (
     space_to_dict,
 )
 from mvc_agent.config import MVCConfig
-from mvc_envs import flatten_xi, same_physics
+from mvc_envs import env_id_of, env_xi, flatten_xi, same_physics
 from mvc_envs.evaluation import evaluate_policy, evaluation_envs, side_by_side
 
 TRAIN_STREAM, PLAN_STREAM = 0, 2  # stream 1 is mvc_envs.evaluation.EVAL_STREAM
-
-
-def make_env(env_id: str, variant: str | None = None, xi: dict | None = None, **kwargs) -> gym.Env:
-    """`gym.make` of an id (or of its Table 2 variant) with physics parameters `xi`.
-
-    Unknown ids and variants and invalid parameters raise ValueError (gym.error.Error for an
-    id Gymnasium does not know is turned into ValueError too).
-    """
-    try:
-        import mvc_envs  # noqa: F401 - registers the Xi ids
-    except ImportError:
-        mvc_envs = None
-    if variant is not None:
-        if mvc_envs is None:
-            raise ValueError("--variant needs the mvc_envs package, which is not importable")
-        env_id = mvc_envs.variant_id(env_id, variant)
-    try:
-        return gym.make(env_id, **(xi or {}), **kwargs)
-    except gym.error.Error as exc:
-        raise ValueError(f"cannot make env {env_id!r}: {exc}") from None
-    except TypeError as exc:
-        raise ValueError(f"env {env_id!r} does not accept these parameters: {exc}") from None
-
-
-def env_id_of(env: gym.Env) -> str:
-    """The registered id of an env (or its class name if it was not made by `gym.make`)."""
-    spec = getattr(env, "spec", None)
-    return spec.id if spec is not None else type(env.unwrapped).__name__
-
-
-def env_xi(env: gym.Env) -> dict[str, Any]:
-    """The resolved physics parameters of an `mvc_envs` env, or {} for other envs."""
-    xi = getattr(env.unwrapped, "xi", None)
-    return dict(xi) if isinstance(xi, dict) else {}
 
 
 def differences(saved: dict[str, Any], given: dict[str, Any]) -> str:

@@ -87,6 +87,86 @@ def _aggregate_matrices(records: list[dict[str, Any]], metric: str) -> dict[str,
         scores.items())}
 
 
+INTERVAL_PANEL_INCHES = 4.0
+"""Width of each panel (IQM, mean) of ``interval_estimates.png``."""
+INTERVAL_ROW_INCHES = 0.6
+"""Height per agent of ``interval_estimates.png``, on top of ``INTERVAL_FRAME_INCHES``."""
+INTERVAL_FRAME_INCHES = 1.6
+"""Height of the panel titles, the tick labels and the x-label of ``interval_estimates.png``."""
+INTERVAL_MIN_INCHES = 2.5
+"""The least height of ``interval_estimates.png`` (one agent)."""
+PROFILE_INCHES = (7.0, 4.5)
+"""The axes and labels of ``performance_profile.png``; its legend, right of the axes, widens it."""
+LEGEND_ROW_INCHES = 0.25
+"""Height per legend entry: a profile of many agents grows taller than ``PROFILE_INCHES``."""
+
+
+def interval_figure_height(agents: int) -> float:
+    """The height in inches of ``interval_estimates.png`` for ``agents`` rows."""
+    return max(INTERVAL_MIN_INCHES, INTERVAL_FRAME_INCHES + INTERVAL_ROW_INCHES * agents)
+
+
+def _text_width(texts: list[Any], fig: Any) -> float:
+    """The widest of ``texts`` in inches (0 without any)."""
+    renderer = fig.canvas.get_renderer()
+    return max((t.get_window_extent(renderer).width for t in texts if t.get_text()),
+               default=0.0) / fig.dpi
+
+
+def _interval_figure(points: dict[str, np.ndarray], intervals: dict[str, np.ndarray],
+                     xlabel: str) -> Any:
+    """rliable's interval estimates (IQM and mean), one row per agent in the order given, top
+    down; laid out by matplotlib's constrained layout so that nothing overlaps or is cut off.
+
+    rliable makes the figure ``row_height`` per agent tall, with no room for the titles and tick
+    labels (at 0.5, one agent got half an inch), and puts the x-label a fixed fraction of that
+    height below it, onto the tick labels; here the height has a frame and a minimum, the x-label
+    is the figure's ``supxlabel`` (placed below the tick labels by the layout), and the figure is
+    widened by the agents' names so that the panels keep ``INTERVAL_PANEL_INCHES`` each."""
+    from rliable import plot_utils
+
+    agents = list(points)
+    height = interval_figure_height(len(agents))
+    fig, axes = plot_utils.plot_interval_estimates(
+        points, intervals, metric_names=["IQM", "mean"], algorithms=agents, xlabel=xlabel,
+        subfigure_width=INTERVAL_PANEL_INCHES, row_height=height / len(agents))
+    for text in list(fig.texts):  # rliable's x-label, at a fixed fraction of the height
+        text.remove()
+    for ax in axes:
+        ax.invert_yaxis()  # the first agent on top, as the profile's legend lists them
+    label = fig.supxlabel(xlabel, fontsize="xx-large")
+    fig.set_dpi(DPI)
+    names = _text_width(axes[0].get_yticklabels(), fig)
+    fig.set_size_inches(len(axes) * INTERVAL_PANEL_INCHES + names + 0.5, height)
+    fig.set_layout_engine("constrained", w_pad=0.1, h_pad=0.1, wspace=0.05)
+    fig.draw_without_rendering()
+    label.set_x((axes[0].get_position().x0 + axes[-1].get_position().x1) / 2)  # under the panels
+    return fig
+
+
+def _profile_figure(profiles: dict[str, np.ndarray], cis: dict[str, np.ndarray], taus: np.ndarray,
+                    xlabel: str) -> Any:
+    """rliable's performance profiles, the y-axis (a fraction of runs) from 0 to 1 and the x-axis
+    over ``taus``, the legend right of the axes (off the curves)."""
+    import matplotlib.pyplot as plt
+    from rliable import plot_utils
+
+    height = max(PROFILE_INCHES[1], 1.5 + LEGEND_ROW_INCHES * len(profiles))
+    fig, ax = plt.subplots(figsize=(PROFILE_INCHES[0], height), dpi=DPI, layout="constrained")
+    plot_utils.plot_performance_profiles(
+        profiles, taus, performance_profile_cis=cis, ax=ax,
+        xlabel=xlabel, ylabel=r"fraction of runs with score $> \tau$",
+        labelsize="medium", ticklabelsize="medium")
+    ax.set_ylim(0.0, 1.0)
+    ax.set_xlim(taus[0], taus[-1])
+    for artist in [*ax.lines, *ax.collections]:  # a profile at 0 or 1 drawn whole on the limit
+        artist.set_clip_on(False)
+    legend = ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                       borderaxespad=0.0)
+    fig.set_size_inches(PROFILE_INCHES[0] + _text_width(legend.get_texts(), fig) + 0.6, height)
+    return fig
+
+
 def plot_statistics(records: list[dict[str, Any]], directory: Path, metric: str = "final",
                     reps: int = 2000, seed: int = 0) -> list[Path]:
     """rliable's two figures of the normalised target scores, over all targets of each agent:
@@ -97,7 +177,6 @@ def plot_statistics(records: list[dict[str, Any]], directory: Path, metric: str 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from rliable import plot_utils
 
     from mvc_bench import stats
 
@@ -113,10 +192,8 @@ def plot_statistics(records: list[dict[str, Any]], directory: Path, metric: str 
     intervals = {a: np.array([[estimates[a]["IQM"].low, estimates[a]["mean"].low],
                               [estimates[a]["IQM"].high, estimates[a]["mean"].high]])
                  for a in agents}
-    fig, _ = plot_utils.plot_interval_estimates(
-        points, intervals, metric_names=["IQM", "mean"], algorithms=agents,
-        xlabel=f"normalised {what} (random 0, reference 100), 95 % CI", subfigure_width=4.0,
-        row_height=0.5)
+    fig = _interval_figure(points, intervals,
+                           f"normalised {what} (random 0, reference 100), 95 % CI")
     first = directory / "interval_estimates.png"
     fig.savefig(first, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
@@ -124,12 +201,7 @@ def plot_statistics(records: list[dict[str, Any]], directory: Path, metric: str 
     values = np.concatenate([m.ravel() for m in matrices.values()])
     taus = np.linspace(min(0.0, values.min()), max(100.0, values.max()), 101)
     profiles, cis = stats.performance_profiles(matrices, taus, reps, seed)
-    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=DPI)
-    plot_utils.plot_performance_profiles(
-        profiles, taus, performance_profile_cis=cis, ax=ax,
-        xlabel=rf"normalised {what} ($\tau$)", ylabel=r"fraction of runs with score $> \tau$",
-        labelsize="medium", ticklabelsize="medium")
-    ax.legend(fontsize="small", loc="upper right")
+    fig = _profile_figure(profiles, cis, taus, rf"normalised {what} ($\tau$)")
     second = directory / "performance_profile.png"
     fig.savefig(second, dpi=DPI, bbox_inches="tight")
     plt.close(fig)

@@ -46,25 +46,45 @@ class _Task:
 
 class LiveProgress:
     """A rich ``Live`` display of tasks: a label line (what runs, and a note such as the last
-    return), then ``[bar] done/total  rate  ETA``; the bar takes what width is left."""
+    return), then ``[bar] done/total  rate  ETA``; the bar takes what width is left.
 
-    def __init__(self, console: Any, transient: bool = False):
+    Where the console is not a terminal (output piped to a file or a log), a plain line per task
+    ``label: done/total, rate, ETA, note`` is printed every ``line_every`` seconds and at the end
+    instead, so that a log shows the run going on."""
+
+    line_every = 30.0
+    """Seconds between the plain lines where the console is not a terminal."""
+
+    def __init__(self, console: Any, transient: bool = False, line_every: float | None = None):
         from rich.live import Live
 
         self.console = console
         self.tasks: dict[int, _Task] = {}
         self._next = 0
-        self._live = Live(console=console, transient=transient, refresh_per_second=4,
-                          get_renderable=self._render)
+        self._lines = not console.is_terminal
+        if line_every is not None:
+            self.line_every = line_every
+        self._last_line = time.perf_counter()
+        self._live = None if self._lines else Live(
+            console=console, transient=transient, refresh_per_second=4, get_renderable=self._render)
 
     def __enter__(self) -> LiveProgress:
-        self._live.__enter__()
+        if self._live is not None:
+            self._live.__enter__()
         return self
 
     def __exit__(self, *exc: Any) -> None:
-        self._live.__exit__(*exc)
-        if not self.console.is_terminal:  # rich leaves the last render without its line end
-            self.console.line()
+        if self._live is not None:
+            self._live.__exit__(*exc)
+        else:
+            self._print_lines()
+
+    def _print_lines(self) -> None:
+        for item in self.tasks.values():  # the live view's two lines, without the bar
+            self.console.print(item.label + (f"  {item.note}" if item.note else ""), highlight=False)
+            self.console.print(f"  {item.done}/{item.total} {_rate_text(item.rate())} "
+                               f"{_eta_text(item.eta())}", highlight=False)
+        self._last_line = time.perf_counter()
 
     def add(self, label: str, total: int, done: int = 0, note: str = "") -> int:
         """Show a new task; return its id."""
@@ -85,10 +105,16 @@ class LiveProgress:
             item.note = note
         if label is not None:
             item.label = label
+        if self._lines and time.perf_counter() - self._last_line >= self.line_every:
+            self._print_lines()
 
     def remove(self, task: int) -> None:
-        """Stop showing a task."""
-        self.tasks.pop(task, None)
+        """Stop showing a task (in plain lines: its last line first)."""
+        item = self.tasks.pop(task, None)
+        if item is not None and self._lines:
+            self.tasks[task] = item
+            self._print_lines()
+            del self.tasks[task]
 
     def _render(self) -> Any:
         from rich.console import Group

@@ -14,7 +14,6 @@ import random
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, field
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +31,8 @@ from mvc_bench.agents import (
     prepare_transfer,
     validate_schedule,
 )
+from mvc_bench.store import SOURCE
 
-SOURCE = "source"
 TENSORBOARD = "tensorboard"
 """Each phase's evaluations as TensorBoard scalars go to ``<phase dir>/tensorboard``."""
 
@@ -126,18 +125,6 @@ class BenchResults:
             if (rec["env_id"], rec["agent"]["spec"], rec["seed"]) == (env_id, agent, seed):
                 return rec
         raise KeyError((env_id, agent, seed))
-
-
-def versions() -> dict[str, str]:
-    """Versions of Python and of the packages that decide a result."""
-    found = {"python": platform.python_version()}
-    for dist in ("mvc-transfer", "numpy", "torch", "gymnasium", "mujoco", "stable-baselines3",
-                 "sb3-contrib"):
-        try:
-            found[dist] = metadata.version(dist)
-        except metadata.PackageNotFoundError:
-            found[dist] = "not installed"
-    return found
 
 
 def _seed_everything(seed: int, threads: int) -> None:
@@ -345,6 +332,8 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
     results = directory / "results.json"
     if (outcome.computed or not results.is_file()
             or set(store.read_json(results)["phases"]) != set(phases)):
+        from mvc_envs.making import library_versions  # the versions checkpoints record too
+
         record = {
             "schema_version": store.SCHEMA_VERSION,
             "suite": run.suite,
@@ -358,7 +347,7 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
             "phases": {name: {k: v for k, v in m.items() if k not in ("schema_version", "agent",
                                                                       "seed")}
                        for name, m in phases.items()},
-            "versions": versions(),
+            "versions": library_versions(),
             "timing": {"wall_time_s": sum(m["timing"]["wall_time_s"] for m in phases.values()),
                        "this_call_s": time.time() - started, "backend": backend},
         }
@@ -529,7 +518,8 @@ def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
     elif backend == "ray":
         from mvc_bench.ray_backend import run_with_ray
 
-        outcomes = run_with_ray(runs, out, address=ray_address, on_run_done=on_run_done)
+        outcomes = run_with_ray(runs, out, execute_run, address=ray_address,
+                                on_run_done=on_run_done)
     else:
         raise ValueError(f"unknown backend {backend!r}; valid: local, ray")
     computed, reused = [], []

@@ -4,6 +4,11 @@ A task runs in a scratch directory on its worker and returns the run's files; th
 them into the same layout the local backend uses. So a cluster needs no shared filesystem, and
 the two backends give the same files for the same seeds. Ray is an optional extra
 (``pip install .[ray]``); nothing else in the package imports it.
+
+It does not import the protocol either (``protocol.run_bench`` imports it, so that would be an
+import circle): ``run_bench`` hands it ``protocol.execute_run``, the function a task runs, and
+the runs it gets are ``protocol.RunSpec`` objects, of which it reads only ``task.env_id``,
+``agent.slug`` and ``seed``.
 """
 
 from __future__ import annotations
@@ -15,7 +20,9 @@ from pathlib import Path
 from typing import Any
 
 from mvc_bench import store
-from mvc_bench.protocol import RunOutcome, RunSpec, execute_run
+
+Execute = Callable[..., Any]
+"""``protocol.execute_run``: ``(run, directory, backend=...) -> RunOutcome``."""
 
 
 def _import_ray() -> Any:
@@ -26,12 +33,12 @@ def _import_ray() -> Any:
     return ray
 
 
-def _run_in_scratch(run: RunSpec, files: dict[str, bytes]) -> tuple[dict[str, bytes], RunOutcome]:
+def _run_in_scratch(execute: Execute, run: Any, files: dict[str, bytes]) -> tuple[dict[str, bytes], Any]:
     """Execute one run in a scratch copy of its directory; return the directory's files."""
     with tempfile.TemporaryDirectory(prefix="mvc-bench-") as scratch:
         directory = Path(scratch) / "run"
         store.unpack_dir(directory, files, keep_finished=False)
-        outcome = execute_run(run, directory, backend="ray")
+        outcome = execute(run, directory, backend="ray")
         return store.pack_dir(directory), outcome
 
 
@@ -50,9 +57,11 @@ def init_ray(address: str | None = None) -> Any:
     return ray
 
 
-def run_with_ray(runs: list[RunSpec], out: Path, address: str | None = None,
-                 on_run_done: Callable[[RunOutcome], None] | None = None) -> list[RunOutcome]:
-    """Run every run as a Ray task and write results as each finishes (so a stop keeps them).
+def run_with_ray(runs: list[Any], out: Path, execute: Execute, address: str | None = None,
+                 on_run_done: Callable[[Any], None] | None = None) -> list[Any]:
+    """Run every run (a ``protocol.RunSpec``) as a Ray task, ``execute(run, directory,
+    backend="ray")`` on a worker, and write results as each finishes (so a stop keeps them);
+    returns the ``RunOutcome`` of each run, in order.
 
     Joins the cluster at ``address`` (``auto`` or ``HOST:PORT``), or an already initialised Ray,
     or starts a local one with this machine's cores.
@@ -63,8 +72,8 @@ def run_with_ray(runs: list[RunSpec], out: Path, address: str | None = None,
     for index, run in enumerate(runs):
         # Imported source checkpoints are already in the run directory: they travel with it.
         files = store.pack_dir(store.run_dir(out, run.task.env_id, run.agent.slug, run.seed))
-        pending[remote.remote(run, files)] = index
-    outcomes: list[RunOutcome | None] = [None] * len(runs)
+        pending[remote.remote(execute, run, files)] = index
+    outcomes: list[Any] = [None] * len(runs)
     while pending:
         done, _ = ray.wait(list(pending), num_returns=1)
         index = pending.pop(done[0])

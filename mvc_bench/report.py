@@ -21,22 +21,13 @@ from typing import Any
 
 import numpy as np
 
-SOURCE = "source"
+from mvc_bench.stats import area_under_curve, verdict
+from mvc_bench.store import SOURCE
 
 
 def threshold(source_score: float, fraction: float) -> float:
     """The return a run must reach on a target: ``fraction`` of its source score."""
     return source_score - (1.0 - fraction) * abs(source_score)
-
-
-def area_under_curve(curve: list[dict[str, Any]]) -> float:
-    """Average return over the curve: trapezoidal area over env steps, divided by the span."""
-    steps = np.array([p["step"] for p in curve], dtype=float)
-    means = np.array([p["mean"] for p in curve], dtype=float)
-    if len(curve) == 1 or steps[-1] == steps[0]:
-        return float(means[0])
-    area = float(np.sum((means[1:] + means[:-1]) / 2.0 * np.diff(steps)))
-    return area / float(steps[-1] - steps[0])
 
 
 def steps_to_threshold(curve: list[dict[str, Any]], level: float) -> int | None:
@@ -245,8 +236,6 @@ def _scale(normalised: bool) -> str:
 def stats_sections(summary: Any, phase: str) -> list[tuple[str, list[str], list[list[str]]]]:
     """``(title, headers, rows)`` of the tables of one ``stats.Summary``: per task, aggregated
     over tasks, and the probability of improvement of each pair of agents."""
-    from mvc_bench.stats import verdict
-
     what = f"{phase}, {METRIC_NAMES[summary.metric]}"
     sections = []
     for task in dict.fromkeys(row.task for row in summary.tasks):

@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from mvc_bench.report import SOURCE, area_under_curve
+from mvc_bench.store import SOURCE
 
 METRICS = ("final", "auc", "zero_shot")
 """What a run's score on a task is: its last evaluation, the average over the phase (AUC), or
@@ -80,23 +80,15 @@ def registered_physics(env_id: str, xi: dict[str, Any] | None) -> bool:
     physics (a custom suite's target) is not normalised by it."""
     import mvc_envs
 
-    return mvc_envs.same_physics(xi, _default_xi(env_id))
+    return mvc_envs.same_physics(xi, _registered_xi(env_id))
 
 
 @cache
-def _default_xi(env_id: str) -> dict[str, Any] | None:
-    import gymnasium as gym
+def _registered_xi(env_id: str) -> dict[str, Any] | None:
+    """The physics ``env_id`` is registered with (``mvc_envs.registered_xi``), once per id."""
+    import mvc_envs
 
-    import mvc_envs  # noqa: F401 - registers the Xi ids
-
-    try:
-        env = gym.make(env_id)
-    except gym.error.Error:  # an id this process does not register
-        return None
-    try:
-        return getattr(env.unwrapped, "xi", None)
-    finally:
-        env.close()
+    return mvc_envs.registered_xi(env_id)
 
 
 def normalise(score: float, env_id: str, base_id: str | None = None) -> float:
@@ -108,6 +100,16 @@ def normalise(score: float, env_id: str, base_id: str | None = None) -> float:
                          f"for {', '.join(sorted(references()['random']))}")
     random, reference = scale
     return 100.0 * (score - random) / (reference - random)
+
+
+def area_under_curve(curve: list[dict[str, Any]]) -> float:
+    """Average return over the curve: trapezoidal area over env steps, divided by the span."""
+    steps = np.array([p["step"] for p in curve], dtype=float)
+    means = np.array([p["mean"] for p in curve], dtype=float)
+    if len(curve) == 1 or steps[-1] == steps[0]:
+        return float(means[0])
+    area = float(np.sum((means[1:] + means[:-1]) / 2.0 * np.diff(steps)))
+    return area / float(steps[-1] - steps[0])
 
 
 def _run_score(phase: dict[str, Any], metric: str) -> float:

@@ -13,13 +13,13 @@ one is never recomputed or overwritten.
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import tempfile
 from pathlib import Path
 from typing import Any
 
 SCHEMA_VERSION = 1
+SOURCE = "source"
+"""The phase (and its directory) that trains on the source env; every other phase is a target."""
 CHECKPOINT = "model"
 """The path every agent's ``save`` and ``load`` get; SB3 adds ``.zip``, MVC writes a directory."""
 REPLAY_BUFFER = "replay_buffer.pkl"
@@ -64,7 +64,7 @@ def find_phase(path: Path) -> tuple[Path, dict[str, Any], str] | None:
     for phase_dir in (path, path.parent):
         if phase_done(phase_dir) and checkpoint_files(phase_dir):
             metrics = read_json(phase_dir / "metrics.json")
-            source = phase_dir.parent / "source" / "metrics.json"
+            source = phase_dir.parent / SOURCE / "metrics.json"
             start = read_json(source)["env_id"] if source.is_file() else metrics["env_id"]
             return phase_dir, metrics, start
     return None
@@ -75,36 +75,12 @@ def phase_done(phase_dir: Path) -> bool:
     return (phase_dir / "metrics.json").is_file()
 
 
-def _umask() -> int:
-    """The process's umask, read without changing it where Linux tells it (no race with threads)."""
-    try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("Umask:"):
-                return int(line.split()[1], 8)
-    except OSError:
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
 def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write a file atomically: a reader sees the old file or the whole new one, never a part.
+    """Write a file atomically and durably, with the permissions a plain ``open`` gives it
+    (``mvc_envs.making.write_atomic``, the one writer the checkpoints use too)."""
+    from mvc_envs.making import write_atomic  # imported when writing: `import mvc_bench` stays light
 
-    The file gets the permissions a plain ``open`` would give it (0o666 less the umask), not
-    ``mkstemp``'s 0o600: a shared results folder stays readable.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o666 & ~_umask())
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(path, data)
 
 
 def write_json(path: Path, data: Any) -> None:

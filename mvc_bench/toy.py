@@ -44,7 +44,10 @@ Two fine-tunings from the source optimum to the target, as in Appendix B:
   1e-3 from the source V*, the max over actions solved exactly on the known transition rule.
 
 :func:`transfer_traces` runs both and returns mu(s0) of policy gradient and the greedy action of
-value iteration at s0, iteration by iteration (Fig. 2).
+value iteration at s0, iteration by iteration (Fig. 2); :func:`write_results` writes the figure
+and the traces, :func:`summarise` the figures the results quote, :func:`sensitivity` them for
+other batch sizes and clipped actions. ``mvc toy`` and ``benchmarks/toy_transfer.py`` are thin
+callers of these.
 """
 
 from __future__ import annotations
@@ -506,3 +509,43 @@ def write_results(traces: TransferTraces, out_dir: Path) -> tuple[Path, Path]:
     data.write_text(json.dumps(traces.to_dict(), indent=1) + "\n")
     plot_traces(traces, png)
     return png, data
+
+
+def summarise(traces: TransferTraces) -> dict:
+    """The figures the results quote of one setting: where mu(s0) ends, how often policy gradient
+    crossed to the new path, and the exact return of its final policies."""
+    mu_s0 = traces.pg.mu[:, :, S0]
+    return {
+        "episodes_per_iteration": traces.config["episodes_per_iteration"],
+        "clip_actions": traces.target.clip_actions,
+        "final_mu_s0_mean": round(float(mu_s0[:, -1].mean()), 4),
+        "final_mu_s0_min": round(float(mu_s0[:, -1].min()), 4),
+        "final_mu_s0_max": round(float(mu_s0[:, -1].max()), 4),
+        "final_sigma_s0_mean": round(float(traces.pg.sigma[:, -1, S0].mean()), 4),
+        "largest_mu_s0_seen": round(float(mu_s0.max()), 4),
+        "final_expected_return_mean": round(float(np.mean([
+            expected_return(traces.target, mu, sigma)[S0]
+            for mu, sigma in zip(traces.pg.mu[:, -1], traces.pg.sigma[:, -1], strict=True)
+        ])), 4),
+        "escaped": int(traces.escaped().sum()),
+        "seeds": len(traces.pg.seeds),
+    }
+
+
+SENSITIVITY = ((1, False), (100, False), (10, True))
+"""The settings :func:`sensitivity` changes from the default: (episodes per iteration, clipped
+actions)."""
+
+
+def sensitivity(seeds: int = 10, settings: tuple[tuple[int, bool], ...] = SENSITIVITY) -> list[dict]:
+    """:func:`summarise` of REINFORCE on the same seeds with another batch size or with clipped
+    actions (``settings``); VI does not depend on either, so it runs one sweep only."""
+    rows = []
+    for episodes, clip in settings:
+        variant = transfer_traces(
+            seeds=seeds, episodes=episodes, vi_iterations=1,
+            source=ToyMDP(SOURCE.f1, SOURCE.f2, clip_actions=clip),
+            target=ToyMDP(TARGET.f1, TARGET.f2, clip_actions=clip),
+        )
+        rows.append(summarise(variant))
+    return rows

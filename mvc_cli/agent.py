@@ -21,15 +21,18 @@ from mvc_cli.common import (
     _check_positive,
     _check_resumed,
     _check_schedule,
+    _check_writable,
+    _command_line,
     _config,
     _finish,
     _kwargs,
     _learn_with_progress,
     _load_model,
+    _locked,
     _resume_command,
     _torch_setup,
     _warn_without_buffer,
-    app,
+    command,
     console,
     err_console,
     fail,
@@ -37,7 +40,7 @@ from mvc_cli.common import (
 )
 
 
-@app.command()
+@command()
 def train(
     env_id: Annotated[str, typer.Option("--env", help="Env id, e.g. PendulumXi-v0 or Pendulum-v1.")],
     steps: Annotated[int, typer.Option(help="Env steps to train (the total, also when resuming).")],
@@ -55,6 +58,9 @@ def train(
     eval_every: Annotated[int, typer.Option(
         help="Evaluate every N steps (0: at the start and the end only; -1: never).")] = 5000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    checkpoint_every: Annotated[int, typer.Option(
+        help="Also save a checkpoint at the first episode end after every N steps (one is "
+             "saved after every evaluation anyway; 0: only then).")] = 0,
     save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
     resume: Annotated[bool, typer.Option("--resume", help="Continue the run saved in --out.")] = False,
     overwrite: Annotated[bool, typer.Option(
@@ -64,7 +70,7 @@ def train(
 ) -> None:
     """Train MVC from scratch on an env (Algorithm 1) and save a checkpoint directory."""
     _check_schedule(steps, eval_every, eval_episodes)
-    _check_out(out, resume, overwrite)
+    _check_writable("--out", out)
     from mvc_agent import MVC
     from mvc_agent.agent import resolve_device
     from mvc_agent.config import preset_for
@@ -80,24 +86,26 @@ def train(
         cfg = _config(config, set_)
     except ValueError as exc:
         fail(str(exc))
-    if resume:
-        model = _load_model(out, env, device, update_threads)
-        _check_resumed(model, out, env, "train", seed, cfg if config is not None or set_ else None)
-    else:
-        try:
-            model = MVC(env, seed=0 if seed is None else seed, config=cfg, device=device,
-                        save_replay=save_buffer, update_threads=update_threads)
-        except ValueError as exc:
-            fail(str(exc))
-    if resume:
-        _warn_without_buffer(model, out)
-    model.save_replay = model.save_replay or save_buffer
-    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes, f"train {env.spec.id}",
-                         logdir=out / "tensorboard")
-    _finish(model, out, _resume_command("train"))
+    with _locked(out, _command_line()):
+        _check_out(out, resume, overwrite)  # under the lock: no other writer can start a run there
+        if resume:
+            model = _load_model(out, env, device, update_threads)
+            _check_resumed(model, out, env, "train", seed, cfg if config is not None or set_ else None)
+        else:
+            try:
+                model = MVC(env, seed=0 if seed is None else seed, config=cfg, device=device,
+                            save_replay=save_buffer, update_threads=update_threads)
+            except ValueError as exc:
+                fail(str(exc))
+        if resume:
+            _warn_without_buffer(model, out)
+        model.save_replay = model.save_replay or save_buffer
+        _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes, f"train {env.spec.id}",
+                             logdir=out / "tensorboard", out=out, checkpoint_every=checkpoint_every)
+        _finish(model, out, _resume_command("train"))
 
 
-@app.command()
+@command()
 def transfer(
     checkpoint: Annotated[Path, typer.Argument(help="Checkpoint directory of the source run.")],
     steps: Annotated[int, typer.Option(help="Fine-tuning env steps on the target.")],
@@ -113,6 +121,9 @@ def transfer(
         help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only; "
              "-1: never).")] = 1000,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
+    checkpoint_every: Annotated[int, typer.Option(
+        help="Also save a checkpoint at the first episode end after every N steps (one is "
+             "saved after every evaluation anyway; 0: only then).")] = 0,
     save_buffer: Annotated[bool, typer.Option("--save-buffer", help="Also save the replay buffer.")] = False,
     keep_buffer: Annotated[bool, typer.Option(
         "--keep-buffer", help="Fine-tune with the checkpoint's replay buffer (saved with "
@@ -147,31 +158,34 @@ def transfer(
              "with --save-buffer, or fine-tune from an empty buffer without --keep-buffer")
     target_id = target_env_id(manifest, env_id, variant, xi)
     if target_id is None:
-        fail("give the target: an ENV_ID, or --variant hard|harder (and/or --xi) of the "
+        fail("give the target: --env ENV_ID, or --variant hard|harder (and/or --xi) of the "
              f"checkpoint's env {manifest.get('source_env_id') or manifest['env_id']}")
-    _check_out(out, resume, overwrite)
+    _check_writable("--out", out)
     _torch_setup(threads, update_threads)
     env, eval_env = _agent_env(target_id, variant, xi), _agent_env(target_id, variant, xi)
-    if resume:
-        model = _load_model(out, env, device, update_threads, set_)
-        _check_resumed(model, out, env, "transfer", seed)
-    else:
-        model = _load_model(checkpoint, env, device, update_threads, set_)
-        if seed is not None:
-            model.set_random_seed(seed)
-        model.prepare_transfer(keep_replay=keep_buffer)
-        model.save_replay = save_buffer
-        # A fresh run (prepare_transfer starts the metrics afresh): its episodes count from 0.
-        model.run.episodes = 0
-    if resume:
-        _warn_without_buffer(model, out)
-    model.save_replay = model.save_replay or save_buffer
-    _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes,
-                         f"transfer {env.spec.id}", logdir=out / "tensorboard")
-    _finish(model, out, _resume_command("transfer"))
+    with _locked(out, _command_line()):
+        _check_out(out, resume, overwrite)
+        if resume:
+            model = _load_model(out, env, device, update_threads, set_)
+            _check_resumed(model, out, env, "transfer", seed)
+        else:
+            model = _load_model(checkpoint, env, device, update_threads, set_)
+            if seed is not None:
+                model.set_random_seed(seed)
+            model.prepare_transfer(keep_replay=keep_buffer)
+            model.save_replay = save_buffer
+            # A fresh run (prepare_transfer starts the metrics afresh): its episodes count from 0.
+            model.run.episodes = 0
+        if resume:
+            _warn_without_buffer(model, out)
+        model.save_replay = model.save_replay or save_buffer
+        _learn_with_progress(model, steps, eval_env, eval_every, eval_episodes,
+                             f"transfer {env.spec.id}", logdir=out / "tensorboard", out=out,
+                             checkpoint_every=checkpoint_every)
+        _finish(model, out, _resume_command("transfer"))
 
 
-@app.command("eval")
+@command("eval")
 def eval_(
     checkpoint: Annotated[Path, typer.Argument(
         help="An MVC checkpoint directory, or a bench phase directory (or its model file).")],
@@ -194,10 +208,11 @@ def eval_(
 
     from rich.table import Table
 
-    from mvc_agent.loop import env_xi, eval_summary
+    from mvc_agent.loop import eval_summary
     from mvc_bench import store
     from mvc_bench.agents import load_agent, parse_agent_spec
     from mvc_bench.protocol import evaluate
+    from mvc_envs import env_xi
 
     _check_positive("--eval-episodes", episodes)
     _torch_setup(threads)
@@ -267,7 +282,7 @@ def _parse_xi(xi: list[str]) -> dict:
     return mvc_envs.parse_xi(xi)
 
 
-@app.command()
+@command()
 def demo(
     steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 5000,
     transfer_steps: Annotated[int | None, typer.Option(

@@ -12,9 +12,11 @@ from mvc_cli.common import (
     SEED_MAX,
     _check_positive,
     _check_writable,
+    _command_line,
+    _locked,
     _print_command,
     _torch_setup,
-    app,
+    command,
     console,
     err_console,
     fail,
@@ -22,7 +24,7 @@ from mvc_cli.common import (
 )
 
 
-@app.command()
+@command()
 def bench(
     agent: Annotated[list[str], typer.Option(
         "--agent", metavar="SPEC",
@@ -129,8 +131,9 @@ def bench(
                 live.update(overall, done=finished[0])
 
         try:
-            results = run_bench(runs, out, backend=backend, ray_address=ray_address,
-                                on_run_done=done, on_progress=progress)
+            with _locked(out, _command_line()):
+                results = run_bench(runs, out, backend=backend, ray_address=ray_address,
+                                    on_run_done=done, on_progress=progress)
         except (ValueError, RuntimeError) as exc:
             fail(str(exc))
         except KeyboardInterrupt:
@@ -139,7 +142,7 @@ def bench(
             interrupted = False
     if interrupted:
         err_console.print(
-            f"[yellow]interrupted[/]: the {finished_phases(out)} finished phases in {out} are "
+            f"[yellow]interrupted[/]: {plural(finished_phases(out), 'finished phase')} in {out} "
             "kept (a finished phase is never run again); the phase that was running starts over. "
             "Resume with:", highlight=False)
         _print_command(shlex.join(["mvc", "bench", *sys.argv[2:]]))
@@ -150,7 +153,7 @@ def bench(
     )
 
 
-@app.command()
+@command()
 def plot(
     results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
     out: Annotated[Path | None, typer.Option(
@@ -164,18 +167,12 @@ def plot(
     interval estimates and performance profile of the normalised target scores."""
     from mvc_bench import stats
     from mvc_bench.plot import plot_results, plot_statistics
-    from mvc_bench.store import load_records
 
     if metric not in stats.METRICS:
         fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {metric!r}")
     _check_positive("--reps", reps)
     directory = out if out is not None else results
-    try:
-        records = load_records(results)
-    except ValueError as exc:
-        fail(str(exc))
-    if not records:
-        fail(f"no finished runs under {results}")
+    records = _records(results)
     _check_writable("--out" if out is not None else "RESULTS", directory)
     paths = plot_results(records, directory)
     paths += plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
@@ -183,7 +180,7 @@ def plot(
         console.print(f"wrote {path}", soft_wrap=True)
 
 
-@app.command()
+@command()
 def report(
     results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
     threshold: Annotated[float, typer.Option(
@@ -209,7 +206,6 @@ def report(
         summarize,
         summarize_source,
     )
-    from mvc_bench.store import load_records
 
     if not 0.0 < threshold <= 1.0:
         fail(f"--threshold must be in (0, 1], got {threshold}")
@@ -219,12 +215,7 @@ def report(
             fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {name!r}")
     _check_positive("--reps", reps)
     path = out if out is not None else results / "report.md"
-    try:
-        records = load_records(results)
-    except ValueError as exc:
-        fail(str(exc))
-    if not records:
-        fail(f"no finished runs under {results}")
+    records = _records(results)
     _check_writable("--out" if out is not None else "RESULTS", path, directory=False)
     summaries = [("from scratch", stats.summarize(records, m, targets=False, reps=reps, seed=seed))
                  for m in metrics if m != "zero_shot"]
@@ -236,3 +227,16 @@ def report(
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources))
     console.print(f"wrote {path}", soft_wrap=True)
+
+
+def _records(results: Path) -> list[dict]:
+    """The finished runs under a results directory, or fail() saying why there are none."""
+    from mvc_bench.store import load_records
+
+    try:
+        records = load_records(results)
+    except ValueError as exc:
+        fail(str(exc))
+    if not records:
+        fail(f"no finished runs under {results}")
+    return records

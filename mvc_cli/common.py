@@ -3,6 +3,8 @@ the helpers of the agent commands (env, checkpoint, progress, resume)."""
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -16,6 +18,21 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+
+def command(name: str | None = None) -> Any:
+    """``app.command`` with the docstring's paragraphs reflowed into lines of their own, so that
+    rich wraps the help text to the terminal instead of breaking it where the source does."""
+    import inspect
+
+    def register(fn: Any) -> Any:
+        paragraphs = (inspect.getdoc(fn) or "").split("\n\n")
+        text = "\n\n".join(" ".join(p.split()) for p in paragraphs)
+        return app.command(name, help=text)(fn)
+
+    return register
+
+
 def _version(value: bool) -> None:
     if value:
         from importlib.metadata import PackageNotFoundError, version
@@ -110,7 +127,7 @@ def _agent_env(env_id: str, variant: str | None, xi: list[str] | None) -> Any:
     """Make the env a command acts on, turning bad ids, variants and parameters into fail()."""
     import gymnasium as gym
 
-    from mvc_agent import make_env
+    from mvc_envs import make_env
 
     try:
         import mvc_envs
@@ -234,7 +251,7 @@ def _config(name: str | None, assignments: list[str] | None) -> Any:
     cfg = load_config(name)
     bases = config_bases(name)
     if bases:
-        console.print(f"config: {name}, based on {' <- '.join(bases)}", highlight=False, soft_wrap=True)
+        err_console.print(f"config: {name}, based on {' <- '.join(bases)}", highlight=False)
     return with_overrides(cfg, assignments or [])
 
 
@@ -255,9 +272,14 @@ def _load_model(path: Path, env: Any, device: str, update_threads: int = 1,
 
 
 def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
-                         eval_episodes: int, label: str, logdir: Path | None = None) -> None:
+                         eval_episodes: int, label: str, logdir: Path | None = None,
+                         out: Path | None = None, checkpoint_every: int = 0) -> None:
     """Run model.learn to `steps` phase steps under a live progress display; with `logdir`,
-    every new episode and evaluation also goes to TensorBoard there."""
+    every new episode and evaluation also goes to TensorBoard there. With `out`, a checkpoint
+    is saved there (atomically, with the replay buffer) at the first episode end after every
+    evaluation and every `checkpoint_every` steps: a run killed at any moment resumes from it
+    (`--resume`) as the uninterrupted run goes on (for one env; with n_envs > 1 the other envs'
+    episodes start afresh)."""
     from mvc_bench.progress import LiveProgress
     from mvc_bench.tblog import ScalarLog, log_metrics
 
@@ -277,6 +299,7 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
         return "-" if x is None else f"{x:.1f}"
 
     logged = len(model.metrics)
+    saved = {"evals": _evals(model), "step": done0, "episodes": None}
     # A phase that starts at step 0 (a new run, or --overwrite) starts its log afresh; a resumed
     # one goes on in it.
     with LiveProgress(console) as live, ScalarLog(logdir, fresh=done0 == 0) as log:
@@ -287,6 +310,13 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
             if len(model.metrics) > logged:
                 log_metrics(log, model.metrics[logged:])
                 logged = len(model.metrics)
+            episode_ended = saved["episodes"] is not None and info.episodes > saved["episodes"]
+            saved["episodes"] = info.episodes
+            due = _evals(model) > saved["evals"] or (
+                checkpoint_every > 0 and info.step - saved["step"] >= checkpoint_every)
+            if out is not None and episode_ended and due and info.step < info.target:
+                _checkpoint(model, out)
+                saved["evals"], saved["step"] = _evals(model), info.step
             if info.step % 10 == 0 or info.step == info.target:
                 live.update(task, done=info.step, note=(
                     f"return last {fmt(info.last_return)} mean {fmt(info.mean_return)}, "
@@ -295,6 +325,48 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
         model.learn(remaining, callback=callback, reset_num_timesteps=False,
                     eval_env=eval_env, eval_every=eval_every, eval_episodes=eval_episodes)
         log_metrics(log, model.metrics[logged:])  # the evaluation after the last step
+
+
+def _evals(model: Any) -> int:
+    return sum(1 for r in model.metrics if r["kind"] == "eval")
+
+
+def _checkpoint(model: Any, out: Path) -> None:
+    """Save `model` in `out` with its replay buffer, whatever --save-buffer says, so that a
+    resumed run goes on exactly; the final save keeps to --save-buffer."""
+    keep = model.save_replay
+    model.save_replay = True
+    try:
+        model.save(out)
+    finally:
+        model.save_replay = keep
+
+
+@contextlib.contextmanager
+def _locked(out: Path, command: str) -> Iterator[None]:
+    """Hold `out`'s lock (`mvc_bench.lock`) while a command writes there: a second writer exits 2
+    naming the holder; a lock left by a process that is gone is taken over, with a message."""
+    from mvc_bench.lock import DirectoryLock, LockedError, describe
+
+    lock = DirectoryLock(out, command)
+    try:
+        lock.__enter__()
+    except LockedError as exc:
+        fail(str(exc))
+    try:
+        if lock.taken_over:
+            err_console.print(f"[yellow]note:[/] taking over {out}'s lock from "
+                              f"{describe(lock.taken_over)}, which is no longer running", highlight=False)
+        yield
+    finally:
+        lock.__exit__(None, None, None)
+
+
+def _command_line() -> str:
+    import shlex
+    import sys
+
+    return shlex.join(["mvc", *sys.argv[1:]])
 
 
 def _print_command(command: str) -> None:

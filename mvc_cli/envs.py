@@ -6,18 +6,21 @@ from typing import Any
 
 import typer
 
-from mvc_cli.common import _kwargs, _summary, app, console, fail
+from mvc_cli.common import _kwargs, _summary, command, console, fail
 
 
-@app.command()
+@command()
 def envs(
     env_id: str = typer.Argument(None, help="Show one env (base or variant id); default: all."),
     xi: list[str] = typer.Option(
         None, "--xi", help="Physics keyword for ENV_ID, e.g. mass=2 or damping.bthigh=12."
     ),
     json_out: bool = typer.Option(False, "--json", help="Print JSON instead of tables."),
+    details: bool = typer.Option(False, "--details", help="A table per env (as for one ENV_ID)."),
 ) -> None:
-    """List the Xi envs: every id, its physics parameters, their meaning, units and defaults."""
+    """List the Xi envs: one line each (its physics parameters, variants, and whether it has a
+    batched vector env); with ENV_ID or --details, the env it reproduces and a table of every
+    parameter with its meaning, unit and default."""
     import json
 
     import gymnasium as gym
@@ -42,6 +45,9 @@ def envs(
              "xi": {p.name: p.value for p in i.parameters},
              "default_xi": {p.name: p.default for p in i.parameters}} for i in infos
         ], indent=2))
+        return
+    if not env_id and not details:
+        _compact(infos)
         return
     for info in infos:
         if info.env_id == info.base_id and not info.kwargs:
@@ -68,7 +74,7 @@ def envs(
         console.print()
 
 
-@app.command()
+@command()
 def suite(
     name: str = typer.Argument("table2", help="A shipped suite name or the path of a suite YAML file."),
 ) -> None:
@@ -112,3 +118,27 @@ def _print_changes(data: Any) -> None:
         for name, diff in {**({"source": source} if task.source else {}), **lines}.items():
             text = ", ".join(f"{k} {_summary(a)} -> {_summary(b)}" for k, (a, b) in diff.items())
             console.print(f"    {name}: {text or 'no change'}", highlight=False)
+
+
+def _compact(infos: list[Any]) -> None:
+    """One line per env: id, parameters, variants, batched; the commands to see more."""
+    from rich.table import Table
+
+    from mvc_envs.batched import batched_ids
+    from mvc_envs.catalog import variants
+
+    batched = set(batched_ids())
+    table = Table(box=None, show_header=True, header_style="bold", pad_edge=False)
+    table.add_column("id", no_wrap=True)
+    for col in ("physics", "variants"):
+        table.add_column(col, overflow="fold", ratio=1)
+    table.add_column("batched", no_wrap=True)
+    for info in infos:
+        names = variants(info.base_id)
+        suffixes = ", ".join(v.removeprefix(info.base_id.removesuffix("-v0")).strip("-").removesuffix("-v0")
+                             for v in names)
+        table.add_row(info.env_id, ", ".join(p.name for p in info.parameters),
+                      suffixes or "-", "yes" if info.env_id in batched else "-")
+    console.print(table)
+    console.print(f"{len(infos)} envs. `mvc envs ID` shows one env's parameters, units and defaults; "
+                  "`--details` all of them; `--json` for a program.", highlight=False)

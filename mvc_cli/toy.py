@@ -6,13 +6,13 @@ import typer
 
 from mvc_cli.common import (
     _check_writable,
-    app,
+    command,
     console,
     fail,
 )
 
 
-@app.command("toy")
+@command("toy")
 def toy(
     seeds: int = typer.Option(10, "--seeds", help="REINFORCE runs, seeds 0..N-1."),
     out: str = typer.Option(

@@ -24,6 +24,7 @@ This package imports neither torch nor, until a ``dmc/`` id is made, dm_control.
 from __future__ import annotations
 
 from mvc_envs import suites
+from mvc_envs.making import env_id_of, env_xi, make_env, registered_xi
 from mvc_envs.registration import ENVS, REGISTERED_SUITES, reference_id, register_envs
 from mvc_envs.wrappers import (
     Choice,
@@ -47,9 +48,13 @@ __all__ = [
     "ScheduledXi",
     "Uniform",
     "XiObservation",
+    "env_id_of",
+    "env_xi",
     "flatten_xi",
+    "make_env",
     "make_vec",
     "parse_xi",
+    "registered_xi",
     "same_physics",
     "reference_id",
     "register_envs",

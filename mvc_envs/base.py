@@ -224,14 +224,7 @@ class XiEnv(XiParameters):
 
     def render(self) -> Any:
         """``MujocoEnv.render``, with what to set where no OpenGL context can be made."""
-        try:
-            return super().render()
-        except mujoco.FatalError as exc:
-            if os.environ.get("MUJOCO_GL"):
-                raise
-            raise RuntimeError(
-                f"{self.env_id} found no OpenGL context to render with: without a display, set "
-                "MUJOCO_GL=egl (or osmesa) in the environment before the env is made") from exc
+        return rendered(super().render, self.env_id, "before the env is made")
 
     def set_xi(self, request: dict[str, Any]) -> None:
         """Rebuild the model from a new request (all of it; unnamed parameters return to default).
@@ -249,6 +242,18 @@ class XiEnv(XiParameters):
         self.init_qpos = self.data.qpos.ravel().copy()
         self.init_qvel = self.data.qvel.ravel().copy()
         self._remember(request)
+
+
+def rendered(render: Any, who: str, when: str) -> Any:
+    """``render()``; where it fails for want of an OpenGL context and ``MUJOCO_GL`` is unset
+    (a machine without a display), a ``RuntimeError`` that says what to set, and ``when``."""
+    try:
+        return render()
+    except mujoco.FatalError as exc:
+        if os.environ.get("MUJOCO_GL"):
+            raise
+        raise RuntimeError(f"{who} found no OpenGL context to render with: without a display, set "
+                           f"MUJOCO_GL=egl (or osmesa) in the environment {when}") from exc
 
 
 def _copy(xi: dict[str, Any]) -> dict[str, Any]:

@@ -20,7 +20,6 @@ import it: only making a ``dmc/`` id does.
 from __future__ import annotations
 
 import importlib
-import os
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass, field
@@ -32,7 +31,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
-from mvc_envs.base import XiParameters
+from mvc_envs.base import XiParameters, rendered
 from mvc_envs.physics import unstable_message
 from mvc_envs.xi import PhysicsSchema
 
@@ -224,15 +223,8 @@ class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
 
     def render(self) -> np.ndarray | None:
         """Shimmy's render (``physics.render`` with ``render_kwargs``), with a hint where GL is missing."""
-        try:
-            return super().render()
-        except mujoco.FatalError as exc:
-            if os.environ.get("MUJOCO_GL"):
-                raise
-            raise RuntimeError(
-                "dm_control found no OpenGL context to render with: without a display, set "
-                "MUJOCO_GL=egl (or osmesa) before dm_control is imported, that is before the first "
-                "dmc/ id is made") from exc
+        return rendered(super().render, "dm_control", "before dm_control is imported, that is "
+                        "before the first dmc/ id is made")
 
     def set_xi(self, request: dict[str, Any]) -> None:
         """Rebuild the model from a new request (all of it; unnamed parameters return to default).

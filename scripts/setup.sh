@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Create .venv and install the project with its tested working set.
-# torch goes first, pinned, so that the requirements after it find it installed and pull no other
-# build. From PyPI on Linux x86-64, torch is a CUDA build of several GB; TORCH_INDEX_URL
+# Create .venv and install the project with its tested working set, saying what it does as it
+# goes. torch goes first, pinned, so that the requirements after it find it installed and pull no
+# other build. From PyPI on Linux x86-64, torch is a CUDA build of several GB; TORCH_INDEX_URL
 # (https://download.pytorch.org/whl/cpu) takes the CPU build instead. PYTHON picks the interpreter
-# (3.11 or newer; default python3).
+# (3.11 or newer; default python3). A .venv already set up from these same files is kept as it is
+# (.venv/.setup-stamp records them); FORCE=1 installs again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON=${PYTHON:-python3}
@@ -22,8 +23,23 @@ if [ -x .venv/bin/python ] && ! recent .venv/bin/python; then
        "remove it (rm -rf .venv) and run again" >&2
   exit 1
 fi
+stamp=$(cat requirements.txt pyproject.toml scripts/setup.sh | "$PYTHON" -c \
+  'import hashlib, sys; print(hashlib.sha256(sys.stdin.buffer.read()).hexdigest())')
+if [ "${FORCE:-0}" != 1 ] && [ -x .venv/bin/mvc ] && [ "$(cat .venv/.setup-stamp 2>/dev/null)" = "$stamp" ]; then
+  echo "setup: .venv is up to date (FORCE=1 bash $0 installs again)" >&2
+  exit 0
+fi
+step() { echo "setup: $*" >&2; }
+pip=(.venv/bin/python -m pip --disable-pip-version-check --progress-bar off)
+step "creating .venv with $("$PYTHON" --version 2>&1)"
 "$PYTHON" -m venv .venv
-.venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q torch==2.13.0 ${TORCH_INDEX_URL:+--index-url "$TORCH_INDEX_URL"}
-.venv/bin/python -m pip install -q -r requirements.txt
-.venv/bin/python -m pip install -q -e .
+step "upgrading pip"
+"${pip[@]}" install -q --upgrade pip
+step "installing torch 2.13.0 (CPU wheel where one is on disk)"
+"${pip[@]}" install torch==2.13.0 ${TORCH_INDEX_URL:+--index-url "$TORCH_INDEX_URL"}
+step "installing the working set (requirements.txt: about a minute)"
+"${pip[@]}" install -r requirements.txt
+step "installing the project (editable)"
+"${pip[@]}" install -q -e .
+echo "$stamp" > .venv/.setup-stamp
+step "done: .venv/bin/mvc --help"

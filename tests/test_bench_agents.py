@@ -1,12 +1,9 @@
-"""Agent specs, the duck type, and a tiny custom agent that the other bench tests run by import
-path (``test_bench_agents:make_tiny_agent``)."""
+"""Agent specs, the duck type, and the tiny custom agent (``tests/tiny_agents.py``) that the
+bench tests run by import path (``tiny_agents:make_tiny_agent``)."""
 
 from __future__ import annotations
 
-import json
-import zipfile
 from pathlib import Path
-from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -15,6 +12,7 @@ import sb3_contrib
 import stable_baselines3
 import torch
 from stable_baselines3.common.evaluation import evaluate_policy
+from tiny_agents import TinyAgent, make_tiny_agent  # noqa: F401
 
 import mvc_envs  # noqa: F401  (registers the Xi ids)
 from mvc_bench.agents import (
@@ -27,117 +25,14 @@ from mvc_bench.agents import (
 
 torch.set_num_threads(1)
 ENV_ID = "PendulumXi-v0"
-INTERRUPT = {"learn_calls": 0, "stop_at": None}
-"""Test instrumentation: ``TinyAgent.learn`` raises ``KeyboardInterrupt`` on call ``stop_at``."""
-
-
-class TinyAgent:
-    """A linear policy improved by random search; the smallest agent with the SB3 duck type.
-
-    Exploration is the search's perturbation scale ``sigma``, which shrinks as candidates are
-    accepted; ``reset_exploration`` restores it.
-    """
-
-    def __init__(self, env: gym.Env, seed: int = 0, sigma: float = 0.5, segment: int = 25):
-        self.observation_space = env.observation_space
-        self.action_space = env.action_space
-        self.env = env
-        self.rng = np.random.default_rng(seed)
-        self.weights = np.zeros((self.action_space.shape[0], self.observation_space.shape[0]))
-        self.sigma0 = self.sigma = sigma
-        self.segment = segment
-        self.num_timesteps = 0
-
-    def predict(self, observation: Any, state: Any = None, episode_start: Any = None,
-                deterministic: bool = False) -> tuple[np.ndarray, Any]:
-        """The linear policy's action, clipped to the action space (SB3 signature)."""
-        obs = np.asarray(observation, dtype=np.float64)
-        actions = obs.reshape(-1, self.weights.shape[1]) @ self.weights.T
-        actions = np.clip(actions, self.action_space.low, self.action_space.high)
-        actions = actions.astype(np.float32)
-        return (actions if obs.ndim == 2 else actions[0]), state
-
-    def _segment_return(self, weights: np.ndarray, steps: int, seed: int) -> float:
-        obs, _ = self.env.reset(seed=seed)
-        total = 0.0
-        for _ in range(steps):
-            action = np.clip(weights @ obs, self.action_space.low, self.action_space.high)
-            obs, reward, terminated, truncated, _ = self.env.step(action.astype(np.float32))
-            total += float(reward)
-            if terminated or truncated:
-                obs, _ = self.env.reset()
-        return total
-
-    def learn(self, total_timesteps: int, reset_num_timesteps: bool = True) -> TinyAgent:
-        """Random search: compare a perturbed policy with the current one on equal segments."""
-        INTERRUPT["learn_calls"] += 1
-        if INTERRUPT["learn_calls"] == INTERRUPT["stop_at"]:
-            raise KeyboardInterrupt
-        if reset_num_timesteps:
-            self.num_timesteps = 0
-        done = 0
-        while done < total_timesteps:
-            seed = int(self.rng.integers(2**31))
-            steps = min(self.segment, (total_timesteps - done) // 2)
-            if steps == 0:  # one step left: no room for a comparison
-                self._segment_return(self.weights, 1, seed)
-                done += 1
-                continue
-            candidate = self.weights + self.sigma * self.rng.standard_normal(self.weights.shape)
-            current = self._segment_return(self.weights, steps, seed)
-            if self._segment_return(candidate, steps, seed) > current:
-                self.weights, self.sigma = candidate, self.sigma * 0.9
-            done += 2 * steps
-        self.num_timesteps += done
-        return self
-
-    def reset_exploration(self) -> None:
-        """Restore the initial perturbation scale."""
-        self.sigma = self.sigma0
-
-    def set_env(self, env: gym.Env) -> None:
-        """Switch the env; the spaces must match."""
-        assert env.observation_space == self.observation_space
-        self.env = env
-
-    def save(self, path: str) -> None:
-        """A zip with the weights and the search state."""
-        with zipfile.ZipFile(path, "w") as archive:
-            archive.writestr("state.json", json.dumps({
-                "weights": self.weights.tolist(), "sigma": self.sigma, "sigma0": self.sigma0,
-                "segment": self.segment, "num_timesteps": self.num_timesteps}))
-
-    @classmethod
-    def load(cls, path: str, env: gym.Env) -> TinyAgent:
-        """Rebuild an agent saved by ``save`` on ``env``."""
-        with zipfile.ZipFile(path) as archive:
-            state = json.loads(archive.read("state.json"))
-        agent = cls(env, sigma=state["sigma0"], segment=state["segment"])
-        agent.weights = np.array(state["weights"])
-        agent.sigma, agent.num_timesteps = state["sigma"], state["num_timesteps"]
-        return agent
-
-
-def make_tiny_agent(env: gym.Env, seed: int) -> TinyAgent:
-    """The factory the bench calls by import path."""
-    return TinyAgent(env, seed)
-
-
-def make_discrete_agent(env: gym.Env, seed: int) -> TinyAgent:
-    """An agent built for another action space than the env's (a user mistake)."""
-    agent = TinyAgent(env, seed)
-    agent.action_space = gym.spaces.Discrete(3)
-    return agent
-
-
 def test_specs_resolve_to_their_classes():
     assert parse_agent_spec("sb3:TD3").factory is stable_baselines3.TD3
     assert parse_agent_spec("sb3:PPO").factory is stable_baselines3.PPO
     assert parse_agent_spec("sb3-contrib:TRPO").factory is sb3_contrib.TRPO
-    spec = parse_agent_spec("test_bench_agents:make_tiny_agent", {"x": 1})
+    spec = parse_agent_spec("tiny_agents:make_tiny_agent", {"x": 1})
     assert spec.factory is make_tiny_agent
-    assert (spec.kind, spec.slug) == ("module", "test_bench_agents-make_tiny_agent")
-    assert spec.to_record() == {"spec": "test_bench_agents:make_tiny_agent", "kind": "module",
+    assert (spec.kind, spec.slug) == ("module", "tiny_agents-make_tiny_agent")
+    assert spec.to_record() == {"spec": "tiny_agents:make_tiny_agent", "kind": "module",
                                 "kwargs": {"x": 1}}
     assert parse_agent_spec("sb3-contrib:TRPO").slug == "sb3-contrib-TRPO"
 
@@ -147,7 +42,7 @@ def test_specs_resolve_to_their_classes():
     ("sb3:TD4", "sb3 has no algorithm 'TD4'; valid: A2C, DDPG, DQN, PPO, SAC, TD3"),
     ("sb3-contrib:PPO", "sb3-contrib has no algorithm 'PPO'"),
     ("no_such_module_xyz:make", "cannot import module 'no_such_module_xyz'"),
-    ("test_bench_agents:missing", "module 'test_bench_agents' has no callable 'missing'"),
+    ("tiny_agents:missing", "module 'tiny_agents' has no callable 'missing'"),
 ])
 def test_unknown_specs_say_what_is_valid(text, message):
     with pytest.raises(ValueError, match="unknown agent spec") as info:
@@ -160,8 +55,8 @@ def test_agents_whose_spaces_do_not_fit_are_refused():
     with pytest.raises(ValueError, match=r"agent 'sb3:DQN' does not fit PendulumXi-v0: .*Box"):
         check_agent_fits(parse_agent_spec("sb3:DQN"), env)
     with pytest.raises(ValueError, match="its action_space is Discrete"):
-        check_agent_fits(parse_agent_spec("test_bench_agents:make_discrete_agent"), env)
-    check_agent_fits(parse_agent_spec("test_bench_agents:make_tiny_agent"), env)
+        check_agent_fits(parse_agent_spec("tiny_agents:make_discrete_agent"), env)
+    check_agent_fits(parse_agent_spec("tiny_agents:make_tiny_agent"), env)
 
 
 def test_a_policy_with_memory_is_refused():
@@ -173,7 +68,7 @@ def test_a_policy_with_memory_is_refused():
 
 def test_tiny_agent_has_the_duck_type_and_round_trips(tmp_path: Path):
     env = gym.make(ENV_ID)
-    spec = parse_agent_spec("test_bench_agents:make_tiny_agent")
+    spec = parse_agent_spec("tiny_agents:make_tiny_agent")
     agent = make_agent(spec, env, seed=0)
     assert isinstance(agent, Agent)
     agent.learn(200)
@@ -197,7 +92,7 @@ def test_a_factory_in_the_working_directory_is_found_as_python_m_would(tmp_path:
     import sys
 
     (tmp_path / "my_cwd_agents.py").write_text(
-        "from test_bench_agents import make_tiny_agent\n\n\n"
+        "from tiny_agents import make_tiny_agent\n\n\n"
         "def make(env, seed, **kwargs):\n    return make_tiny_agent(env, seed)\n")
     script = Path(sys.executable).parent / "mvc"
     if not script.exists():
@@ -218,22 +113,13 @@ def test_a_factory_in_the_working_directory_is_found_as_python_m_would(tmp_path:
     assert f"looked in the working directory {tmp_path} and on sys.path" in said
 
 
-class NoLoad(TinyAgent):
-    load = None
-
-
-def make_agent_without_load(env: gym.Env, seed: int) -> NoLoad:
-    """An agent that cannot be fine-tuned: it has no load."""
-    return NoLoad(env, seed)
-
-
 def test_an_agent_without_the_whole_duck_type_is_refused_before_it_trains():
     from mvc_bench.agents import check_agent_fits
 
     env = gym.make("PendulumXi-v0")
     with pytest.raises(ValueError, match="has no load: a benchmarked agent needs learn, predict, "
                                          "save, load, set_env"):
-        check_agent_fits(parse_agent_spec("test_bench_agents:make_agent_without_load"), env)
+        check_agent_fits(parse_agent_spec("tiny_agents:make_agent_without_load"), env)
 
 
 @pytest.mark.parametrize(("text", "kwargs", "message", "valid"), [

@@ -15,7 +15,7 @@ from mvc_bench.report import summarize, summarize_source
 from mvc_cli import app
 
 runner = CliRunner()
-TINY = "test_bench_agents:make_tiny_agent"
+TINY = "tiny_agents:make_tiny_agent"
 SMALL_RUN = ["--env", "PendulumXi-v0", "--source-steps", "100", "--target-steps", "100",
              "--eval-every", "50", "--eval-episodes", "1"]
 
@@ -24,7 +24,7 @@ SMALL_RUN = ["--env", "PendulumXi-v0", "--source-steps", "100", "--target-steps"
     (["--agent", "sb3:TD4"], "unknown agent spec 'sb3:TD4'"),
     (["--agent", "nope"], "unknown agent spec 'nope'; valid forms"),
     (["--agent", "sb3:DQN"], "agent 'sb3:DQN' does not fit PendulumXi-v0"),
-    (["--agent", "test_bench_agents:make_discrete_agent"], "its action_space is Discrete(3)"),
+    (["--agent", "tiny_agents:make_discrete_agent"], "its action_space is Discrete(3)"),
     (["--agent", TINY, "--suite", "table9"], "unknown suite 'table9'"),
     (["--agent", TINY, "--env", "CartPoleXi-v0"], "suite 'table2' has no task for 'CartPoleXi-v0'"),
     (["--agent", TINY, "--variant", "hardest"], "PendulumXi-v0 has no target 'hardest'"),
@@ -75,7 +75,7 @@ def test_plot_writes_one_panel_per_phase(results_dir: Path, tmp_path: Path):
     records = load_records(results_dir)
     for phase in ("source", "hard", "harder"):
         steps, mean, std, n = curve_bands(records, phase)[TINY]
-        curves = [store.read_json(results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent"
+        curves = [store.read_json(results_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent"
                                   / f"seed_{seed}" / phase / "metrics.json")["curve"]
                   for seed in (0, 1)]
         values = np.array([[p["mean"] for p in c] for c in curves])
@@ -87,7 +87,7 @@ def test_plot_writes_one_panel_per_phase(results_dir: Path, tmp_path: Path):
 def _by_hand(results_dir: Path, variant: str, fraction: float) -> list[str]:
     zero, final, auc, steps = [], [], [], []
     for seed in (0, 1):
-        run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / f"seed_{seed}"
+        run = results_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / f"seed_{seed}"
         source = store.read_json(run / "source" / "metrics.json")["curve"][-1]["mean"]
         curve = store.read_json(run / variant / "metrics.json")["curve"]
         x = np.array([p["step"] for p in curve], dtype=float)
@@ -120,7 +120,7 @@ def test_report_numbers_equal_those_computed_by_hand(results_dir: Path, tmp_path
     row = [c.strip() for c in section.splitlines()[3].strip("|").split("|")]
     finals, aucs = [], []
     for seed in (0, 1):
-        run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / f"seed_{seed}"
+        run = results_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / f"seed_{seed}"
         curve = store.read_json(run / "source" / "metrics.json")["curve"]
         x, y = np.array([p["step"] for p in curve], dtype=float), np.array([p["mean"] for p in curve])
         finals.append(y[-1])
@@ -254,7 +254,7 @@ def test_eval_takes_any_bench_checkpoint_by_its_recorded_agent_spec(results_dir:
                                                                       tmp_path: Path):
     import json
 
-    run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / "seed_1"
+    run = results_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / "seed_1"
     curve = store.read_json(run / "hard" / "metrics.json")["curve"]
     # The bench's last evaluation, repeated: the same spec, env, seed and protocol.
     for path in (run / "hard", run / "hard" / "model"):
@@ -315,33 +315,32 @@ def test_progress_lines_keep_counts_rate_and_eta_at_80_columns():
 def test_ctrl_c_says_what_was_kept_and_the_command_that_resumes(tmp_path: Path, monkeypatch):
     import sys
 
-    import test_bench_agents
+    import tiny_agents
 
     out = tmp_path / "results"
     args = ["bench", "--agent", TINY, "--seeds", "1", *SMALL_RUN, "--variant", "hard",
             "--out", str(out)]
     monkeypatch.setattr(sys, "argv", ["mvc", *args])
-    monkeypatch.setitem(test_bench_agents.INTERRUPT, "learn_calls", 0)
-    monkeypatch.setitem(test_bench_agents.INTERRUPT, "stop_at", 3)  # the first chunk on "hard"
+    monkeypatch.setitem(tiny_agents.INTERRUPT, "learn_calls", 0)
+    monkeypatch.setitem(tiny_agents.INTERRUPT, "stop_at", 3)  # the first chunk on "hard"
     result = runner.invoke(app, args, env={"COLUMNS": "80"})
     assert result.exit_code == 130, result.output
     assert "Traceback" not in result.stderr
     said = " ".join(result.stderr.split())
-    assert f"the 1 finished phases in {out} are kept" in said
+    assert f"1 finished phase in {out} kept" in said
     assert "the phase that was running starts over. Resume with:" in said
     command = "  mvc bench " + " ".join(args[1:])
     assert command in result.stderr.splitlines()  # one line to paste, whatever the width
-    monkeypatch.setitem(test_bench_agents.INTERRUPT, "stop_at", None)
+    monkeypatch.setitem(tiny_agents.INTERRUPT, "stop_at", None)
     resumed = runner.invoke(app, args)
     assert resumed.exit_code == 0 and "1 phase computed, 1 reused" in " ".join(resumed.output.split())
 
 
-def test_bench_writes_each_phases_evaluations_to_tensorboard(results_dir: Path):
+def test_bench_writes_each_phases_evaluations_to_tensorboard(results_dir: Path, scalars):
     pytest.importorskip("tensorboard")
-    from test_cli_agent import _scalars
 
-    run = results_dir / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / "seed_0"
+    run = results_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / "seed_0"
     for phase in ("source", "hard", "harder"):
         curve = store.read_json(run / phase / "metrics.json")["curve"]
-        assert _scalars(run / phase / "tensorboard") == {
+        assert scalars(run / phase / "tensorboard") == {
             "eval/mean_return": [(p["step"], pytest.approx(p["mean"])) for p in curve]}

@@ -25,15 +25,15 @@ def _xi(variant):
 
 
 def test_custom_agent_runs_the_whole_protocol_with_the_schema(tmp_path: Path):
-    results = run_transfer("test_bench_agents:make_tiny_agent", TASK, seeds=[4], source_steps=200,
+    results = run_transfer("tiny_agents:make_tiny_agent", TASK, seeds=[4], source_steps=200,
                            target_steps=200, eval_every=100, eval_episodes=2, out=tmp_path)
-    assert results.computed == [("PendulumXi-v0", "test_bench_agents:make_tiny_agent", 4, phase)
+    assert results.computed == [("PendulumXi-v0", "tiny_agents:make_tiny_agent", 4, phase)
                                 for phase in ("source", "hard", "harder")]
-    run_dir = tmp_path / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / "seed_4"
+    run_dir = tmp_path / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / "seed_4"
     record = store.read_json(run_dir / "results.json")
-    assert record == results.record("PendulumXi-v0", "test_bench_agents:make_tiny_agent", 4)
+    assert record == results.record("PendulumXi-v0", "tiny_agents:make_tiny_agent", 4)
     assert set(record) == store.RECORD_KEYS
-    assert record["agent"] == {"spec": "test_bench_agents:make_tiny_agent", "kind": "module",
+    assert record["agent"] == {"spec": "tiny_agents:make_tiny_agent", "kind": "module",
                                "kwargs": {}}
     assert (record["seed"], record["seeds"], record["suite"]) == (4, [4], None)
     assert record["protocol"] == {"source_steps": 200, "target_steps": 200, "eval_every": 100,
@@ -209,6 +209,6 @@ def test_an_agent_that_takes_more_steps_than_a_chunk_is_refused():
 
 def test_a_bench_without_source_steps_needs_a_source_run(tmp_path: Path):
     with pytest.raises(ValueError, match="source_steps is 0 but no source_from is given"):
-        run_transfer("test_bench_agents:make_tiny_agent", TASK, seeds=[0], source_steps=0,
+        run_transfer("tiny_agents:make_tiny_agent", TASK, seeds=[0], source_steps=0,
                      target_steps=100, eval_every=100, eval_episodes=1, out=tmp_path)
     assert list(tmp_path.iterdir()) == []  # refused before anything was written

@@ -5,13 +5,13 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-import test_bench_agents
+import tiny_agents
 
 import mvc_envs
 from mvc_bench import run_transfer, store
 
 TASK = mvc_envs.suites.load("table2").task("PendulumXi-v0")
-SPEC = "test_bench_agents:make_tiny_agent"
+SPEC = "tiny_agents:make_tiny_agent"
 
 
 def _bench(out: Path):
@@ -26,17 +26,17 @@ def _snapshot(out: Path) -> dict[str, bytes]:
 def test_interrupted_bench_completes_only_the_missing_runs(tmp_path: Path, monkeypatch):
     # Each phase calls learn twice (100 steps, evaluated every 50): seed 0 takes calls 1-6,
     # seed 1's source 7-8, so call 9 is the first fine-tuning chunk of seed 1 on "hard".
-    monkeypatch.setitem(test_bench_agents.INTERRUPT, "learn_calls", 0)
-    monkeypatch.setitem(test_bench_agents.INTERRUPT, "stop_at", 9)
+    monkeypatch.setitem(tiny_agents.INTERRUPT, "learn_calls", 0)
+    monkeypatch.setitem(tiny_agents.INTERRUPT, "stop_at", 9)
     with pytest.raises(KeyboardInterrupt):
         _bench(tmp_path / "a")
-    seed_dir = tmp_path / "a" / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent"
+    seed_dir = tmp_path / "a" / "PendulumXi-v0" / "tiny_agents-make_tiny_agent"
     finished = sorted(str(p.parent.relative_to(seed_dir)) for p in seed_dir.glob("*/*/metrics.json"))
     assert finished == ["seed_0/hard", "seed_0/harder", "seed_0/source", "seed_1/source"]
     assert not (seed_dir / "seed_1" / "results.json").exists()
     before = _snapshot(tmp_path / "a")
 
-    test_bench_agents.INTERRUPT["stop_at"] = None
+    tiny_agents.INTERRUPT["stop_at"] = None
     resumed = _bench(tmp_path / "a")
     assert resumed.computed == [("PendulumXi-v0", SPEC, 1, "hard"), ("PendulumXi-v0", SPEC, 1, "harder")]
     assert len(resumed.reused) == 4
@@ -105,9 +105,9 @@ def test_a_bench_under_umask_022_writes_every_result_file_0o644(tmp_path: Path):
     finally:
         os.umask(previous)
     written = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.json"))
-    assert written == ["PendulumXi-v0/test_bench_agents-make_tiny_agent/seed_0/hard/metrics.json",
-                       "PendulumXi-v0/test_bench_agents-make_tiny_agent/seed_0/results.json",
-                       "PendulumXi-v0/test_bench_agents-make_tiny_agent/seed_0/source/metrics.json",
+    assert written == ["PendulumXi-v0/tiny_agents-make_tiny_agent/seed_0/hard/metrics.json",
+                       "PendulumXi-v0/tiny_agents-make_tiny_agent/seed_0/results.json",
+                       "PendulumXi-v0/tiny_agents-make_tiny_agent/seed_0/source/metrics.json",
                        "bench.json"]
     assert {oct(p.stat().st_mode & 0o777) for p in tmp_path.rglob("*.json")} == {"0o644"}
 

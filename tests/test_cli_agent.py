@@ -19,27 +19,6 @@ runner = CliRunner()
 torch.set_num_threads(1)
 ENV = {"COLUMNS": "200", "OMP_NUM_THREADS": "1"}
 
-TINY_YAML = """\
-base: pendulum-short
-transition_hidden: [16]
-reward_hidden: [16]
-termination_hidden: [16]
-value_hidden: [16]
-planner_starts: 8
-model_batch_size: 16
-value_batch_size: 16
-buffer_size: 2000
-transfer_k: 2
-"""
-
-
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("config") / "tiny.yaml"
-    path.write_text(TINY_YAML)
-    return path
-
-
 def mvc(*args):
     return runner.invoke(app, [str(a) for a in args], env=ENV)
 
@@ -293,7 +272,6 @@ def test_ctrl_c_saves_at_an_episode_end_and_resume_goes_on(tmp_path, tiny):
     env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, cwd=Path(__file__).parents[1])
-    assert "based on pendulum-short" in proc.stdout.readline()  # the config's base: is said
     assert "Ctrl-C" in proc.stdout.readline()  # the loop is about to start
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
@@ -319,7 +297,6 @@ def test_ctrl_c_in_the_demo_saves_nothing_of_the_unfinished_phase(tmp_path, tiny
     env = dict(os.environ, **{**ENV, "COLUMNS": "80"})
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=env, cwd=Path(__file__).parents[1])
-    assert "based on pendulum-short" in proc.stdout.readline()
     assert "Ctrl-C" in proc.stdout.readline()  # the source's loop is about to start
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
@@ -455,20 +432,12 @@ def test_train_without_config_takes_the_tasks_preset_and_says_which(tmp_path, en
                    (tmp_path / "run" / "metrics.csv").read_text().splitlines())
 
 
-def _scalars(logdir: Path) -> dict[str, list[tuple[int, float]]]:
-    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
-
-    events = EventAccumulator(str(logdir))
-    events.Reload()
-    return {tag: [(e.step, e.value) for e in events.Scalars(tag)] for tag in events.Tags()["scalars"]}
-
-
-def test_train_writes_tensorboard_scalars_of_its_metrics(source):
+def test_train_writes_tensorboard_scalars_of_its_metrics(source, scalars):
     pytest.importorskip("tensorboard")
     import csv
 
     rows = list(csv.DictReader((source / "metrics.csv").open()))
-    scalars = _scalars(source / "tensorboard")
+    scalars = scalars(source / "tensorboard")
     assert scalars["train/eval_mean_return"] == [
         (int(r["step"]), pytest.approx(float(r["eval_mean"]))) for r in rows if r["kind"] == "eval"]
     assert [s for s, _ in scalars["train/eval_mean_return"]] == [0, 200, 220]
@@ -476,7 +445,7 @@ def test_train_writes_tensorboard_scalars_of_its_metrics(source):
         (int(r["step"]), pytest.approx(float(r["return"]))) for r in rows if r["kind"] == "episode"]
 
 
-def test_overwrite_starts_the_tensorboard_log_afresh(tmp_path, tiny):
+def test_overwrite_starts_the_tensorboard_log_afresh(tmp_path, tiny, scalars):
     pytest.importorskip("tensorboard")
     out = tmp_path / "run"
     train = ["train", "--env", "PendulumXi-v0", "--config", tiny, "--out", out, "--eval-every", 0,
@@ -484,4 +453,4 @@ def test_overwrite_starts_the_tensorboard_log_afresh(tmp_path, tiny):
     assert mvc(*train, "--steps", 30, "--seed", 1).exit_code == 0
     assert mvc(*train, "--steps", 20, "--seed", 2, "--overwrite").exit_code == 0
     # Only the second run's evaluations, at its steps 0 and 20, are in the log.
-    assert [s for s, _ in _scalars(out / "tensorboard")["train/eval_mean_return"]] == [0, 20]
+    assert [s for s, _ in scalars(out / "tensorboard")["train/eval_mean_return"]] == [0, 20]

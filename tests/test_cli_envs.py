@@ -9,8 +9,21 @@ from mvc_cli import app
 runner = CliRunner()
 
 
-def test_envs_lists_every_env_with_its_variants():
+def test_envs_is_a_compact_list_by_default():
     result = runner.invoke(app, ["envs"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    cheetah = next(line for line in lines if line.startswith("HalfCheetahXi-v0 "))
+    assert cheetah.split() == ["HalfCheetahXi-v0", "gravity,", "mass,", "damping,",
+                               "density,", "friction", "Hard,", "Harder,", "GravityHalf,", "GravityDouble,",
+                               "FrictionHalf,", "FrictionDouble", "yes"]
+    assert next(line for line in lines if line.startswith("dmc/CheetahRunXi-v0 ")).split()[-1] == "-"
+    assert len(lines) < 30  # was some 700 lines of tables
+    assert "`mvc envs ID` shows one env's parameters" in " ".join(result.output.split())
+
+
+def test_envs_details_lists_every_env_with_its_variants():
+    result = runner.invoke(app, ["envs", "--details"], env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
     for env_id in ("PendulumXi-v0", "ReacherXi-v0", "InvertedPendulumXi-v0", "InvertedDoublePendulumXi-v0",
                    "HalfCheetahXi-v0", "HalfCheetahXi-Harder-v0"):

@@ -384,7 +384,7 @@ def test_rendering_headless_without_mujoco_gl_says_what_to_set():
         "    print(exc)\n",
         MUJOCO_GL="")
     assert proc.returncode == 0, proc.stderr
-    assert "set MUJOCO_GL=egl (or osmesa) before dm_control is imported" in proc.stdout
+    assert "set MUJOCO_GL=egl (or osmesa) in the environment before dm_control is imported" in proc.stdout
 
 
 def test_mvc_bench_runs_sb3_and_mvc_on_a_dmc_id(tmp_path: Path):

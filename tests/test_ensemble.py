@@ -7,7 +7,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch
-from test_planner import tent_networks
+from tent_nets import tent_networks
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, MVCConfig

@@ -6,6 +6,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import mvc_envs
+from mvc_envs.base import XiEnv
 
 MUJOCO_PAIRS = [
     ("ReacherXi-v0", "Reacher-v5"),
@@ -134,6 +135,7 @@ def test_docstring_documents_every_parameter(env_id):
 def test_step_is_the_v5_code(xi_id, ref_id):
     # No per-step code of ours: the step is v5's own function (the Reacher and the double
     # pendulum change their reset or their model for length edits, never the step).
+    # XiEnv.step only passes it through, to report a simulation gone unstable.
     cls, ref_cls = type(gym.make(xi_id).unwrapped), type(gym.make(ref_id).unwrapped)
-    assert cls.step is ref_cls.step
+    assert [k for k in cls.__mro__ if "step" in vars(k)][:2] == [XiEnv, ref_cls]
     assert cls._get_obs is ref_cls._get_obs

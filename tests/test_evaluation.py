@@ -158,14 +158,14 @@ def test_bench_evaluates_other_agents_by_predict_on_the_shared_episodes(tmp_path
     from mvc_bench.agents import load_agent, parse_agent_spec
 
     task = mvc_envs.suites.load("table2").task("PendulumXi-v0")
-    results = run_transfer("test_bench_agents:make_tiny_agent", task, seeds=[3], source_steps=50,
+    results = run_transfer("tiny_agents:make_tiny_agent", task, seeds=[3], source_steps=50,
                            target_steps=50, eval_every=50, eval_episodes=2, out=tmp_path,
                            variants=["hard"])
-    point = results.record("PendulumXi-v0", "test_bench_agents:make_tiny_agent", 3)[
+    point = results.record("PendulumXi-v0", "tiny_agents:make_tiny_agent", 3)[
         "phases"]["hard"]["curve"][-1]
-    phase = tmp_path / "PendulumXi-v0" / "test_bench_agents-make_tiny_agent" / "seed_3" / "hard"
+    phase = tmp_path / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / "seed_3" / "hard"
     env = task.make("hard")
-    agent = load_agent(parse_agent_spec("test_bench_agents:make_tiny_agent"), str(phase / "model"),
+    agent = load_agent(parse_agent_spec("tiny_agents:make_tiny_agent"), str(phase / "model"),
                        env, 3)
     expected = evaluate_policy(lambda obs: agent.predict(obs, deterministic=True)[0], env, 2, 3)
     assert point["returns"] == expected

@@ -3,6 +3,7 @@ fast path gives the eager autograd planner's result."""
 
 import pytest
 import torch
+from tent_nets import tent_networks
 
 from mvc_agent.config import MVCConfig
 from mvc_agent.networks import MVCNetworks, linear_layers
@@ -54,29 +55,6 @@ def test_adam_ascent_matches_torch_optim_adam():
         with torch.no_grad():
             a.clamp_(-1, 1)
     assert torch.allclose(ours, a.detach(), atol=1e-6)
-
-
-def tent_networks(**fields) -> MVCNetworks:
-    """Networks whose objective is f_R alone: two tents in a, heights 1 at -0.6 and 2 at 0.5.
-
-    f_R(a) = relu(1 - 5|a + 0.6|) + 2 relu(1 - 10|a - 0.5|), exact with ReLU layers:
-    |x| = relu(x) + relu(-x), then a second layer takes relu(1 - 5 * |.|). `fields` are more
-    config fields (an ensemble's, say); every network but f_R is 0.
-    """
-    config = MVCConfig(transition_hidden=[4], reward_hidden=[4, 2], termination_hidden=[4],
-                       value_hidden=[4], **fields)
-    nets = MVCNetworks(1, 1, config)
-    with torch.no_grad():
-        for p in nets.parameters():
-            p.zero_()  # f_T = 0 and f_V = 0: J(s, a) = f_R(s, a)
-        first, second, out = linear_layers(nets.reward.net)
-        # Inputs are [s, a]; hidden units: relu(a + .6), relu(-a - .6), relu(a - .5), relu(.5 - a)
-        first.weight[:, 1] = torch.tensor([1.0, -1.0, 1.0, -1.0])
-        first.bias[:] = torch.tensor([0.6, -0.6, -0.5, 0.5])
-        second.weight[:] = torch.tensor([[-5.0, -5.0, 0.0, 0.0], [0.0, 0.0, -10.0, -10.0]])
-        second.bias[:] = 1.0
-        out.weight[:] = torch.tensor([[1.0, 2.0]])
-    return nets
 
 
 def test_objective_of_the_tent_networks_is_the_known_two_peak_function():

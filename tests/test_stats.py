@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bench_records import record
 from rliable import metrics
 from typer.testing import CliRunner
 
@@ -18,28 +19,12 @@ runner = CliRunner()
 AGENTS = ("myagents:make_fast_agent_variant", "myagents:make_fast_agent_baseline")
 
 
-def _phase(env_id: str, returns: list[float], steps: int) -> dict:
-    curve = [{"step": i * steps // (len(returns) - 1), "mean": r, "std": 0.0, "returns": [r]}
-             for i, r in enumerate(returns)]
-    return {"env_id": env_id, "steps": steps, "curve": curve, "final_return": returns[-1],
-            "zero_shot_return": returns[0]}
-
-
-def _record(agent: str, seed: int, offset: float) -> dict:
-    source = _phase("PendulumXi-v0", [-1200.0, -400.0 + offset], 100)
-    return {"env_id": "PendulumXi-v0", "agent": {"spec": agent, "kind": "module", "kwargs": {}},
-            "seed": seed, "source_score": source["final_return"],
-            "phases": {"source": source,
-                       "hard": _phase("PendulumXi-Hard-v0", [-900.0 + offset, -500.0 + offset], 50),
-                       "harder": _phase("PendulumXi-Harder-v0", [-1000.0, -700.0 + offset], 50)}}
-
-
 @pytest.fixture
 def results(tmp_path: Path) -> Path:
     """Two agents, three seeds; the first is 100 points better on every task and seed."""
     for agent, better in zip(AGENTS, (100.0, 0.0), strict=True):
         for seed in range(3):
-            rec = _record(agent, seed, better + 10.0 * seed)
+            rec = record(agent, seed, better + 10.0 * seed)
             slug = agent.replace(":", "-")
             store.write_json(store.run_dir(tmp_path, "PendulumXi-v0", slug, seed) / "results.json", rec)
     return tmp_path
