@@ -1,7 +1,7 @@
 """Env-steps per second of the batched env against the other ways of stepping many simulations.
 
     python benchmarks/vector_speed.py [--envs HalfCheetah Hopper Ant Humanoid] [--sizes 8 64 256]
-        [--rounds 3] [--env-steps 6000] [--json docs/data/vector_speed.json]
+        [--rounds 3] [--env-steps 6000] [--skip ROW ...] [--no-extra] [--json FILE]
 
 For each task and num_envs, random actions, one process, the median of ``--rounds`` timed runs
 (interleaved, so that the machine's noise falls on every row alike):
@@ -140,6 +140,10 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--env-steps", type=int, default=6000,
                         help="env-steps per timed run (num_envs x steps; at least 20 steps)")
+    parser.add_argument("--skip", nargs="+", default=[], metavar="ROW",
+                        help="rows to leave out (e.g. async), for a shorter run")
+    parser.add_argument("--no-extra", action="store_true",
+                        help="leave out the HalfCheetah rows of physics per sub-env and randomisation")
     parser.add_argument("--json", type=Path, help="write every figure here")
     args = parser.parse_args()
     machine = cpu()
@@ -150,17 +154,19 @@ def main() -> None:
         space = gym.make(f"{task}Xi-v0").action_space
         for n in args.sizes:
             steps = max(20, args.env_steps // n)
-            rates = measure(rows_for(task, n), space, n, steps, args.rounds)
+            rows = {k: v for k, v in rows_for(task, n).items() if k not in args.skip}
+            rates = measure(rows, space, n, steps, args.rounds)
             results["tasks"].setdefault(task, {})[str(n)] = rates
             cells = "  ".join(f"{k} {v / 1e3:6.1f}k" for k, v in rates.items())
             b2 = rates["batched-2"]
-            ratios = [f"x sync {b2 / rates['sync']:.2f}", f"/ raw-2 {b2 / rates['raw-2']:.2f}",
-                      f"/ raw-1 {rates['batched-1'] / rates['raw-1']:.2f} (1 thread)"]
+            ratios = [f"x sync {b2 / rates['sync']:.2f}"] if "sync" in rates else []
+            ratios += [f"/ raw-2 {b2 / rates['raw-2']:.2f}",
+                       f"/ raw-1 {rates['batched-1'] / rates['raw-1']:.2f} (1 thread)"]
             if "envpool-2" in rates:
                 ratios.insert(1, f"x envpool-2 {b2 / rates['envpool-2']:.2f}")
                 ratios.insert(2, f"x envpool-1 {rates['batched-1'] / rates['envpool-1']:.2f} (1 thread)")
             print(f"{task:12s} {n:4d}  {cells}\n{'':18s}batched-2: {', '.join(ratios)}", flush=True)
-    if "HalfCheetah" in args.envs:
+    if "HalfCheetah" in args.envs and not args.no_extra:
         space = gym.make("HalfCheetahXi-v0").action_space
         extra = measure(extra_rows(64), space, 64, max(20, args.env_steps // 64), args.rounds)
         results["extra"] = extra

@@ -126,6 +126,15 @@ class StepInfo:
     last_eval: float | None
 
 
+def eval_period(eval_every: int, steps: int) -> int:
+    """The period `learn` evaluates at, from the commands' `--eval-every`: N every N steps, 0 at
+    the start and the end of the `steps`-step phase only, a negative value never (RL Zoo's
+    `--eval-freq -1`)."""
+    if eval_every == 0:
+        return steps
+    return max(eval_every, 0)
+
+
 class _InterruptGuard:
     """First SIGINT: finish the episode; second: stop after the step; restores the handler."""
 
@@ -395,7 +404,10 @@ class MVC:
         load_replay(path, self.agent.replay)
 
     def save(self, path: str | Path) -> Path:
-        """Save a checkpoint directory at `path` (the replay buffer if `save_replay`)."""
+        """Save a checkpoint directory at `path` (the replay buffer if `save_replay`, and always
+        after an interrupted `learn`, which `--resume` then continues exactly)."""
+        if self.interrupted:
+            self.save_replay = True
         return save_checkpoint(path, self.agent, self.run, include_replay=self.save_replay)
 
     @classmethod

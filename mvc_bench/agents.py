@@ -426,3 +426,65 @@ def load_agent_config(path: str | None) -> dict[str, dict[str, Any]]:
     if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
         raise ValueError(f"agent config {path}: expected a mapping of agent spec -> keywords")
     return data
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """What a path to evaluate is (``identify_checkpoint``)."""
+
+    spec: AgentSpec | None
+    """The agent that saved it; None for an MVC checkpoint directory of `mvc train | transfer`."""
+    path: Path
+    """What the agent's ``load`` takes."""
+    env_id: str
+    """The env it ran on last."""
+    source_env_id: str | None
+    """The env its run started from (a transfer's source), where known."""
+    is_bench: bool = False
+    """Whether it is a bench phase's checkpoint (its records beside it)."""
+    recorded_xi: dict[str, Any] | None = None
+    """The physics the bench phase recorded, if it did."""
+
+
+def identify_checkpoint(path: str | Path, agent: str | None = None, env_id: str | None = None
+                        ) -> Checkpoint:
+    """The checkpoint at ``path``: a bench phase's (its directory or its model file: the spec and
+    envs it recorded; ``agent`` overrides the spec), a third-party agent's file (``agent`` given:
+    ``env_id`` is then needed), or an MVC checkpoint directory. Raises ValueError saying why not."""
+    from mvc_bench import store
+
+    path = Path(path)
+    phase = store.find_phase(path)
+    if phase is not None:
+        phase_dir, metrics, start = phase
+        spec = parse_agent_spec(agent or metrics["agent"]["spec"], metrics["agent"]["kwargs"])
+        return Checkpoint(spec, phase_dir / store.CHECKPOINT, metrics["env_id"], start,
+                          is_bench=True, recorded_xi=metrics.get("xi"))
+    if agent not in (None, "mvc"):
+        spec = parse_agent_spec(agent)
+        if env_id is None:
+            raise ValueError(f"{path} has no bench record beside it: give its env with --env")
+        return Checkpoint(spec, path, env_id, None)
+    from mvc_agent.checkpoint import CheckpointError, read_manifest
+
+    try:
+        manifest = read_manifest(path)
+    except CheckpointError as exc:
+        raise ValueError(str(exc)) from None
+    return Checkpoint(None, path, manifest["env_id"], manifest.get("source_env_id"))
+
+
+def load_checkpoint(checkpoint: Checkpoint, env: gym.Env, seed: int, device: str = "cpu") -> Agent:
+    """Load ``checkpoint`` onto ``env``; ValueError naming the file where its agent cannot."""
+    if checkpoint.spec is None:
+        from mvc_agent import MVC, CheckpointError
+
+        try:
+            return MVC.load(checkpoint.path, env=env, device=device)
+        except CheckpointError as exc:
+            raise ValueError(str(exc)) from None
+    try:
+        return load_agent(checkpoint.spec, str(checkpoint.path), env, seed)
+    except Exception as exc:  # a third-party load can fail in any way; say which file
+        raise ValueError(f"cannot load {checkpoint.path} as {checkpoint.spec.text}: "
+                         f"{' '.join(str(exc).split())}") from None

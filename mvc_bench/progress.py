@@ -136,3 +136,47 @@ class LiveProgress:
                          f"{item.done}/{item.total}", _rate_text(item.rate()), _eta_text(item.eta()))
             parts.append(grid)
         return Group(*parts)
+
+
+class BenchProgress:
+    """What `mvc bench` shows as the bench runs: one task for the whole bench, one for the phase
+    that runs, each moved on by the protocol's events (``phase_event``) and by each finished run
+    (``run_done``, which returns its line). ``per_phase=False`` (Ray: no events from the workers)
+    moves the whole bench on by each run's steps instead."""
+
+    def __init__(self, live: LiveProgress, label: str, total: int, per_phase: bool = True):
+        self.live, self.per_phase = live, per_phase
+        self.overall = live.add(label, total=total)
+        self.current: int | None = None
+        self.finished = 0  # steps of the phases done, this call or before
+
+    def phase_event(self, event: Any) -> None:
+        """One of the protocol's progress events (``mvc_bench.protocol``)."""
+        live = self.live
+        if event.status in ("finished", "reused"):
+            if self.current is not None:
+                live.remove(self.current)
+                self.current = None
+            self.finished += event.total
+            if event.status == "reused":
+                live.update(self.overall, skip=event.total)
+            else:
+                live.update(self.overall, done=self.finished)
+            return
+        if self.current is None:
+            label = (f"{event.env_id} · {event.agent} · seed {event.seed} · {event.phase} "
+                     f"({event.phase_index + 1}/{event.phases})")
+            self.current = live.add(label, total=max(event.total, 1), done=event.done)
+        live.update(self.current, done=event.done, note=event.status)
+        live.update(self.overall, done=self.finished + event.done)
+
+    def run_done(self, outcome: Any) -> str:
+        """A run finished: its line (final scores, what was computed)."""
+        rec = outcome.record
+        order = ["source", *sorted(set(rec["phases"]) - {"source"})]
+        scores = ", ".join(f"{p} {rec['phases'][p]['final_return']:.1f}" for p in order)
+        if not self.per_phase:
+            self.finished += sum(m["steps"] for m in rec["phases"].values())
+            self.live.update(self.overall, done=self.finished)
+        return (f"done: {rec['env_id']} · {rec['agent']['spec']} · seed {rec['seed']}: "
+                f"final {scores} (computed: {', '.join(outcome.computed) or 'nothing'})")

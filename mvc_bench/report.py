@@ -291,3 +291,18 @@ def stats_tables(summaries: list[tuple[str, Any]]) -> list[Any]:
         for title, headers, rows in stats_sections(summary, phase):
             tables.append(_table(title, headers, rows))
     return tables
+
+
+def build_report(records: list[dict[str, Any]], metrics: list[str], threshold: float, reps: int,
+                 seed: int) -> tuple[list[Any], str]:
+    """`mvc report`'s rich tables and its Markdown: rliable's interval estimates of each metric
+    (from scratch, but the zero-shot score, and on the targets), then the per-seed tables."""
+    from mvc_bench import stats
+
+    summaries = [("from scratch", stats.summarize(records, m, targets=False, reps=reps, seed=seed))
+                 for m in metrics if m != "zero_shot"]
+    summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]
+    summaries = [(phase, s) for phase, s in summaries if s.tasks]
+    rows, sources = summarize(records, threshold), summarize_source(records)
+    tables = [*stats_tables(summaries), *rich_tables(rows, sources)]
+    return tables, stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources)

@@ -209,51 +209,29 @@ def eval_(
     from rich.table import Table
 
     from mvc_agent.loop import eval_summary
-    from mvc_bench import store
-    from mvc_bench.agents import load_agent, parse_agent_spec
+    from mvc_bench.agents import identify_checkpoint, load_checkpoint
     from mvc_bench.protocol import evaluate
     from mvc_envs import env_xi
 
     _check_positive("--eval-episodes", episodes)
     _torch_setup(threads)
     try:
-        phase = store.find_phase(checkpoint)
-        if phase is not None:  # a bench checkpoint: its spec and envs are recorded beside it
-            phase_dir, metrics, start = phase
-            manifest = {"env_id": metrics["env_id"], "source_env_id": start}
-            spec = parse_agent_spec(agent or metrics["agent"]["spec"], metrics["agent"]["kwargs"])
-            model_path = phase_dir / store.CHECKPOINT
-        elif agent not in (None, "mvc"):
-            spec = parse_agent_spec(agent)
-            if env is None:
-                fail(f"{checkpoint} has no bench record beside it: give its env with --env")
-            manifest, model_path = {"env_id": env}, checkpoint
-        else:
-            spec = None
+        found = identify_checkpoint(checkpoint, agent, env)
     except ValueError as exc:
         fail(str(exc))
-    if spec is None:  # an MVC checkpoint directory of train / transfer
-        from mvc_agent.checkpoint import CheckpointError, read_manifest
-
-        try:
-            manifest = read_manifest(checkpoint)
-        except CheckpointError as exc:
-            fail(str(exc))
-    named = target_env_id(manifest, env, variant, xi)
-    target = _agent_env(named or manifest["env_id"], variant, xi)
-    if phase is not None and named is None:
+    named = target_env_id({"env_id": found.env_id, "source_env_id": found.source_env_id}, env,
+                          variant, xi)
+    target = _agent_env(named or found.env_id, variant, xi)
+    if found.is_bench and named is None:
         from mvc_bench.stats import registered_physics
 
-        if not registered_physics(manifest["env_id"], metrics.get("xi")):
-            fail(f"{checkpoint} ran on {manifest['env_id']} with other physics than its registered "
+        if not registered_physics(found.env_id, found.recorded_xi):
+            fail(f"{checkpoint} ran on {found.env_id} with other physics than its registered "
                  f"ones (a custom suite's target): give them with --xi, or name an env with --env")
-    if spec is None:
-        model = _load_model(checkpoint, target, device)
-    else:
-        try:
-            model = load_agent(spec, str(model_path), target, seed)
-        except Exception as exc:  # a third-party load can fail in any way; say which file
-            fail(f"cannot load {checkpoint} as {spec.text}: {' '.join(str(exc).split())}")
+    try:
+        model = load_checkpoint(found, target, seed, device)
+    except ValueError as exc:
+        fail(str(exc))
     from mvc_envs.evaluation import evaluation_envs
 
     try:
@@ -263,7 +241,7 @@ def eval_(
                           "nothing was written", highlight=False)
         raise typer.Exit(code=130) from None
     summary = eval_summary(returns)
-    result = {"checkpoint": str(checkpoint), "agent": "mvc" if spec is None else spec.text,
+    result = {"checkpoint": str(checkpoint), "agent": "mvc" if found.spec is None else found.spec.text,
               "env_id": target.spec.id, "xi": env_xi(target), "returns": returns, **summary}
     if json_out:
         print(json.dumps(result))

@@ -92,44 +92,18 @@ def bench(
     import shlex
     import sys
 
-    from mvc_bench.progress import LiveProgress
+    from mvc_bench.progress import BenchProgress, LiveProgress
     from mvc_bench.store import finished_phases
 
     total = sum(config.source_steps + config.target_steps * len(run.variants) for run in runs)
     with LiveProgress(console) as live:
-        overall = live.add(f"bench {out}: {plural(len(runs), 'run')}", total=total)
-        current: dict[str, int] = {}
-        finished: list[int] = [0]  # steps of the phases done, this call or before
-
-        def progress(event: Any) -> None:
-            label = (f"{event.env_id} · {event.agent} · seed {event.seed} · {event.phase} "
-                     f"({event.phase_index + 1}/{event.phases})")
-            if event.status in ("finished", "reused"):
-                if "id" in current:
-                    live.remove(current.pop("id"))
-                finished[0] += event.total
-                if event.status == "reused":
-                    live.update(overall, skip=event.total)
-                else:
-                    live.update(overall, done=finished[0])
-                return
-            if "id" not in current:
-                current["id"] = live.add(label, total=max(event.total, 1), done=event.done)
-            live.update(current["id"], done=event.done, note=event.status)
-            live.update(overall, done=finished[0] + event.done)
+        watch = BenchProgress(live, f"bench {out}: {plural(len(runs), 'run')}", total,
+                              per_phase=backend != "ray")
 
         def done(outcome: Any) -> None:
-            rec = outcome.record
-            order = ["source", *sorted(set(rec["phases"]) - {"source"})]
-            scores = ", ".join(f"{p} {rec['phases'][p]['final_return']:.1f}" for p in order)
-            console.print(f"done: {rec['env_id']} · {rec['agent']['spec']} · seed {rec['seed']}: "
-                          f"final {scores} (computed: {', '.join(outcome.computed) or 'nothing'})",
-                          highlight=False)
-            if backend == "ray":  # no per-phase progress from the workers
-                steps = sum(m["steps"] for m in rec["phases"].values())
-                finished[0] += steps
-                live.update(overall, done=finished[0])
+            console.print(watch.run_done(outcome), highlight=False)
 
+        progress = watch.phase_event
         try:
             with _locked(out, _command_line()):
                 results = run_bench(runs, out, backend=backend, ray_address=ray_address,
@@ -198,14 +172,7 @@ def report(
     intervals and the probability of improvement (rliable), per task and over tasks; then per
     seed from scratch (final, AUC) and transfer (zero-shot, final, AUC, steps to threshold)."""
     from mvc_bench import stats
-    from mvc_bench.report import (
-        markdown,
-        rich_tables,
-        stats_markdown,
-        stats_tables,
-        summarize,
-        summarize_source,
-    )
+    from mvc_bench.report import build_report
 
     if not 0.0 < threshold <= 1.0:
         fail(f"--threshold must be in (0, 1], got {threshold}")
@@ -217,15 +184,11 @@ def report(
     path = out if out is not None else results / "report.md"
     records = _records(results)
     _check_writable("--out" if out is not None else "RESULTS", path, directory=False)
-    summaries = [("from scratch", stats.summarize(records, m, targets=False, reps=reps, seed=seed))
-                 for m in metrics if m != "zero_shot"]
-    summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]
-    summaries = [(phase, s) for phase, s in summaries if s.tasks]
-    rows, sources = summarize(records, threshold), summarize_source(records)
-    for table in [*stats_tables(summaries), *rich_tables(rows, sources)]:
+    tables, text = build_report(records, metrics, threshold, reps, seed)
+    for table in tables:
         console.print(table)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources))
+    path.write_text(text)
     console.print(f"wrote {path}", soft_wrap=True)
 
 

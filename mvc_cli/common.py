@@ -280,14 +280,12 @@ def _learn_with_progress(model: Any, steps: int, eval_env: Any, eval_every: int,
     evaluation and every `checkpoint_every` steps: a run killed at any moment resumes from it
     (`--resume`) as the uninterrupted run goes on (for one env; with n_envs > 1 the other envs'
     episodes start afresh)."""
+    from mvc_agent.loop import eval_period
     from mvc_bench.progress import LiveProgress
     from mvc_bench.tblog import ScalarLog, log_metrics
 
     remaining = steps - model.agent.steps
-    if eval_every == 0:  # --eval-every 0: at the start and the end of the phase only
-        eval_every = steps
-    elif eval_every < 0:  # as RL Zoo's --eval-freq -1: no evaluation
-        eval_every = 0
+    eval_every = eval_period(eval_every, steps)
     if remaining <= 0:
         console.print(f"{label}: already at {model.agent.steps} of {steps} steps; nothing to do")
         return
@@ -384,10 +382,7 @@ def _resume_command(name: str) -> str:
 
 
 def _finish(model: Any, out: Path, resume_command: str) -> None:
-    if model.interrupted:
-        # Resuming exactly needs the replay buffer, whatever --save-buffer said.
-        model.save_replay = True
-    model.save(out)
+    model.save(out)  # an interrupted run keeps its replay buffer, whatever --save-buffer said
     if model.interrupted:
         err_console.print(f"[yellow]interrupted[/] at step {model.agent.steps}; checkpoint saved "
                           f"in {out}. Resume with:", highlight=False)
