@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+
+# rich fixes a console's width at its creation where COLUMNS is set (pytest-xdist's workers
+# inherit one); the tests give each command its own COLUMNS, so the consoles must not be fixed.
+os.environ.pop("COLUMNS", None)
 
 TINY_YAML = """\
 base: pendulum-short

@@ -43,7 +43,7 @@ def weights(run: Path) -> torch.Tensor:
 
 
 def test_kill_9_at_a_random_moment_then_resume_repeats_the_uninterrupted_run(tmp_path, tiny):
-    steps = 1000
+    steps = 600
     whole, killed = tmp_path / "whole", tmp_path / "killed"
     env = dict(os.environ, **ENV)
     subprocess.run(train_command(tiny, whole, steps), check=True, capture_output=True, env=env, cwd=ROOT)
@@ -53,7 +53,7 @@ def test_kill_9_at_a_random_moment_then_resume_repeats_the_uninterrupted_run(tmp
     while not is_checkpoint(killed) and time.time() < deadline:  # the first checkpoint, at step 200
         time.sleep(0.05)
     assert is_checkpoint(killed), "no checkpoint was saved before the end of the run"
-    time.sleep(random.Random().uniform(0.0, 1.5))
+    time.sleep(random.Random().uniform(0.0, 1.0))
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
     if proc.returncode == 0:

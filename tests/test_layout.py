@@ -151,4 +151,4 @@ def test_ci_runs_the_readmes_test_command_which_lints_before_the_tests():
     steps = [line for line in (root / "scripts" / "test.sh").read_text().splitlines()
              if line.startswith((".venv/", "exec ", "bash "))]
     assert steps == ["bash scripts/setup.sh", ".venv/bin/ruff check .",
-                     'exec .venv/bin/python -m pytest "$@"']
+                     'exec .venv/bin/python -m pytest -n auto "$@"']

@@ -172,7 +172,8 @@ def test_report_fits_80_columns_and_names_every_agent_whole(results: Path, tmp_p
     result = runner.invoke(app, ["report", str(results), "--reps", "100", "--out", str(md)],
                            env={"COLUMNS": "80"})
     assert result.exit_code == 0, result.output
-    assert max(len(line) for line in _lines(result.output)) <= 80
+    # All but the path written, which stays whole on its line to be pasted, however long.
+    assert max(len(line) for line in _lines(result.output) if not line.startswith("wrote ")) <= 80
     assert "…" not in result.output  # rich cuts with an ellipsis: nothing was cut
     for agent in AGENTS:  # each name whole on one line, so the two tell apart
         assert any(agent in line for line in _lines(result.output)), agent
