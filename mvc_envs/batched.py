@@ -49,7 +49,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from mujoco import batch as mjbatch
 
-from mvc_envs.physics import LIVE_PARAMS, UNSTABLE_WARNINGS, unstable_message
+from mvc_envs.physics import UNSTABLE_WARNINGS, unstable_message
 from mvc_envs.registration import BatchedEntry
 from mvc_envs.tasks import Fields, PerEnv, Task, task_of
 from mvc_envs.wrappers import RandomizedXi, ScheduledXi, scheduled_values
@@ -491,6 +491,6 @@ def _choose_mode(models: Sequence[mujoco.MjModel], requests: Sequence[str],
     if not fields and not dynamic:
         return "shared", set()
     expandable = all(name in mjbatch.MODEL_FIELDS for name in fields)
-    if expandable and dynamic <= set(EXPANDED_FIELDS) and dynamic <= set(LIVE_PARAMS):
+    if expandable and dynamic <= set(EXPANDED_FIELDS):
         return "expand", fields
     return "models", set()

@@ -30,16 +30,16 @@ if [ "${FORCE:-0}" != 1 ] && [ -x .venv/bin/mvc ] && [ "$(cat .venv/.setup-stamp
   exit 0
 fi
 step() { echo "setup: $*" >&2; }
-pip=(.venv/bin/python -m pip --disable-pip-version-check --progress-bar off)
+pip=(.venv/bin/python -m pip --disable-pip-version-check)
 step "creating .venv with $("$PYTHON" --version 2>&1)"
 "$PYTHON" -m venv .venv
 step "upgrading pip"
-"${pip[@]}" install -q --upgrade pip
+"${pip[@]}" install -q --progress-bar off --upgrade pip
 step "installing torch 2.13.0 (CPU wheel where one is on disk)"
-"${pip[@]}" install torch==2.13.0 ${TORCH_INDEX_URL:+--index-url "$TORCH_INDEX_URL"}
+"${pip[@]}" install --progress-bar off torch==2.13.0 ${TORCH_INDEX_URL:+--index-url "$TORCH_INDEX_URL"}
 step "installing the working set (requirements.txt: about a minute)"
-"${pip[@]}" install -r requirements.txt
+"${pip[@]}" install --progress-bar off -r requirements.txt
 step "installing the project (editable)"
-"${pip[@]}" install -q -e .
+"${pip[@]}" install -q --progress-bar off -e .
 echo "$stamp" > .venv/.setup-stamp
 step "done: .venv/bin/mvc --help"
