@@ -105,3 +105,25 @@ def test_a_lock_left_by_a_dead_process_is_taken_over_with_a_message(tmp_path, ti
         assert lock.taken_over is None
         with pytest.raises(LockedError, match="is being written by process"):
             DirectoryLock(out, "third").__enter__()
+
+
+def test_a_bench_on_a_directory_another_process_writes_is_refused(tmp_path):
+    out = tmp_path / "bench"
+    hold = ("import sys, time\nfrom mvc_bench.lock import DirectoryLock\n"
+            "DirectoryLock(sys.argv[1], 'mvc bench --out elsewhere').__enter__()\n"
+            "print('held', flush=True)\ntime.sleep(120)\n")
+    holder = subprocess.Popen([sys.executable, "-c", hold, str(out)], stdout=subprocess.PIPE,
+                              text=True, cwd=ROOT)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        result = CliRunner().invoke(app, [
+            "bench", "--agent", "sb3:TD3", "--env", "PendulumXi-v0", "--variant", "hard", "--seeds",
+            "1", "--source-steps", "100", "--target-steps", "100", "--eval-every", "50",
+            "--eval-episodes", "1", "--out", str(out)], env=ENV)
+        assert result.exit_code == 2, result.output
+        said = " ".join(result.output.split())
+        assert f"is being written by process {holder.pid}" in said and "mvc bench --out elsewhere" in said
+        assert [p.name for p in out.iterdir()] == [LOCK_NAME]  # nothing of the bench was written
+    finally:
+        holder.kill()
+        holder.wait(timeout=30)
