@@ -48,11 +48,11 @@ def train(
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
     seed: Annotated[int | None, typer.Option(
-        min=0, max=SEED_MAX, help="Random seed of the run (default 0).")] = None,
+        min=0, max=SEED_MAX, show_default="0", help="Random seed of the run.")] = None,
     config: Annotated[str | None, typer.Option(
+        show_default="the env's task preset (presets/<task>.yaml), else the paper's values",
         help="Preset name (paper, pendulum-short, halfcheetah, ...) or a YAML file (its base: key "
-             "names the preset it starts from); default: the env's task preset (presets/<task>.yaml) "
-             "if there is one, else the paper's values.")] = None,
+             "names the preset it starts from).")] = None,
     set_: Annotated[list[str] | None, typer.Option("--set", metavar="FIELD=VALUE", help=_SET_HELP)] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(
@@ -111,11 +111,12 @@ def transfer(
     steps: Annotated[int, typer.Option(help="Fine-tuning env steps on the target.")],
     out: Annotated[Path, typer.Option(help="Run directory for the fine-tuned checkpoint.")],
     env_id: Annotated[str | None, typer.Option(
-        "--env", help="Target env id; default: the checkpoint's source env, with --variant / --xi.")] = None,
+        "--env", show_default="the checkpoint's source env, with --variant / --xi",
+        help="Target env id.")] = None,
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
     seed: Annotated[int | None, typer.Option(
-        min=0, max=SEED_MAX, help="Random seed; default: the checkpoint's.")] = None,
+        min=0, max=SEED_MAX, show_default="the checkpoint's", help="Random seed.")] = None,
     device: Annotated[str, typer.Option(help=_DEVICE_HELP)] = "cpu",
     eval_every: Annotated[int, typer.Option(
         help="Evaluate every N steps, step 0 (zero-shot) included (0: start and end only; "
@@ -193,8 +194,8 @@ def eval_(
     variant: Annotated[str | None, typer.Option(help=_VARIANT_HELP)] = None,
     xi: Annotated[list[str] | None, typer.Option(help=_XI_HELP)] = None,
     agent: Annotated[str | None, typer.Option(
-        help="Agent spec of the checkpoint (sb3:TD3, mypkg:make, ...); default: the one the "
-             "bench recorded beside it, else mvc.")] = None,
+        show_default="the one the bench recorded beside it, else mvc",
+        help="Agent spec of the checkpoint (sb3:TD3, mypkg:make, ...).")] = None,
     episodes: Annotated[int, typer.Option(
         "--eval-episodes", help="Evaluation episodes (deterministic).")] = 10,
     seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the evaluation episodes.")] = 0,
@@ -264,12 +265,12 @@ def _parse_xi(xi: list[str]) -> dict:
 def demo(
     steps: Annotated[int, typer.Option(help="Training steps on PendulumXi-v0.")] = 5000,
     transfer_steps: Annotated[int | None, typer.Option(
-        "--target-steps", help="Fine-tuning steps on PendulumXi-Harder-v0; default: three fifths "
-        "of --steps.")] = None,
+        "--target-steps", show_default="three fifths of --steps",
+        help="Fine-tuning steps on PendulumXi-Harder-v0.")] = None,
     seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Random seed.")] = 0,
     episodes: Annotated[int, typer.Option("--eval-episodes", help="Episodes per evaluation.")] = 5,
     out: Annotated[Path | None, typer.Option(
-        help="Keep both checkpoints under this directory (default: a temporary one).")] = None,
+        show_default="a temporary directory", help="Keep both checkpoints under this directory.")] = None,
     overwrite: Annotated[bool, typer.Option("--overwrite", help="Replace runs already in --out.")] = False,
     config: Annotated[str, typer.Option(help="Preset name or YAML file.")] = "pendulum",
     set_: Annotated[list[str] | None, typer.Option("--set", metavar="FIELD=VALUE", help=_SET_HELP)] = None,

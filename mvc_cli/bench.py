@@ -33,14 +33,14 @@ def bench(
                                       help="Results directory (resumed if it exists).")],
     suite: Annotated[str, typer.Option(help="Suite name or suite YAML file.")] = "table2",
     env: Annotated[list[str] | None, typer.Option(
-        "--env", metavar="ENV_ID", help="Repeatable env id of the suite (default: all).")] = None,
+        "--env", metavar="ENV_ID", show_default="all", help="Repeatable env id of the suite.")] = None,
     variant: Annotated[list[str] | None, typer.Option(
-        "--variant", metavar="NAME", help="Repeatable target of the task (default: all).")] = None,
+        "--variant", metavar="NAME", show_default="all", help="Repeatable target of the task.")] = None,
     seeds: Annotated[int, typer.Option(help="Number of seeds: 0 .. seeds-1.")] = 3,
     source_steps: Annotated[int, typer.Option(help="Training steps on the source.")] = 20_000,
     target_steps: Annotated[int, typer.Option(help="Fine-tuning steps per target.")] = 20_000,
     eval_every: Annotated[int | None, typer.Option(
-        help="Evaluate every this many steps (default: target steps / 10).")] = None,
+        show_default="target steps / 10", help="Evaluate every this many steps.")] = None,
     eval_episodes: Annotated[int, typer.Option(help="Episodes per evaluation.")] = 10,
     agent_config: Annotated[Path | None, typer.Option(
         help="YAML file: agent spec -> constructor keywords.")] = None,
@@ -131,7 +131,7 @@ def bench(
 def plot(
     results: Annotated[Path, typer.Argument(help="A results directory written by `mvc bench`.")],
     out: Annotated[Path | None, typer.Option(
-        help="Directory for the PNGs (default: the results directory).")] = None,
+        show_default="the results directory", help="Directory for the PNGs.")] = None,
     metric: Annotated[str, typer.Option(
         help="Score of the interval and profile figures: final, auc or zero_shot.")] = "final",
     reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
@@ -160,13 +160,13 @@ def report(
     threshold: Annotated[float, typer.Option(
         help="Steps-to-threshold level, as a fraction of each run's source score.")] = 0.9,
     metric: Annotated[list[str] | None, typer.Option(
-        help="Repeatable: final, auc or zero_shot, for the interval estimates "
-             "(default: final and auc).")] = None,
+        show_default="final and auc",
+        help="Repeatable: final, auc or zero_shot, for the interval estimates.")] = None,
     reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
     seed: Annotated[int, typer.Option(
         min=0, max=SEED_MAX, help="Seed of the bootstrap (the same seed, the same intervals).")] = 0,
     out: Annotated[Path | None, typer.Option(
-        help="Markdown file to write (default: RESULTS/report.md).")] = None,
+        show_default="RESULTS/report.md", help="Markdown file to write.")] = None,
 ) -> None:
     """Print and write the tables: IQM and mean of normalised scores with 95 % bootstrap
     intervals and the probability of improvement (rliable), per task and over tasks; then per
