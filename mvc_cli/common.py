@@ -360,11 +360,12 @@ def _locked(out: Path, command: str) -> Iterator[None]:
         lock.__exit__(None, None, None)
 
 
-def _command_line() -> str:
+def _command_line(name: str | None = None) -> str:
+    """This command line as typed (`name`, if given, in place of the command's word)."""
     import shlex
     import sys
 
-    return shlex.join(["mvc", *sys.argv[1:]])
+    return shlex.join(["mvc", *([name] if name else sys.argv[1:2]), *sys.argv[2:]])
 
 
 def _print_command(command: str) -> None:
@@ -374,11 +375,10 @@ def _print_command(command: str) -> None:
 
 def _resume_command(name: str) -> str:
     """This command line as typed, with --resume added (once)."""
-    import shlex
     import sys
 
-    args = sys.argv[2:]
-    return shlex.join(["mvc", name, *args, *([] if "--resume" in args else ["--resume"])])
+    line = _command_line(name)
+    return line if "--resume" in sys.argv[2:] else f"{line} --resume"
 
 
 def _finish(model: Any, out: Path, resume_command: str) -> None:

@@ -437,13 +437,14 @@ class BatchedXiEnv(VectorEnv):
         batch's state (``None`` without a ``render_mode``)."""
         if self.render_mode is None:
             return None
-        frames = []
-        for i in self.render_envs:
-            env = self.envs[i].unwrapped
-            mujoco.mj_setState(env.model, env.data, self._batch.state[i], _INTEGRATION)
-            mujoco.mj_forward(env.model, env.data)
-            frames.append(env.render())
-        return tuple(frames)
+        return tuple(self.render_sub_env(i) for i in self.render_envs)
+
+    def render_sub_env(self, index: int) -> Any:
+        """Sub-env ``index``'s frame, rendered by its single env at the batch's state."""
+        env = self.envs[index].unwrapped
+        mujoco.mj_setState(env.model, env.data, self._batch.state[index], _INTEGRATION)
+        mujoco.mj_forward(env.model, env.data)
+        return env.render()
 
     def close_extras(self, **kwargs: Any) -> None:
         """Close the sub-envs' single envs (their renderers)."""

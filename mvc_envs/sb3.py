@@ -70,7 +70,7 @@ class BatchedVecEnv(VecEnv):
         self.env.close()
 
     def get_images(self) -> Sequence[np.ndarray | None]:
-        return [self.env.envs[i].unwrapped.render() for i in range(self.num_envs)]
+        return [self.env.render_sub_env(i) for i in range(self.num_envs)]
 
     def _targets(self, indices: Any) -> list[Any]:
         return [self.env.envs[i] for i in self._get_indices(indices)]
