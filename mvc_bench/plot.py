@@ -3,6 +3,7 @@ rliable's interval-estimate and performance-profile figures of the normalised ta
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -206,3 +207,91 @@ def plot_statistics(records: list[dict[str, Any]], directory: Path, metric: str 
     fig.savefig(second, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
     return [first, second]
+
+
+def _axis_label(split: Any, key: str) -> str:
+    axis = split.space.axes[key]
+    return f"{key} (x default)" if axis.relative else key
+
+
+def _position(values: list[float], value: float, log: bool) -> float:
+    """Where ``value`` falls among a grid's sorted ``values``, in cell units (index space)."""
+    xs = np.log(values) if log else np.asarray(values)
+    v = math.log(value) if log else value
+    return float(np.interp(v, xs, np.arange(len(values)), left=-0.5, right=len(values) - 0.5))
+
+
+def plot_sweep(data: dict[str, Any], split: Any, path: Path) -> list[Path]:
+    """A sweep's picture: over two axes, a heatmap of the test contexts' mean returns (cells
+    without a context left blank) with the training range outlined (a marker where training
+    was at one point, the default physics); over one axis, the mean return with its episodes'
+    standard deviation and the training range shaded. Other sweeps get no picture ([])."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    test = [c for c in data["contexts"] if c["set"] == "test"]
+    moved = [k for k in data["axes"] if len({c["context"][k] for c in test}) > 1]
+    if len(moved) not in (1, 2):
+        return []
+    box = split.training_box()
+    title = (f"{data['env_id']}: {split.file}:{split.name} ({split.id}), "
+             f"{data['episodes']} episodes per context")
+    policy = data["policy"]
+    subtitle = f"{policy.get('agent')} {Path(str(policy.get('path'))).name}"
+    if len(moved) == 1:
+        key = moved[0]
+        rows = sorted((c["context"][key], np.mean(c["returns"]), np.std(c["returns"])) for c in test)
+        x, mean, std = (np.array(v) for v in zip(*rows, strict=True))
+        fig, ax = plt.subplots(figsize=(6.5, 4.0), dpi=DPI)
+        ax.plot(x, mean, marker="o", color="C0")
+        ax.fill_between(x, mean - std, mean + std, color="C0", alpha=0.2)
+        low, high = box.get(key, (split.space.default_of(key), split.space.default_of(key)))
+        ax.axvspan(low, high, color="C1", alpha=0.15, label="training range")
+        if split.space.axes[key].log:
+            ax.set_xscale("log")
+        ax.set_xlabel(_axis_label(split, key))
+        ax.set_ylabel("mean return")
+        ax.legend(fontsize="small")
+        ax.grid(alpha=0.3)
+    else:
+        kx, ky = moved
+        xs = sorted({c["context"][kx] for c in test})
+        ys = sorted({c["context"][ky] for c in test})
+        grid = np.full((len(ys), len(xs)), np.nan)
+        for c in test:
+            grid[ys.index(c["context"][ky]), xs.index(c["context"][kx])] = np.mean(c["returns"])
+        fig, ax = plt.subplots(figsize=(7.0, 5.6), dpi=DPI)
+        image = ax.imshow(grid, origin="lower", cmap="viridis", aspect="auto")
+        fig.colorbar(image, ax=ax, label="mean return")
+        for (i, j), value in np.ndenumerate(grid):
+            if not np.isnan(value):
+                ax.text(j, i, f"{value:.0f}", ha="center", va="center", fontsize=6,
+                        color="white" if value < np.nanmean(grid) else "black")
+        ax.set_xticks(range(len(xs)), [f"{v:.3g}" for v in xs], rotation=45, fontsize=7)
+        ax.set_yticks(range(len(ys)), [f"{v:.3g}" for v in ys], fontsize=7)
+        ax.set_xlabel(_axis_label(split, kx))
+        ax.set_ylabel(_axis_label(split, ky))
+        lx = [_position(xs, v, split.space.axes[kx].log) for v in box.get(kx, (None, None))
+              if v is not None]
+        ly = [_position(ys, v, split.space.axes[ky].log) for v in box.get(ky, (None, None))
+              if v is not None]
+        if len(lx) == 2 and len(ly) == 2:
+            ax.add_patch(Rectangle((lx[0], ly[0]), lx[1] - lx[0], ly[1] - ly[0], fill=False,
+                                   edgecolor="red", linewidth=2))
+            subtitle += "; red box: the training range"
+        else:
+            # Training at one point: where the defaults fall on the grid.
+            px = _position(xs, box.get(kx, (split.space.default_of(kx),))[0], split.space.axes[kx].log)
+            py = _position(ys, box.get(ky, (split.space.default_of(ky),))[0], split.space.axes[ky].log)
+            ax.plot([px], [py], marker="*", markersize=14, color="red", linestyle="none")
+            subtitle += "; red star: the training physics"
+    ax.set_title(f"{title}\n{subtitle}", fontsize=9)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return [path]

@@ -84,3 +84,16 @@ def run_with_ray(runs: list[Any], out: Path, execute: Execute, address: str | No
         if on_run_done is not None:
             on_run_done(outcome)
     return outcomes
+
+
+def map_with_ray(function: Callable[..., Any], calls: list[tuple[Any, ...]],
+                 address: str | None = None) -> Any:
+    """Run ``function(*args)`` for every ``args`` of ``calls`` as a Ray task; yield ``(index,
+    result)`` as each finishes (a sweep's chunks of contexts)."""
+    ray = init_ray(address)
+    remote = ray.remote(num_cpus=1, max_retries=0)(function)
+    pending = {remote.remote(*args): index for index, args in enumerate(calls)}
+    while pending:
+        done, _ = ray.wait(list(pending), num_returns=1)
+        index = pending.pop(done[0])
+        yield index, ray.get(done[0])

@@ -92,6 +92,11 @@ class XiParameters:
         facts = model_facts(self.fullpath, self.physics)
         return normalize_request(request, self.physics, facts.names, self.env_id)
 
+    def check_xi(self, request: Mapping[str, Any]) -> dict[str, Any]:
+        """Check a request against this env without applying it (no compile): the request
+        with plain floats, or ``ValueError`` naming what is wrong and what is valid."""
+        return self._check({k: v for k, v in request.items() if v is not None})
+
     def adapt_task(self, model: mujoco.MjModel) -> None:
         """Let the task follow a newly built model (nothing by default; the Reacher scales its
         target disc with the arm's reach)."""

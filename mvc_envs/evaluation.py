@@ -172,3 +172,77 @@ def side_by_side(env: gym.Env, n: int) -> list[gym.Env]:
             e.close()
         return [env]
     return envs
+
+
+def evaluate_slots(policy: Policy, env: gym.vector.VectorEnv | Sequence[gym.Env],
+                   indices: Sequence[int], seed: int, groups: Sequence[int] | None = None
+                   ) -> list[float]:
+    """One episode per slot, all side by side: slot ``j`` (sub-env ``j`` of a vector env, or
+    env ``j`` of a list) runs evaluation episode ``indices[j]``, reset with
+    ``episode_seed(seed, indices[j])``; returns each slot's return, in slot order.
+
+    This is how `mvc sweep` runs the episodes of many contexts at once (a sub-env per context
+    and episode): each slot's episode is the one `evaluate_policy` runs as episode
+    ``indices[j]`` on that slot's env. The policy sees the running slots' observations in slot
+    order, in one call a step; with ``groups`` (a group per slot), in one call a step per group,
+    on that group's running slots. A group whose slots are one context's episodes then gets
+    exactly the batches `evaluate_policy` gives it, so that even a policy whose float rounding
+    depends on the batch (a torch network) acts as it does there. A vector env must not
+    autoreset (``autoreset_mode="Disabled"``): a finished slot steps on with zeros, its rewards
+    ignored.
+    """
+    vector = isinstance(env, gym.vector.VectorEnv)
+    envs = env if vector else list(env)
+    n = env.num_envs if vector else len(envs)
+    if len(indices) != n or (groups is not None and len(groups) != n):
+        raise ValueError(f"{len(indices)} episode indices (and groups) for {n} envs")
+    if vector:
+        obs, _ = env.reset(seed=[episode_seed(seed, i) for i in indices])
+    else:
+        obs = np.stack([e.reset(seed=episode_seed(seed, i))[0] for e, i in zip(envs, indices, strict=True)])
+    returns = [0.0] * n
+    running = list(range(n))
+    while running:
+        batches = [running] if groups is None else [
+            [s for s in running if groups[s] == g] for g in dict.fromkeys(groups[s] for s in running)]
+        chosen = {s: a for batch in batches for s, a in zip(batch, _actions_for(policy, obs[batch]),
+                                                             strict=True)}
+        if vector:
+            sample = next(iter(chosen.values()))
+            actions = np.zeros((n, *sample.shape), dtype=sample.dtype)
+            for s, a in chosen.items():
+                actions[s] = a
+            obs, rewards, terminated, truncated, _ = env.step(actions)
+            for slot in running:
+                returns[slot] += float(rewards[slot])
+            running = [s for s in running if not (terminated[s] or truncated[s])]
+            continue
+        still = []
+        for slot in running:
+            obs[slot], reward, terminated, truncated, _ = envs[slot].step(chosen[slot])
+            returns[slot] += float(reward)
+            if not (terminated or truncated):
+                still.append(slot)
+        running = still
+    return returns
+
+
+def random_policy(action_space: gym.spaces.Box, seed: int) -> Policy:
+    """A uniform random policy that is a function of the observation: each row's action is
+    drawn from a generator seeded by ``seed`` and the row's bytes, so it is the same whether a
+    state is acted on alone or in a batch (the baseline of a sweep's normalised scores)."""
+    import hashlib
+
+    low, high = action_space.low, action_space.high
+    salt = int(seed).to_bytes(8, "little", signed=False)
+
+    def policy(obs: np.ndarray) -> np.ndarray:
+        rows = np.ascontiguousarray(obs, dtype=np.float64).reshape(len(obs), -1)
+        out = np.empty((len(rows), *action_space.shape), dtype=action_space.dtype)
+        for i, row in enumerate(rows):
+            digest = hashlib.blake2b(row.tobytes(), digest_size=8, key=salt).digest()
+            rng = np.random.default_rng(int.from_bytes(digest, "little"))
+            out[i] = rng.uniform(low, high)
+        return out
+
+    return policy

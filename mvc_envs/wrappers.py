@@ -499,3 +499,75 @@ def make_vec(env_id: str, xis: Sequence[Mapping[str, Any]], **kwargs: Any) -> gy
     return gym.vector.SyncVectorEnv(
         [lambda xi=dict(xi): gym.make(env_id, **{**kwargs, **xi}) for xi in xis]
     )
+
+
+class ContextXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """Train on a split's contexts: at each reset, the physics of a new context (a complete point
+    of the split's space, every axis not given at its default).
+
+    ``split`` is a ``mvc_envs.splits.Split`` or a ``"FILE:NAME"`` (or ``"NAME"``, for the
+    shipped file of this env's id). A split that trains on a distribution draws a context per
+    episode; one that trains on a finite set takes one by its selector (round robin, random, or
+    a user's function) and reports its index in ``info["context_id"]``; one that trains at the
+    default physics keeps it. The draws and random choices come from the wrapper's generator,
+    reseeded by ``reset(seed=s)`` as ``RandomizedXi``'s is (``[s, XI_STREAM]``), which also
+    restarts the round robin: the same seed gives the same contexts. ``info["xi"]`` holds the
+    context's axis values. Each context is applied over the request the env was made with.
+    """
+
+    def __init__(self, env: gym.Env, split: Any) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self, split=split if isinstance(split, str) else None)
+        super().__init__(env)
+        from mvc_envs.splits import Split, get, selector_function
+
+        base = env.unwrapped
+        if not hasattr(base, "update_xi"):
+            raise ValueError(f"{base} has no settable physics (not an mvc_envs Xi env)")
+        self.split = split if isinstance(split, Split) else get(str(split), None if ":" in str(split)
+                                                               else getattr(env.spec, "id", None))
+        self._select = selector_function(self.split.selector) if self.split.contexts else None
+        self._made_with = base.xi_request
+        self._default_xi = base.default_xi
+        self._rng = np.random.default_rng([0, XI_STREAM])
+        self._episode = 0
+        self.context: dict[str, float] = {}
+        """The current context's axis values."""
+        self.context_id: int | None = None
+        # Fail now, not at the first reset, if the split's axes do not fit the env.
+        for context in (*self.split.contexts[:1], *self.split.test[:1]):
+            base.update_xi(self._request(context), rebuild=True)
+        base.update_xi(merge_xi(self._made_with, self.split.space.request({}, self._default_xi)),
+                       rebuild=True)
+
+    def _request(self, context: Mapping[str, float]) -> dict[str, Any]:
+        return merge_xi(self._made_with, self.split.space.request(context, self._default_xi))
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Take this episode's context, apply it, then reset the env."""
+        if seed is not None:
+            self._rng = np.random.default_rng([seed, XI_STREAM])
+            self._episode = 0
+        split = self.split
+        if split.contexts:
+            self.context_id = int(self._select(self._rng, self._episode, split.contexts))
+            if not 0 <= self.context_id < len(split.contexts):
+                raise ValueError(f"selector {split.selector!r} chose {self.context_id}, not an index "
+                                 f"of the {len(split.contexts)} training contexts")
+            self.context = dict(split.contexts[self.context_id])
+        elif split.distribution is not None:
+            self.context = split.distribution.sample(self._rng)
+        self._episode += 1
+        self.env.unwrapped.update_xi(self._request(self.context), rebuild=True)
+        obs, info = self.env.reset(seed=seed, options=options)
+        return obs, self._info(info)
+
+    def step(self, action: Any):
+        """Step the env; the infos carry the context."""
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        return obs, reward, terminated, truncated, self._info(info)
+
+    def _info(self, info: dict) -> dict:
+        out = {**info, "xi": {**info.get("xi", {}), **self.context}}
+        if self.context_id is not None:
+            out["context_id"] = self.context_id
+        return out
