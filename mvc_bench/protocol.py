@@ -143,6 +143,39 @@ def _xi(env: gym.Env) -> dict[str, Any] | None:
     return getattr(env.unwrapped, "xi", None)
 
 
+@dataclass(frozen=True)
+class SplitTask:
+    """A task of a split bench (``mvc bench --split``): the source trains on the split's
+    training contexts (``ContextXi``: drawn per episode from the run's seeded generator, or
+    taken from its finite set), its curve is evaluated at the default physics, and its checkpoint
+    is then swept (``mvc_bench.sweep``) over the split's test and training contexts. It has no
+    targets."""
+
+    env_id: str
+    split: Any
+    """A ``mvc_envs.splits.Split``."""
+    targets: dict[str, Any] = field(default_factory=dict)
+
+    def make(self, variant: str | None = None, **kwargs: Any) -> gym.Env:
+        """The training env: the id at default physics, under the split's contexts."""
+        from mvc_envs.wrappers import ContextXi
+
+        return ContextXi(gym.make(self.env_id, **kwargs), self.split)
+
+    def make_evaluation(self, variant: str | None = None) -> gym.Env:
+        """The env the source curve is evaluated on: the id at default physics."""
+        return gym.make(self.env_id)
+
+    def xi(self, variant: str | None = None) -> dict[str, Any]:
+        """The keywords the env is made with (none: the split sets the physics)."""
+        return {}
+
+
+def _evaluation_env(task: Any, variant: str | None) -> gym.Env:
+    """The env a phase is evaluated (and recorded) on."""
+    return getattr(task, "make_evaluation", task.make)(variant)
+
+
 def _env_id(task: Any, variant: str | None, env: gym.Env) -> str:
     """The id a phase's env is recorded (and normalised) under: a target's registered variant id
     where the registry holds one with the target's physics, else the id the env was made from."""
@@ -164,7 +197,7 @@ def _check_reusable(run: RunSpec, phase: str, pdir: Path, metrics: dict[str, Any
         raise ValueError(f"{pdir} was run with agent settings {metrics['agent']}, not "
                          f"{run.agent.to_record()}; use another --out directory")
     variant = None if phase == SOURCE else phase
-    env = run.task.make(variant)
+    env = _evaluation_env(run.task, variant)
     try:
         now = {"env_id": _env_id(run.task, variant, env), "xi": _xi(env)}
     finally:
@@ -230,7 +263,7 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
     from mvc_envs.evaluation import evaluation_envs
 
     cfg = run.config
-    eval_envs = evaluation_envs(task.make(variant), cfg.eval_episodes)
+    eval_envs = evaluation_envs(_evaluation_env(task, variant), cfg.eval_episodes)
     curve: list[dict[str, Any]] = []
     learn_s = eval_s = 0.0
     done = 0
@@ -267,6 +300,9 @@ def _phase_record(run: RunSpec, phase: str, pdir: Path, env: gym.Env,
                   curve: list[dict[str, Any]], steps: int, timing: dict[str, float],
                   **extra: Any) -> dict[str, Any]:
     variant = None if phase == SOURCE else phase
+    if hasattr(run.task, "make_evaluation"):  # trained under changing contexts: record the evaluation env
+        env = run.task.make_evaluation(variant)
+        env.close()
     return {
         "schema_version": store.SCHEMA_VERSION,
         "phase": phase,
@@ -329,6 +365,13 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
             metrics = store.read_json(pdir / "metrics.json")
             if metrics["agent"] == run.agent.to_record():
                 phases[pdir.name] = metrics
+    sweep = None
+    if isinstance(run.task, SplitTask):
+        sweep, swept = _split_sweep(run, directory)
+        if swept:
+            outcome.computed.append(SWEEP)
+        else:
+            outcome.reused.append(SWEEP)
     results = directory / "results.json"
     if (outcome.computed or not results.is_file()
             or set(store.read_json(results)["phases"]) != set(phases)):
@@ -351,9 +394,46 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
             "timing": {"wall_time_s": sum(m["timing"]["wall_time_s"] for m in phases.values()),
                        "this_call_s": time.time() - started, "backend": backend},
         }
+        if sweep is not None:
+            record["sweep"] = sweep
         store.write_json(results, record)
     outcome.record = store.read_json(results)
     return outcome
+
+
+SWEEP = "sweep"
+"""The directory (and the step) of a split bench's sweep of its source checkpoint."""
+
+
+def _split_sweep(run: RunSpec, directory: Path) -> tuple[dict[str, Any], bool]:
+    """Sweep the run's source checkpoint over its split's test and training contexts (the
+    evaluation protocol, seeded with the run's seed, ``eval_episodes`` a context) into
+    ``<run>/sweep``; return what the record keeps of it, and whether anything was computed.
+    A sweep already finished there is reused."""
+    from mvc_bench import sweep as sweeps
+
+    split = run.task.split
+    sdir = directory / SWEEP
+    settings = sweeps.settings_of(run.task.env_id, split,
+                                  {"path": f"{SOURCE}/{store.CHECKPOINT}", "agent": run.agent.text},
+                                  run.config.eval_episodes, run.seed)
+    existing = sweeps.read_sweep(sdir)
+    computed = existing is None or "metrics" not in existing
+
+    def policy() -> Callable[[np.ndarray], Any]:
+        _seed_everything(run.seed, run.config.torch_threads)
+        env = gym.make(run.task.env_id)
+        agent = load_agent(run.agent, str(directory / SOURCE / store.CHECKPOINT), env, run.seed)
+        return policy_of(agent, run.seed)
+
+    contexts = sweeps.plan_contexts(split, run.task.env_id)
+    data = sweeps.run_sweep(policy, run.task.env_id, split, contexts, run.config.eval_episodes,
+                            run.seed, sdir, settings)
+    sweeps.write_outputs(data, sdir, split)
+    kept = [{"set": c["set"], "context": c["context"], "mean": float(np.mean(c["returns"])),
+             "random_mean": float(np.mean(c["random_returns"]))} for c in data["contexts"]]
+    return {"split": split.record(), "episodes": data["episodes"], "contexts": kept,
+            "metrics": data["metrics"]}, computed
 
 
 def _source_phase(run: RunSpec, pdir: Path, report: Callable[[int, str], None] | None = None
@@ -435,6 +515,37 @@ def plan_runs(tasks: Iterable[Any], agents: Iterable[AgentSpec], seeds: Iterable
                                     config=config, seeds=seeds, suite=suite,
                                     source_from=source_from))
     return runs
+
+
+def plan_split_bench(split: str, env_ids: list[str], agents: list[str], seeds: list[int],
+                     config: ProtocolConfig, agent_config: dict[str, dict[str, Any]] | None = None
+                     ) -> list[RunSpec]:
+    """Validate a split bench (``mvc bench --split NAME --env ID``) and plan its runs: each
+    agent trains on the split's training contexts, and its checkpoint is swept over the
+    split's contexts. ``ValueError`` in one line for an unknown split or env, an agent spec
+    or an agent that does not fit; writes nothing."""
+    from mvc_bench import sweep as sweeps
+    from mvc_envs import splits
+
+    if not env_ids:
+        raise ValueError("a split bench needs its env: --env ENV_ID (the split's task)")
+    tasks = []
+    for env_id in env_ids:
+        chosen = splits.get(split, env_id)
+        sweeps.plan_contexts(chosen, env_id)  # every context fits the env
+        tasks.append(SplitTask(env_id, chosen))
+    agent_config = agent_config or {}
+    specs = [parse_agent_spec(text, agent_config.get(text)) for text in agents]
+    if len({spec.slug for spec in specs}) < len(specs):
+        raise ValueError(f"an agent is named twice: {', '.join(agents)}")
+    for spec in specs:
+        for task in tasks:
+            env = task.make(None)
+            try:
+                check_agent_fits(spec, env)
+            finally:
+                env.close()
+    return plan_runs(tasks, specs, seeds, config, variants=[], suite=f"split {split}")
 
 
 def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: list[int],

@@ -293,6 +293,43 @@ def stats_tables(summaries: list[tuple[str, Any]]) -> list[Any]:
     return tables
 
 
+ROBUSTNESS_HEADERS = ["agent", "runs", "mean", "IQM", "worst", "CVaR 10 %", "normalised", "gap"]
+
+
+def robustness_sections(records: list[dict[str, Any]], reps: int, seed: int
+                        ) -> list[tuple[str, list[str], list[list[str]]]]:
+    """``(title, headers, rows)`` per split of a split bench: each agent's robustness over the
+    split's test contexts (``mvc_bench.robustness``), its runs (seeds) resampled within each
+    context, and the generalisation gap (training contexts - test contexts)."""
+    from mvc_bench.robustness import robustness
+    from mvc_bench.stats import normaliser
+
+    groups: dict[tuple[str, str], dict[str, list[dict[str, Any]]]] = {}
+    for rec in records:
+        if "sweep" in rec:
+            split = rec["sweep"]["split"]
+            key = (rec["env_id"], f"{split['file']}:{split['name']} ({split['id']})")
+            groups.setdefault(key, {}).setdefault(rec["agent"]["spec"], []).append(rec)
+    sections = []
+    for (env_id, split), agents in groups.items():
+        norm = normaliser(env_id, env_id)
+        rows = []
+        for agent, recs in sorted(agents.items()):
+            def matrix(which: str, field: str = "mean", recs: list = recs) -> np.ndarray:
+                return np.array([[c[field] for c in r["sweep"]["contexts"] if c["set"] == which]
+                                 for r in recs])
+
+            got = robustness(matrix("test"), matrix("train"),
+                             random=matrix("test", "random_mean").mean(axis=0),
+                             reference=None if norm is None else norm[1], reps=reps, seed=seed)
+            rows.append([agent, str(len(recs)), *(str(got[k]) if k in got else "-" for k in
+                                                  ("mean", "IQM", "worst", "CVaR10", "normalised", "gap"))])
+        tests = sum(1 for c in next(iter(agents.values()))[0]["sweep"]["contexts"] if c["set"] == "test")
+        sections.append((f"{env_id}, split {split}: robustness over {tests} test contexts [95 % CI "
+                         "over runs]; gap: training contexts - test contexts", ROBUSTNESS_HEADERS, rows))
+    return sections
+
+
 def build_report(records: list[dict[str, Any]], metrics: list[str], threshold: float, reps: int,
                  seed: int) -> tuple[list[Any], str]:
     """`mvc report`'s rich tables and its Markdown: rliable's interval estimates of each metric
@@ -304,5 +341,14 @@ def build_report(records: list[dict[str, Any]], metrics: list[str], threshold: f
     summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]
     summaries = [(phase, s) for phase, s in summaries if s.tasks]
     rows, sources = summarize(records, threshold), summarize_source(records)
-    tables = [*stats_tables(summaries), *rich_tables(rows, sources)]
-    return tables, stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources)
+    robust = robustness_sections(records, reps, seed)
+    tables = [*(_table(*section) for section in robust), *stats_tables(summaries),
+              *rich_tables(rows, sources)]
+    text = stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources)
+    if robust:
+        lines = ["# Robustness over split contexts", ""]
+        for title, headers, body in robust:
+            lines += [f"## {title}", "", "| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+            lines += ["| " + " | ".join(row) + " |" for row in body] + [""]
+        text = "\n".join(lines) + "\n" + text
+    return tables, text

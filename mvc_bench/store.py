@@ -26,6 +26,8 @@ REPLAY_BUFFER = "replay_buffer.pkl"
 RECORD_KEYS = frozenset({"schema_version", "suite", "env_id", "agent", "seed", "seeds", "protocol",
                          "source_from", "source_score", "phases", "versions", "timing"})
 """The keys of a run's ``results.json`` (docs/BENCHMARKING.md describes each)."""
+OPTIONAL_RECORD_KEYS = frozenset({"sweep"})
+"""A split bench's run also records its sweep over the split's contexts."""
 PHASE_KEYS = frozenset({"schema_version", "phase", "env_id", "xi", "agent", "seed", "steps",
                         "eval_every", "eval_episodes", "curve", "final_return",
                         "zero_shot_return", "checkpoint", "timing"})

@@ -32,6 +32,10 @@ def bench(
     out: Annotated[Path, typer.Option("--out", metavar="DIR",
                                       help="Results directory (resumed if it exists).")],
     suite: Annotated[str, typer.Option(help="Suite name or suite YAML file.")] = "table2",
+    split: Annotated[str | None, typer.Option(
+        help="Instead of a suite: a split (NAME of the --env's shipped split file, or FILE:NAME). "
+             "Each agent trains on its training contexts, then its checkpoint is swept over its "
+             "test and training contexts (robustness and the generalisation gap in mvc report).")] = None,
     env: Annotated[list[str] | None, typer.Option(
         "--env", metavar="ENV_ID", show_default="all", help="Repeatable env id of the suite.")] = None,
     variant: Annotated[list[str] | None, typer.Option(
@@ -56,7 +60,7 @@ def bench(
 ) -> None:
     """Run the transfer benchmark: train on the source, fine-tune on each target, evaluate."""
     from mvc_bench.agents import load_agent_config
-    from mvc_bench.protocol import ProtocolConfig, plan_suite_bench, run_bench
+    from mvc_bench.protocol import ProtocolConfig, plan_split_bench, plan_suite_bench, run_bench
 
     if ray_address is not None:
         backend = "ray"
@@ -81,11 +85,15 @@ def bench(
             keep_replay_buffer=keep_replay_buffer,
             torch_threads=threads,
         )
-        runs = plan_suite_bench(
-            suite, env or [], agent, list(range(seeds)), config, variants=variant,
-            agent_config=load_agent_config(None if agent_config is None else str(agent_config)),
-            source_from=source_from,
-        )
+        agents = load_agent_config(None if agent_config is None else str(agent_config))
+        if split is not None:
+            if variant or source_from is not None:
+                fail("--split trains each agent on the split's contexts: it takes no --variant "
+                     "and no --source-from")
+            runs = plan_split_bench(split, env or [], agent, list(range(seeds)), config, agents)
+        else:
+            runs = plan_suite_bench(suite, env or [], agent, list(range(seeds)), config,
+                                    variants=variant, agent_config=agents, source_from=source_from)
     except ValueError as exc:
         fail(str(exc))
 

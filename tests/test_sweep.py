@@ -188,3 +188,33 @@ def test_a_policy_of_other_spaces_and_a_broken_split_file_are_refused(policies, 
                  "--split", f"{broken}:grid", "--out", out)
     assert result.exit_code == 2 and "is not valid YAML" in result.output
     assert not out.exists()
+
+
+def test_a_split_bench_trains_on_the_split_and_sweeps_its_checkpoint(tmp_path):
+    from mvc_bench.protocol import ProtocolConfig, plan_split_bench, run_bench
+    from mvc_bench.report import build_report
+
+    config = ProtocolConfig(source_steps=120, target_steps=1, eval_every=60, eval_episodes=1)
+    agents = {"sb3:TD3": {"learning_starts": 60, "policy_kwargs": {"net_arch": [16, 16]}}}
+    runs = plan_split_bench("extrapolation", ["PendulumXi-v0"], ["sb3:TD3"], [0], config, agents)
+    results = run_bench(runs, tmp_path)
+    record = results.records[0]
+    sweep = record["sweep"]
+    assert sweep["split"]["id"] == splits.get("extrapolation", "PendulumXi-v0").id
+    assert [c["set"] for c in sweep["contexts"]] == ["test"] * 32 + ["train"] * 20
+    assert set(sweep["metrics"]) == {"mean", "IQM", "worst", "CVaR10", "normalised", "gap"}
+    # Each context's figure is the protocol's evaluation of the source checkpoint there.
+    ckpt = tmp_path / "PendulumXi-v0" / "sb3-TD3" / "seed_0" / "source" / "model.zip"
+    first = sweep["contexts"][0]
+    xi = {k: v for k, v in sweeps.plan_contexts(runs[0].task.split, "PendulumXi-v0")[0].request.items()
+          if v is not None}
+    env = gym.make("PendulumXi-v0", **xi)
+    model = load_checkpoint(identify_checkpoint(ckpt, "sb3:TD3", "PendulumXi-v0"), env, 0)
+    assert evaluate(model, evaluation_envs(env, 1), 1, 0) == [first["mean"]]
+    # The source curve is evaluated at default physics, and recorded so.
+    assert record["phases"]["source"]["xi"] == gym.make("PendulumXi-v0").unwrapped.xi
+    again = run_bench(runs, tmp_path)
+    assert again.computed == [] and again.records == results.records
+    tables, text = build_report(results.records, ["final"], 0.9, reps=100, seed=0)
+    assert "split pendulum:extrapolation (86a91f532325): robustness over 32 test contexts" in text
+    assert "| sb3:TD3 | 1 |" in text
