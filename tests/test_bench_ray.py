@@ -6,12 +6,14 @@ import os
 from pathlib import Path
 
 import pytest
+from typer.testing import CliRunner
 
 import mvc_envs
 from mvc_bench import store
 from mvc_bench.agents import load_agent, parse_agent_spec
 from mvc_bench.protocol import ProtocolConfig, evaluate, plan_runs, run_bench
 from mvc_bench.ray_backend import init_ray
+from mvc_cli import app
 
 ray = pytest.importorskip("ray")
 
@@ -40,9 +42,20 @@ def test_ray_and_local_backends_write_identical_results(tmp_path: Path):
         remote = run_bench(runs, tmp_path / "ray", backend="ray")
         # Its workers run at the driver's priority, not at Ray's default niceness of 15.
         niceness = ray.get(ray.remote(lambda: os.nice(0)).remote())
+        # A sweep's chunks as Ray tasks: the checkpoint travels to the workers as bytes.
+        phase = tmp_path / "ray" / "PendulumXi-v0" / "sb3-TD3" / "seed_1" / "hard"
+        swept = {}
+        for backend in ("local", "ray"):
+            result = CliRunner().invoke(app, [
+                "sweep", str(phase), "--env", "PendulumXi-v0", "--grid", "mass=0.5:2:3",
+                "--episodes", "2", "--batch", "2", "--backend", backend,
+                "--out", str(tmp_path / f"sweep-{backend}")], env={"COLUMNS": "200"})
+            assert result.exit_code == 0, result.output
+            swept[backend] = store.read_json(tmp_path / f"sweep-{backend}" / "sweep.json")
     finally:
         ray.shutdown()
     assert niceness == os.nice(0)
+    assert swept["ray"] == swept["local"] and len(swept["ray"]["contexts"]) == 4
     assert len(remote.computed) == len(local.computed) == 2
     local_files, ray_files = _files(tmp_path / "local"), _files(tmp_path / "ray")
     assert sorted(local_files) == sorted(ray_files)
