@@ -286,7 +286,8 @@ def plot_sweep(data: dict[str, Any], split: Any, path: Path) -> list[Path]:
             # Training at one point: where the defaults fall on the grid.
             px = _position(xs, box.get(kx, (split.space.default_of(kx),))[0], split.space.axes[kx].log)
             py = _position(ys, box.get(ky, (split.space.default_of(ky),))[0], split.space.axes[ky].log)
-            ax.plot([px], [py], marker="*", markersize=14, color="red", linestyle="none")
+            ax.plot([px], [py], marker="*", markersize=26, markerfacecolor="none",
+                    markeredgecolor="red", markeredgewidth=1.5, linestyle="none")
             subtitle += "; red star: the training physics"
     ax.set_title(f"{title}\n{subtitle}", fontsize=9)
     fig.tight_layout()

@@ -13,9 +13,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 
-def _rate_text(rate: float | None) -> str:
-    return "- steps/s" if rate is None else f"{rate:,.0f} steps/s" if rate >= 10 else (
-        f"{rate:.1f} steps/s")
+def _rate_text(rate: float | None, unit: str = "steps") -> str:
+    if rate is None:
+        return f"- {unit}/s"
+    if rate >= 10:
+        return f"{rate:,.0f} {unit}/s"
+    return f"{rate:.1f} {unit}/s" if rate >= 0.1 else f"{60 * rate:.1f} {unit}/min"
 
 
 def _eta_text(seconds: float | None) -> str:
@@ -33,6 +36,7 @@ class _Task:
     start_done: int
     started: float = field(default_factory=time.perf_counter)
     note: str = ""
+    unit: str = "steps"
 
     def rate(self) -> float | None:
         elapsed = time.perf_counter() - self.started
@@ -82,14 +86,14 @@ class LiveProgress:
     def _print_lines(self) -> None:
         for item in self.tasks.values():  # the live view's two lines, without the bar
             self.console.print(item.label + (f"  {item.note}" if item.note else ""), highlight=False)
-            self.console.print(f"  {item.done}/{item.total} {_rate_text(item.rate())} "
+            self.console.print(f"  {item.done}/{item.total} {_rate_text(item.rate(), item.unit)} "
                                f"{_eta_text(item.eta())}", highlight=False)
         self._last_line = time.perf_counter()
 
-    def add(self, label: str, total: int, done: int = 0, note: str = "") -> int:
-        """Show a new task; return its id."""
+    def add(self, label: str, total: int, done: int = 0, note: str = "", unit: str = "steps") -> int:
+        """Show a new task, counted in ``unit``; return its id."""
         self._next += 1
-        self.tasks[self._next] = _Task(label, total, done, done, note=note)
+        self.tasks[self._next] = _Task(label, total, done, done, note=note, unit=unit)
         return self._next
 
     def update(self, task: int, done: int | None = None, note: str | None = None,
@@ -133,7 +137,8 @@ class LiveProgress:
             for _ in range(3):
                 grid.add_column(no_wrap=True, justify="right")
             grid.add_row(ProgressBar(total=max(item.total, 1), completed=item.done),
-                         f"{item.done}/{item.total}", _rate_text(item.rate()), _eta_text(item.eta()))
+                         f"{item.done}/{item.total}", _rate_text(item.rate(), item.unit),
+                         _eta_text(item.eta()))
             parts.append(grid)
         return Group(*parts)
 

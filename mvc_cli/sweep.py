@@ -188,10 +188,16 @@ def _run(found: Any, policy: Path, env: str, chosen: Any, contexts: list, episod
     label = f"sweep {env}: {chosen.file}:{chosen.name} ({chosen.id}), {plural(episodes, 'episode')} a context"
     try:
         with LiveProgress(console) as live:
-            task = live.add(label, total=len(contexts))
+            task = live.add(label, total=len(contexts), unit="contexts")
+
+            first = [True]
 
             def on_chunk(done: int, total: int) -> None:
-                live.update(task, done=done)
+                if first[0]:  # the contexts found done: counted, not toward the rate
+                    first[0] = False
+                    live.update(task, skip=done)
+                else:
+                    live.update(task, done=done)
 
             return sweeps.run_sweep(factory, env, chosen, contexts, episodes, seed, out, settings,
                                     batch=batch, num_threads=threads if backend == "local" else 1,
