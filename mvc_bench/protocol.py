@@ -255,45 +255,104 @@ def _learn(agent: Agent, steps: int, first: bool) -> None:
         )
 
 
+PARTIAL = "partial.json"
+"""Within a phase, the last evaluation's checkpoint: ``<phase>/partial.json`` names the folder
+(``partial-<step>``) that holds the agent, its replay buffer and the curve so far."""
+
+
+def _save_partial(agent: Agent, pdir: Path, done: int, curve: list[dict[str, Any]],
+                  timing: dict[str, float], extra: dict[str, Any]) -> None:
+    """Keep what a phase has done after an evaluation: a fresh ``partial-<done>`` folder, then
+    ``partial.json`` pointing at it (written atomically, last), then the older folders go. A
+    stop at any moment leaves the last complete one."""
+    import shutil
+
+    folder = pdir / f"partial-{done}"
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    agent.save(str(folder / store.CHECKPOINT))
+    if hasattr(agent, "save_replay_buffer"):
+        agent.save_replay_buffer(str(folder / store.REPLAY_BUFFER))
+    store.write_json(pdir / PARTIAL, {"folder": folder.name, "done": done, "curve": curve,
+                                      "timing": timing, "extra": extra})
+    for old in pdir.glob("partial-*"):
+        if old != folder:
+            shutil.rmtree(old, ignore_errors=True)
+
+
+def _load_partial(run: RunSpec, pdir: Path, env: gym.Env) -> tuple[Agent, dict[str, Any]] | None:
+    """The agent and the state of a phase stopped after an evaluation, if ``pdir`` holds one."""
+    path = pdir / PARTIAL
+    if not path.is_file():
+        return None
+    state = store.read_json(path)
+    folder = pdir / state["folder"]
+    agent = load_agent(run.agent, str(folder / store.CHECKPOINT), env, run.seed)
+    if hasattr(agent, "load_replay_buffer") and (folder / store.REPLAY_BUFFER).is_file():
+        agent.load_replay_buffer(str(folder / store.REPLAY_BUFFER))
+    return agent, state
+
+
+def _drop_partial(pdir: Path) -> None:
+    import shutil
+
+    (pdir / PARTIAL).unlink(missing_ok=True)
+    for old in pdir.glob("partial-*"):
+        shutil.rmtree(old, ignore_errors=True)
+
+
 def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpec,
-           report: Callable[[int, str], None] | None = None, logdir: Path | None = None
+           report: Callable[[int, str], None] | None = None, logdir: Path | None = None,
+           pdir: Path | None = None, resumed: dict[str, Any] | None = None,
+           extra: dict[str, Any] | None = None
            ) -> tuple[list[dict[str, Any]], dict[str, float]]:
     """Learn ``steps`` steps on the agent's env, evaluating on a fresh env of ``variant``
-    (the shared protocol, seeded with the run's seed: the same episodes at every point)."""
+    (the shared protocol, seeded with the run's seed: the same episodes at every point).
+
+    With ``pdir``, the agent, its replay buffer and the curve are kept after every evaluation
+    but the last (``_save_partial``); ``resumed`` is such a state, whose curve the phase goes on
+    from (with the agent loaded from it, a fresh episode and fresh random streams: a resumed
+    phase is not bit for bit the uninterrupted one, which `mvc train --resume` is)."""
     from mvc_envs.evaluation import evaluation_envs
 
     cfg = run.config
     eval_envs = evaluation_envs(_evaluation_env(task, variant), cfg.eval_episodes)
-    curve: list[dict[str, Any]] = []
-    learn_s = eval_s = 0.0
-    done = 0
+    curve: list[dict[str, Any]] = list(resumed["curve"]) if resumed else []
+    timing = dict(resumed["timing"]) if resumed else {"learn_time_s": 0.0, "eval_time_s": 0.0}
+    done = resumed["done"] if resumed else 0
     from mvc_bench.tblog import ScalarLog
 
     report = report or (lambda done, status: None)
-    log = ScalarLog(logdir, fresh=True)  # a phase that runs again starts its log again
+    log = ScalarLog(logdir, fresh=resumed is None)  # a phase that runs again starts its log again
+    evaluate_now = resumed is None
     while True:
-        report(done, "evaluating")
-        tic = time.perf_counter()
-        returns = evaluate(agent, eval_envs, cfg.eval_episodes, run.seed)
-        eval_s += time.perf_counter() - tic
-        point = {"step": done, "mean": float(np.mean(returns)), "std": float(np.std(returns)),
-                 "returns": returns}
-        if hasattr(agent, "num_timesteps"):
-            point["agent_steps"] = int(agent.num_timesteps)
-        curve.append(point)
-        log.add("eval/mean_return", point["mean"], done)
-        if done >= steps:
-            break
+        if evaluate_now:
+            report(done, "evaluating")
+            tic = time.perf_counter()
+            returns = evaluate(agent, eval_envs, cfg.eval_episodes, run.seed)
+            timing["eval_time_s"] += time.perf_counter() - tic
+            point = {"step": done, "mean": float(np.mean(returns)), "std": float(np.std(returns)),
+                     "returns": returns}
+            if hasattr(agent, "num_timesteps"):
+                point["agent_steps"] = int(agent.num_timesteps)
+            curve.append(point)
+            log.add("eval/mean_return", point["mean"], done)
+            if done >= steps:
+                break
+            if pdir is not None:
+                _save_partial(agent, pdir, done, curve, timing, extra or {})
+        evaluate_now = True
         chunk = min(cfg.eval_every, steps - done)
         report(done, "learning")
         tic = time.perf_counter()
         _learn(agent, chunk, first=done == 0)
-        learn_s += time.perf_counter() - tic
+        timing["learn_time_s"] += time.perf_counter() - tic
         done += chunk
     for env in eval_envs if isinstance(eval_envs, list) else [eval_envs]:
         env.close()
     log.close()
-    return curve, {"learn_time_s": learn_s, "eval_time_s": eval_s}
+    return curve, timing
 
 
 def _phase_record(run: RunSpec, phase: str, pdir: Path, env: gym.Env,
@@ -443,19 +502,23 @@ def _source_phase(run: RunSpec, pdir: Path, report: Callable[[int, str], None] |
     env = run.task.make(None)
     env.reset(seed=run.seed)
     ckpt = pdir / store.CHECKPOINT
+    resumed = None
     if run.source_from is not None:
         # import_source_checkpoints put the given checkpoint here before the run started.
         agent = load_agent(run.agent, str(ckpt), env, run.seed)
         steps, extra = 0, {"source_from": str(source_checkpoint(run))}
     else:
-        agent = make_agent(run.agent, env, run.seed)
         steps, extra = cfg.source_steps, {}
-    curve, timing = _phase(agent, run.task, None, steps, run, report, pdir / TENSORBOARD)
+        partial = _load_partial(run, pdir, env)
+        agent, resumed = partial if partial is not None else (make_agent(run.agent, env, run.seed), None)
+    curve, timing = _phase(agent, run.task, None, steps, run, report, pdir / TENSORBOARD,
+                           pdir=pdir, resumed=resumed)
     agent.save(str(ckpt))
     # A --source-from run's buffer was imported with its checkpoint; a loaded agent has none.
     if cfg.keep_replay_buffer and hasattr(agent, "save_replay_buffer") and run.source_from is None:
         agent.save_replay_buffer(str(pdir / store.REPLAY_BUFFER))
     env.close()
+    _drop_partial(pdir)
     return _phase_record(run, SOURCE, pdir, env, curve, steps, timing, **extra)
 
 
@@ -465,14 +528,21 @@ def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path,
     _seed_everything(run.seed, cfg.torch_threads)
     env = run.task.make(variant)
     env.reset(seed=run.seed)
-    agent = load_agent(run.agent, str(source_dir / store.CHECKPOINT), env, run.seed)
-    buffer = source_dir / store.REPLAY_BUFFER
-    choices = prepare_transfer(agent, run.agent, env, run.seed,
-                               str(buffer) if cfg.keep_replay_buffer and buffer.is_file() else None)
+    partial = _load_partial(run, pdir, env)
+    if partial is not None:
+        agent, resumed = partial
+        choices = resumed["extra"]["transfer"]
+    else:
+        agent, resumed = load_agent(run.agent, str(source_dir / store.CHECKPOINT), env, run.seed), None
+        buffer = source_dir / store.REPLAY_BUFFER
+        choices = prepare_transfer(agent, run.agent, env, run.seed,
+                                   str(buffer) if cfg.keep_replay_buffer and buffer.is_file() else None)
     curve, timing = _phase(agent, run.task, variant, cfg.target_steps, run, report,
-                           pdir / TENSORBOARD)
+                           pdir / TENSORBOARD, pdir=pdir, resumed=resumed,
+                           extra={"transfer": choices})
     agent.save(str(pdir / store.CHECKPOINT))
     env.close()
+    _drop_partial(pdir)
     return _phase_record(run, variant, pdir, env, curve, cfg.target_steps, timing,
                          variant=variant, transfer=choices)
 

@@ -125,8 +125,8 @@ def bench(
     if interrupted:
         err_console.print(
             f"[yellow]interrupted[/]: {plural(finished_phases(out), 'finished phase')} in {out} "
-            "kept (a finished phase is never run again); the phase that was running starts over. "
-            "Resume with:", highlight=False)
+            "kept (a finished phase is never run again); the phase that was running goes on from "
+            "its last evaluation. Resume with:", highlight=False)
         _print_command(shlex.join(["mvc", "bench", *sys.argv[2:]]))
         raise typer.Exit(code=130)
     console.print(

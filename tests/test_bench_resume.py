@@ -172,3 +172,29 @@ def test_a_bench_with_tuples_in_its_agent_settings_resumes(tmp_path: Path):
     again = run_transfer("sb3:TD3", TASK, **settings)
     assert again.records == first.records
     assert _snapshot(tmp_path) == files
+
+
+def test_a_phase_stopped_after_an_evaluation_goes_on_from_it(tmp_path: Path, monkeypatch):
+    # Learn call 2 is the source's second chunk (steps 50 -> 100), after the evaluation at 50.
+    monkeypatch.setitem(tiny_agents.INTERRUPT, "learn_calls", 0)
+    monkeypatch.setitem(tiny_agents.INTERRUPT, "stop_at", 2)
+    with pytest.raises(KeyboardInterrupt):
+        _bench(tmp_path / "a")
+    source = tmp_path / "a" / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / "seed_0" / "source"
+    partial = store.read_json(source / "partial.json")
+    assert partial["done"] == 50 and [p["step"] for p in partial["curve"]] == [0, 50]
+    assert sorted(p.name for p in source.glob("partial-*")) == ["partial-50"]
+    assert not (source / "metrics.json").exists()
+
+    tiny_agents.INTERRUPT["stop_at"] = None
+    tiny_agents.INTERRUPT["learn_calls"] = 0
+    resumed = _bench(tmp_path / "a")
+    # The phase went on from step 50: one learn call for its rest, not two from scratch.
+    calls_seed0_source = 1
+    assert tiny_agents.INTERRUPT["learn_calls"] == calls_seed0_source + 2 * 2 + 3 * 2
+    curve = resumed.record("PendulumXi-v0", SPEC, 0)["phases"]["source"]["curve"]
+    assert [p["step"] for p in curve] == [0, 50, 100]
+    assert curve[:2] == partial["curve"]  # the evaluations before the stop, as they were
+    whole = _bench(tmp_path / "b").record("PendulumXi-v0", SPEC, 0)["phases"]["source"]["curve"]
+    assert whole[:2] == curve[:2]
+    assert not (source / "partial.json").exists() and not list(source.glob("partial-*"))
