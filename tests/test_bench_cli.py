@@ -328,7 +328,7 @@ def test_ctrl_c_says_what_was_kept_and_the_command_that_resumes(tmp_path: Path, 
     assert "Traceback" not in result.stderr
     said = " ".join(result.stderr.split())
     assert f"1 finished phase in {out} kept" in said
-    assert "the phase that was running starts over. Resume with:" in said
+    assert "the phase that was running goes on from its last evaluation. Resume with:" in said
     command = "  mvc bench " + " ".join(args[1:])
     assert command in result.stderr.splitlines()  # one line to paste, whatever the width
     monkeypatch.setitem(tiny_agents.INTERRUPT, "stop_at", None)
