@@ -8,6 +8,7 @@ import pytest
 import torch
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
+from tiny_agents import TINY_MVC
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, MVCConfig
@@ -18,9 +19,7 @@ from mvc_agent.replay import ReplayBuffer
 
 torch.set_num_threads(1)
 
-TINY = dict(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
-            value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
-            buffer_size=500, value_td="replay")
+TINY = TINY_MVC
 
 
 def short_env(env_id="PendulumXi-v0", steps=20, **kwargs):

@@ -7,6 +7,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch
+from tiny_agents import TINY_MVC
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, CheckpointError, MVCConfig
@@ -14,9 +15,7 @@ from mvc_agent import checkpoint as ckpt
 
 torch.set_num_threads(1)
 
-TINY = MVCConfig(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
-                 value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
-                 buffer_size=500, value_td="replay", model_train_every=10, transfer_k=2)
+TINY = MVCConfig(**TINY_MVC, model_train_every=10, transfer_k=2)
 
 
 def env(steps=20):

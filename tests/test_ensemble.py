@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import torch
 from tent_nets import tent_networks
+from tiny_agents import TINY_MVC
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, MVCConfig
@@ -140,10 +141,8 @@ def test_a_disagreement_cost_needs_an_ensemble():
         Planner(ensemble(members=1), disagreement_cost=1.0)
 
 
-TINY = MVCConfig(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
-                 value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
-                 buffer_size=500, value_td="replay", model_train_every=5, normalise=True,
-                 model_ensemble=3, disagreement_cost=0.5)
+TINY = MVCConfig(**TINY_MVC, model_train_every=5, normalise=True, model_ensemble=3,
+                 disagreement_cost=0.5)
 
 
 def test_every_member_trains_on_the_batch_and_the_loss_is_their_mean():

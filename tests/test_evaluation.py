@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch
+from tiny_agents import TINY_MVC
 
 import mvc_envs
 from mvc_agent import MVC, MVCConfig
@@ -17,9 +18,7 @@ from mvc_agent.loop import PLAN_STREAM, derived_seed, evaluate
 from mvc_envs.evaluation import EVAL_STREAM, episode_seed, evaluate_policy, side_by_side
 
 torch.set_num_threads(1)
-TINY = dict(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
-            value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
-            buffer_size=500, value_td="replay")
+TINY = TINY_MVC
 
 
 def linear_policy(obs: np.ndarray) -> np.ndarray:

@@ -5,6 +5,7 @@ import importlib.util
 from pathlib import Path
 
 import pytest
+from tiny_agents import TINY_MVC
 
 from mvc_agent import MVCConfig
 
@@ -14,9 +15,7 @@ learning_check = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(learning_check)
 
 ENV = "PendulumXi-v0"  # episodes of 200 steps: 200 and 400 are episode ends
-TINY = MVCConfig(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
-                 value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
-                 buffer_size=500, value_td="replay", model_train_every=10, random_steps=50)
+TINY = MVCConfig(**TINY_MVC, model_train_every=10, random_steps=50)
 
 
 def saved(tmp_path: Path, seed: int, steps: int, buffer: bool = True) -> Path:

@@ -5,6 +5,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch
+from tiny_agents import TINY_MVC
 
 import mvc_envs  # noqa: F401 - registers the Xi ids
 from mvc_agent import MVC, MVCConfig
@@ -12,10 +13,7 @@ from mvc_agent.loop import TRAIN_STREAM, derived_seed
 
 torch.set_num_threads(1)
 
-TINY = dict(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
-            value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
-            buffer_size=500, value_td="replay", value_updates_per_step=2, model_train_every=8,
-            model_updates=1)
+TINY = dict(TINY_MVC, value_updates_per_step=2, model_train_every=8, model_updates=1)
 
 
 def adam_steps(optimizer: torch.optim.Optimizer) -> int:

@@ -10,6 +10,12 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+TINY_MVC = dict(transition_hidden=[16], reward_hidden=[16], termination_hidden=[16],
+                value_hidden=[16], planner_starts=8, model_batch_size=16, value_batch_size=16,
+                buffer_size=500, value_td="replay")
+"""The fields of an MVC config small enough that a few hundred steps take a second or two; the
+tests' configs are this with what each one needs on top."""
+
 INTERRUPT = {"learn_calls": 0, "stop_at": None}
 """Test instrumentation: ``TinyAgent.learn`` raises ``KeyboardInterrupt`` on call ``stop_at``."""
 
