@@ -35,8 +35,7 @@ import torch
 
 import mvc_envs  # noqa: F401
 from mvc_bench import sweep as sweeps
-from mvc_bench.agents import identify_checkpoint, load_checkpoint
-from mvc_bench.protocol import policy_of
+from mvc_bench.agents import identify_checkpoint, load_checkpoint, policy_of
 from mvc_envs import splits
 from mvc_envs.evaluation import evaluate_policy, evaluation_envs
 

@@ -413,6 +413,16 @@ def _prepare_sb3(model: Any, replay_buffer_path: str | None) -> dict[str, Any]:
     return choices
 
 
+def policy_of(agent: Agent, seed: int) -> Callable[[np.ndarray], Any]:
+    """The deterministic policy an agent is evaluated with: its ``evaluation_policy(seed)`` if it
+    offers one (MVC: planner starts seeded as in its own ``learn``), else
+    ``predict(obs, deterministic=True)`` on the batch of observations."""
+    own = getattr(agent, "evaluation_policy", None)
+    if callable(own):
+        return own(seed)
+    return lambda obs: agent.predict(obs, deterministic=True)[0]
+
+
 def load_agent_config(path: str | None) -> dict[str, dict[str, Any]]:
     """Read a YAML file mapping agent specs to constructor keywords (``{"sb3:TD3": {...}}``)."""
     if path is None:

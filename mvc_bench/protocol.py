@@ -21,13 +21,14 @@ import gymnasium as gym
 import numpy as np
 
 from mvc_bench import runtime, store
-from mvc_bench.agents import (
+from mvc_bench.agents import (  # noqa: F401  (policy_of: the protocol's, where it was first)
     Agent,
     AgentSpec,
     check_agent_fits,
     load_agent,
     make_agent,
     parse_agent_spec,
+    policy_of,
     prepare_transfer,
     validate_schedule,
 )
@@ -210,16 +211,6 @@ def _check_reusable(run: RunSpec, phase: str, pdir: Path, metrics: dict[str, Any
         if not agree:
             raise ValueError(f"{pdir} was run with {key} {metrics.get(key)!r}, not {value!r}; "
                              "use another --out directory")
-
-
-def policy_of(agent: Agent, seed: int) -> Callable[[np.ndarray], Any]:
-    """The deterministic policy an agent is evaluated with: its ``evaluation_policy(seed)`` if it
-    offers one (MVC: planner starts seeded as in its own ``learn``), else
-    ``predict(obs, deterministic=True)`` on the batch of observations."""
-    own = getattr(agent, "evaluation_policy", None)
-    if callable(own):
-        return own(seed)
-    return lambda obs: agent.predict(obs, deterministic=True)[0]
 
 
 def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:

@@ -2,7 +2,7 @@
 
 Context ``c`` of a sweep with ``episodes`` episodes and seed ``s`` gets exactly the evaluation
 ``mvc eval POLICY --env ID --xi c --eval-episodes episodes --seed s`` gives: episode ``i`` reset
-with ``episode_seed(s, i)``, the deterministic policy (``protocol.policy_of``) until the episode
+with ``episode_seed(s, i)``, the deterministic policy (``agents.policy_of``) until the episode
 ends. What differs is how they run: every episode of many contexts at once, a sub-env per
 (context, episode) of one batched vector env (``mvc_envs.batched``, one ``mujoco.batch`` call a
 step for all, one policy call a step for all), in chunks of ``batch`` sub-envs; for an id without
@@ -322,8 +322,7 @@ def remote_chunk(checkpoint: Any, files: dict[str, bytes], is_dir: bool, env_id:
     import tempfile
 
     from mvc_bench import store
-    from mvc_bench.agents import load_checkpoint
-    from mvc_bench.protocol import policy_of
+    from mvc_bench.agents import load_checkpoint, policy_of
     from mvc_bench.runtime import apply_run_settings
 
     apply_run_settings(threads)

@@ -72,7 +72,7 @@ def _summary(value: object, default: object = None) -> str:
     if isinstance(value, dict):
         if isinstance(default, dict):
             value = {k: v for k, v in value.items() if default.get(k) != v} or value
-        values = set(value.values())
+        values = {tuple(v) if isinstance(v, list) else v for v in value.values()}
         if len(values) == 1:
             n = len(value)
             each = "" if n == 1 else f" (each of {n})" if n > 3 else f" (each of {', '.join(value)})"
@@ -88,6 +88,8 @@ def _summary(value: object, default: object = None) -> str:
 
 
 def _num(v: object) -> str:
+    if isinstance(v, (list, tuple)):  # a vector entry: friction's three, solref's two
+        return "[" + ", ".join(_num(x) for x in v) + "]"
     return f"{v:.6g}" if isinstance(v, float) else str(v)
 
 

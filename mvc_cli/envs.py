@@ -24,6 +24,7 @@ def envs(
     import json
 
     import gymnasium as gym
+    from rich.markup import escape
     from rich.table import Table
 
     import mvc_envs
@@ -64,7 +65,7 @@ def envs(
             row = [p.name, p.scalar, p.unit, _summary(p.default)]
             if changed:
                 row.append(_summary(p.value, p.default) if p.value != p.default else "=")
-            table.add_row(*row)
+            table.add_row(*(escape(cell) for cell in row))  # "[0.02, 1]" is not markup
         console.print(table)
         for param, reason in info.refused.items():
             console.print(f"  refused: [red]{param}[/] ({reason})")
@@ -126,6 +127,7 @@ def _compact(infos: list[Any]) -> None:
 
     from mvc_envs.batched import batched_ids
     from mvc_envs.catalog import variants
+    from mvc_envs.xi import UNIVERSAL
 
     batched = set(batched_ids())
     table = Table(box=None, show_header=True, header_style="bold", pad_edge=False)
@@ -137,8 +139,11 @@ def _compact(infos: list[Any]) -> None:
         names = variants(info.base_id)
         suffixes = ", ".join(v.removeprefix(info.base_id.removesuffix("-v0")).strip("-").removesuffix("-v0")
                              for v in names)
-        table.add_row(info.env_id, ", ".join(p.name for p in info.parameters),
-                      suffixes or "-", "yes" if info.env_id in batched else "-")
+        own = [p.name for p in info.parameters if p.name not in UNIVERSAL]
+        table.add_row(info.env_id, ", ".join(own), suffixes or "-",
+                      "yes" if info.env_id in batched else "-")
     console.print(table)
-    console.print(f"{len(infos)} envs. `mvc envs ID` shows one env's parameters, units and defaults; "
-                  "`--details` all of them; `--json` for a program.", highlight=False)
+    console.print(f"{len(infos)} envs. Every one also takes {', '.join(UNIVERSAL)}, where its model "
+                  "lets them act (the others are refused, with the reason). `mvc envs ID` shows one "
+                  "env's parameters, units and defaults; `--details` all of them; `--json` for a "
+                  "program.", highlight=False)

@@ -38,10 +38,11 @@ def sweep(
         help="A split: NAME of the env's shipped split file (iid, interpolation, extrapolation, "
              "combinatorial, grid), or FILE:NAME (a shipped file's name or a .yaml path).")] = None,
     grid: Annotated[list[str] | None, typer.Option(
-        metavar="P=LO:HI:N[:log][:relative]",
-        help="Repeatable grid axis, e.g. gravity=-20:-5:9 or damping=0.25:4:9:log:relative "
-             "(relative: a factor of every element's default).")] = None,
-    episodes: Annotated[int, typer.Option("--episodes", "--eval-episodes",
+        metavar="P=LO:HI:N",
+        help="Repeatable grid axis, e.g. gravity=-20:-5:9; add :log for log spacing and "
+             ":relative for a factor of every element's default, e.g. damping=0.25:4:9 with "
+             "both.")] = None,
+    episodes: Annotated[int, typer.Option("--episodes",
                                           help="Evaluation episodes per context.")] = 10,
     agent: Annotated[str | None, typer.Option(
         show_default="the one the bench recorded beside it, else mvc",
@@ -134,8 +135,7 @@ def _policy(policy: Path, agent: str | None, env: str, seed: int, device: str) -
     import gymnasium as gym
     import numpy as np
 
-    from mvc_bench.agents import identify_checkpoint, load_checkpoint
-    from mvc_bench.protocol import policy_of
+    from mvc_bench.agents import identify_checkpoint, load_checkpoint, policy_of
 
     try:
         found = identify_checkpoint(policy, agent, env)
@@ -167,7 +167,7 @@ def _run(found: Any, policy: Path, env: str, chosen: Any, contexts: list, episod
     def factory() -> Any:
         import gymnasium as gym
 
-        from mvc_bench.protocol import policy_of
+        from mvc_bench.agents import policy_of
 
         probe = gym.make(env)
         return policy_of(load_checkpoint(found, probe, seed, device), seed)

@@ -60,6 +60,33 @@ class XiParameters:
     ``model`` where it can. A subclass provides ``model`` (the ``MjModel`` it simulates) and
     ``set_xi`` (its rebuild): ``XiEnv`` (Gymnasium's MuJoCo envs) and ``mvc_envs.dmc.DmcXiEnv``
     (the dm_control suite) are the two simulators built on it.
+
+    ## The parameters every model has
+    Each env's docstring documents its own parameters; these every env takes as well, unless
+    its schema refuses one (saying why: ``solref`` where contacts are off, as ``friction``):
+
+    | Parameter           | Scalar form means                             | Unit, bounds  |
+    |---------------------|-----------------------------------------------|---------------|
+    | `actuator_strength` | a factor on every actuator's gear (0: dead)   | 1, >= 0       |
+    | `stiffness`         | stiffness of every robot joint                | N*m/rad, >= 0 |
+    | `armature`          | armature (rotor inertia) of every robot joint | kg*m^2, >= 0  |
+    | `solref`            | contact time constant of every geom           | s, > 0        |
+    | `wind`              | x-component of the medium's velocity          | m/s           |
+    | `viscosity`         | viscosity of the medium                       | Pa*s, >= 0    |
+    | `medium_density`    | density of the medium                         | kg/m^3, >= 0  |
+    | `timestep`          | simulation timestep (the env step keeps its duration) | s, > 0 |
+
+    Mapping forms: ``actuator_strength`` by actuator (an unnamed one by its joint),
+    ``stiffness`` and ``armature`` by robot joint, ``solref`` by colliding geom (a number, or
+    [time constant, damping ratio]); ``wind`` also takes a 3-vector.
+    ``friction`` also takes a 3-vector (sliding, torsional, rolling), for all geoms or per geom.
+    MuJoCo's fluid forces (its inertia-box model, on every body with mass) act through a medium
+    of some density or viscosity: a ``wind`` without either blows in air (``medium_density``
+    1.204). A ``timestep`` changes how many simulation steps an env step takes (``frame_skip``;
+    dm_control's sub-steps) so that ``dt``, which v5's velocities and rewards divide by, stays:
+    it must divide the env step into whole steps. A contact mixes its geoms' ``solref`` by their
+    ``solmix`` (equal weights by default). All but ``armature`` and ``timestep`` are edited live
+    (``update_xi``), as a recompile gives them (the gear's ``actuator_acc0`` to rounding).
     """
 
     physics: ClassVar[PhysicsSchema]
@@ -90,7 +117,26 @@ class XiParameters:
 
     def _check(self, request: dict[str, Any]) -> dict[str, Any]:
         facts = model_facts(self.fullpath, self.physics)
-        return normalize_request(request, self.physics, facts.names, self.env_id)
+        checked = normalize_request(request, self.physics, facts.names, self.env_id)
+        if "timestep" in checked:
+            self._steps_per_step(checked["timestep"], facts.timestep)
+        return checked
+
+    def _steps_per_step(self, timestep: float, default: float) -> int:
+        """Simulation steps per env step at ``timestep``, so that the env step keeps its duration
+        (``default`` times the steps the env was made with); ``ValueError`` where that is not a
+        whole number."""
+        base = self._base_steps()
+        ratio = default * base / timestep
+        if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+            valid = ", ".join(f"{default * base / k:g}" for k in range(1, 5))
+            raise ValueError(f"timestep={timestep} does not divide {self.env_id}'s step of "
+                             f"{default * base:g} s into whole simulation steps; valid: {valid}, ...")
+        return int(round(ratio))
+
+    def _base_steps(self) -> int:
+        """Simulation steps per env step at the default timestep."""
+        return 1
 
     def check_xi(self, request: Mapping[str, Any]) -> dict[str, Any]:
         """Check a request against this env without applying it (no compile): the request
@@ -108,7 +154,8 @@ class XiParameters:
         if stale:  # live edits since the last read: read those parameters back from the model
             facts = model_facts(self.fullpath, self.physics)
             self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
-                                    params=stale, volumes=self._volumes))
+                                    params=stale, volumes=self._volumes, gear=facts.gear,
+                                    friction0=facts.friction))
             self._xi_stale = set()
         return _copy(self._xi)
 
@@ -203,9 +250,31 @@ class XiEnv(XiParameters):
         valid = _accepted_keywords(type(self)) - {"model_path", "observation_space", *fixed}
         request = self._take_request(kwargs, valid)
         self._xi_request = request
+        default_skip = _default_frame_skip(type(self))
+        self._frame_skip = int(fixed.get("frame_skip", kwargs.get("frame_skip", default_skip)))
         super().__init__(*args, **fixed, **kwargs)
         # Record what this class received, physics included, so pickling and deepcopy rebuild it.
         utils.EzPickle.__init__(self, *args, **kwargs, **request)
+
+    @property
+    def frame_skip(self) -> int:
+        """Simulation steps per env step: those the env was made with, times the default
+        timestep over the current one, so that ``dt`` (the env step's duration, which v5's
+        velocities and rewards divide by) stays the same when ``timestep`` changes."""
+        model = getattr(self, "model", None)
+        if model is None:
+            return self._frame_skip
+        default = model_facts(self.fullpath, self.physics).timestep
+        if model.opt.timestep == default:
+            return self._frame_skip
+        return self._steps_per_step(float(model.opt.timestep), default)
+
+    @frame_skip.setter
+    def frame_skip(self, value: int) -> None:
+        self._frame_skip = int(value)
+
+    def _base_steps(self) -> int:
+        return self._frame_skip
 
     def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
         model = self._compile(self._xi_request)
@@ -259,6 +328,18 @@ def rendered(render: Any, who: str, when: str) -> Any:
             raise
         raise RuntimeError(f"{who} found no OpenGL context to render with: without a display, set "
                            f"MUJOCO_GL=egl (or osmesa) in the environment {when}") from exc
+
+
+@functools.cache
+def _default_frame_skip(cls: type) -> int:
+    """The ``frame_skip`` default of the Gymnasium env below the mixin (1 where none)."""
+    for klass in cls.__mro__:
+        if klass is XiEnv or "__init__" not in vars(klass):
+            continue
+        parameter = inspect.signature(vars(klass)["__init__"]).parameters.get("frame_skip")
+        if parameter is not None and parameter.default is not inspect.Parameter.empty:
+            return int(parameter.default)
+    return 1
 
 
 def _copy(xi: dict[str, Any]) -> dict[str, Any]:

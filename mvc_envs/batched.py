@@ -177,6 +177,11 @@ class BatchedXiEnv(VectorEnv):
                 raise ValueError(f"sub-env {i} of {env_id}: {exc}") from None
             self.envs.append(env)
         first = self.envs[0].unwrapped
+        skips = sorted({e.unwrapped.frame_skip for e in self.envs})
+        if len(skips) > 1:
+            raise ValueError(f"the sub-envs of {env_id} take {skips} simulation steps per env step "
+                             "(their timesteps differ): one batch steps them all alike; give them one "
+                             "timestep, or use gym.make_vec(..., vectorization_mode='sync')")
         self.metadata = {**first.metadata, "autoreset_mode": self.autoreset_mode}
         self.render_mode = first.render_mode
         self.spec = None

@@ -32,7 +32,7 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from mvc_envs.base import XiParameters, rendered
-from mvc_envs.physics import unstable_message
+from mvc_envs.physics import model_facts, unstable_message
 from mvc_envs.xi import PhysicsSchema
 
 try:
@@ -171,8 +171,17 @@ class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
         physics = domain.Physics.from_model(wrapper.MjModel(model))
         timestep = {} if self.suite_task.control_timestep is None else {
             "control_timestep": self.suite_task.control_timestep}
+        default = model_facts(self.fullpath, self.physics).timestep
+        if float(model.opt.timestep) != default and not {"control_timestep", "n_sub_steps"} & set(
+                self._environment_kwargs):
+            # Another timestep: the control step keeps its duration (more or fewer sub-steps).
+            timestep = {"control_timestep": self.suite_task.control_timestep or default}
         return control.Environment(physics, task, time_limit=self._time_limit,
                                    **{**timestep, **self._environment_kwargs})
+
+    def _base_steps(self) -> int:
+        default = model_facts(self.fullpath, self.physics).timestep
+        return max(1, round((self.suite_task.control_timestep or default) / default))
 
     @property
     def model(self) -> mujoco.MjModel:

@@ -104,6 +104,9 @@ class PendulumXiEnv(XiEnv, PendulumTask):
     | `length`      | 1       | length of the rod, m (mapping key: ``rod``)                 |
     | `damping`     | 0       | hinge damping, N*m*s/rad (mapping key: ``hinge``); Pendulum-v1 has none |
     | `render_mode` | None    | ``"human"``, ``"rgb_array"`` or ``"depth_array"``           |
+
+    ``timestep`` and ``solref`` are refused (``ValueError``): Pendulum-v1's dynamics are one
+    0.05 s integrator step per env step, and the rod touches nothing.
     | `width`, `height` | 480 | render size, pixels                                         |
     """
 
@@ -113,6 +116,11 @@ class PendulumXiEnv(XiEnv, PendulumTask):
         mass_bodies=("rod",),
         links={"rod": "rod"},
         damping_joints=("hinge",),
+        refused={
+            "timestep": "Pendulum-v1's dynamics are one 0.05 s step of its integrator (and its "
+                        "speed clip) per env step: another timestep would change them, not refine them",
+            "solref": "the rod touches nothing (the model has no contacts)",
+        },
         scalar_doc={
             "gravity": "z-component of gravity (Pendulum-v1's g=10 is -10)",
             "mass": "mass of the rod",

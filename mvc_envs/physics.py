@@ -56,7 +56,14 @@ class ModelFacts:
     body with mass (named or not: the Ant's lower legs have no name) but the passive ones."""
     index: dict[str, dict[str, int]]
     """Parameter -> element name -> its id in the model: body (mass, density), dof address
-    (damping), geom (friction, and the link's geom for length). Looked up once: edits keep them."""
+    (damping, armature), joint (stiffness), geom (friction, solref, and the link's geom for
+    length), actuator (actuator_strength). Looked up once: edits keep them."""
+    gear: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
+    """Every actuator's default gear (6 components), by actuator id."""
+    friction: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    """Every geom's default friction 3-vector, by geom id."""
+    timestep: float = 0.0
+    """The model's default simulation timestep, s."""
     lift_height: float | None = None
     """Default height of the schema's ``lift`` reference in the initial pose."""
     unnamed: dict[str, int] = field(default_factory=dict)
@@ -116,7 +123,10 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         "damping": schema.damping_joints,
         "friction": tuple(n for i in colliding_geoms(model) if (n := model.geom(i).name)),
         "length": tuple(schema.links),
+        "actuator_strength": tuple(actuator_name(model, i) for i in range(model.nu)),
     }
+    names["stiffness"] = names["armature"] = schema.damping_joints
+    names["solref"] = names["friction"]
     gravity_xy = (float(model.opt.gravity[0]), float(model.opt.gravity[1]))
     try:
         index = {
@@ -125,7 +135,11 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
             "damping": {j: int(model.joint(j).dofadr[0]) for j in names["damping"]},
             "friction": {g: model.geom(g).id for g in names["friction"]},
             "length": {k: model.geom(schema.links[k]).id for k in names["length"]},
+            "actuator_strength": {a: i for i, a in enumerate(names["actuator_strength"])},
+            "stiffness": {j: model.joint(j).id for j in names["stiffness"]},
+            "armature": {j: int(model.joint(j).dofadr[0]) for j in names["armature"]},
         }
+        index["solref"] = index["friction"]
         passive = {model.body(b).id for b in schema.passive_bodies}
         scalar_mass_ids = tuple(
             [model.body(b).id for b in schema.mass_bodies] if schema.mass_bodies
@@ -145,7 +159,10 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         total_mass_scale=scale,
         gravity_xy=gravity_xy,
         index=index,
-        default_xi=read_xi(model, schema, index, gravity_xy),
+        gear=model.actuator_gear.copy(),
+        friction=model.geom_friction.copy(),
+        timestep=float(model.opt.timestep),
+        default_xi=read_xi(model, schema, index, gravity_xy, gear=model.actuator_gear.copy()),
         lift_height=lift_height,
         unnamed={
             "mass": len(set(scalar_mass_ids) - set(index["mass"].values())),
@@ -175,8 +192,14 @@ def set_damping(spec: mujoco.MjSpec, damping: Mapping[str, float]) -> None:
         spec.joint(name).damping = [value, 0.0, 0.0]
 
 
-def set_friction(spec: mujoco.MjSpec, friction: float | Mapping[str, float]) -> None:
-    """Set each named geom's sliding friction, keeping torsional and rolling friction.
+def _friction_of(geom: mujoco.MjsGeom, value: float | list[float]) -> list[float]:
+    """A geom's friction 3-vector with ``value``: the sliding component, or all three."""
+    return list(value) if isinstance(value, list) else [value, geom.friction[1], geom.friction[2]]
+
+
+def set_friction(spec: mujoco.MjSpec, friction: float | list[float] | Mapping[str, Any]) -> None:
+    """Set each named geom's friction: a number is the sliding component (torsional and rolling
+    kept), a 3-vector all three, as MuJoCo's ``geom_friction`` holds them.
 
     MuJoCo gives a contact the larger friction of its two geoms when their ``priority`` is equal,
     so a lower value on one geom alone would not act. A per-geom edit (a mapping) therefore
@@ -191,17 +214,75 @@ def set_friction(spec: mujoco.MjSpec, friction: float | Mapping[str, float]) -> 
     """
     if not isinstance(friction, Mapping):
         for geom in spec.geoms:
-            geom.friction = [friction, geom.friction[1], geom.friction[2]]
+            geom.friction = _friction_of(geom, friction)
         return
     top = max(g.priority for g in spec.geoms) + 1
     unedited = [g for g in spec.geoms if g.name not in friction]
     for name, value in friction.items():
         geom = spec.geom(name)
-        geom.friction = [value, geom.friction[1], geom.friction[2]]
+        geom.friction = _friction_of(geom, value)
         geom.priority = top
         touching = [g.condim for g in unedited
                     if (geom.contype & g.conaffinity) or (g.contype & geom.conaffinity)]
         geom.condim = max([geom.condim, *touching])
+
+
+def actuator_name(model: mujoco.MjModel, i: int) -> str:
+    """An actuator's name, or where it has none (the v5 Hopper's, Ant's, ...), the name of the
+    joint it drives."""
+    name = model.actuator(i).name
+    if name or model.actuator_trntype[i] != mujoco.mjtTrn.mjTRN_JOINT:
+        return name or f"actuator{i}"
+    return model.joint(int(model.actuator_trnid[i, 0])).name
+
+
+def set_actuator_strength(spec: mujoco.MjSpec, strength: float | Mapping[str, float],
+                          index: Mapping[str, int]) -> None:
+    """Multiply each named actuator's gear (every actuator's, for a number) by its factor: the
+    force or torque it applies for a given control scales alike (a worn motor below 1).
+    ``index``: actuator name -> its index (the spec's actuators are in the model's order)."""
+    actuators = ([(spec.actuators[index[n]], f) for n, f in strength.items()]
+                 if isinstance(strength, Mapping) else [(a, strength) for a in spec.actuators])
+    for actuator, factor in actuators:
+        actuator.gear = np.asarray(actuator.gear, dtype=float) * factor
+
+
+def set_joint_field(spec: mujoco.MjSpec, field_name: str, values: Mapping[str, float]) -> None:
+    """Set each named joint's ``stiffness`` (MuJoCo 4 stores it as a 3-vector, as damping: the
+    linear term) or ``armature``."""
+    for name, value in values.items():
+        joint = spec.joint(name)
+        if field_name == "stiffness":
+            joint.stiffness = [value, 0.0, 0.0]
+        else:
+            joint.armature = value
+
+
+def set_solref(spec: mujoco.MjSpec, solref: float | list[float] | Mapping[str, Any]) -> None:
+    """Set the contact softness of each named geom (every geom, for a number or a pair): a
+    number is the time constant (the damping ratio kept), a pair both. A contact mixes its two
+    geoms' ``solref`` by their ``solmix`` weights (equal by default), so one geom's alone moves
+    its contacts half way; the scalar form sets the floor's too."""
+    geoms = ([(spec.geom(n), v) for n, v in solref.items()] if isinstance(solref, Mapping)
+             else [(g, solref) for g in spec.geoms])
+    for geom, value in geoms:
+        geom.solref = list(value) if isinstance(value, list) else [value, geom.solref[1]]
+
+
+def set_option(spec: mujoco.MjSpec, request: Mapping[str, Any]) -> None:
+    """The medium (``wind``: a number is its x-component; ``viscosity``, ``medium_density``) and
+    the ``timestep``, in ``<option>``. MuJoCo's inertia-box fluid model then acts on every body
+    with mass: drag and viscous resistance against the body's velocity relative to the wind."""
+    option = spec.option
+    if "wind" in request:
+        wind = request["wind"]
+        option.wind = list(wind) if isinstance(wind, list) else [wind, option.wind[1], option.wind[2]]
+    if "viscosity" in request:
+        option.viscosity = request["viscosity"]
+    if "medium_density" in request:
+        option.density = request["medium_density"]
+    if "timestep" in request:
+        option.timestep = request["timestep"]
 
 
 def set_length(spec: mujoco.MjSpec, lengths: Mapping[str, float], links: Mapping[str, str]) -> None:
@@ -375,6 +456,14 @@ def build_model(
         set_damping(spec, _per_element(request["damping"], schema.damping_joints))
     if "friction" in request:
         set_friction(spec, request["friction"])
+    if "actuator_strength" in request:
+        set_actuator_strength(spec, request["actuator_strength"], facts.index["actuator_strength"])
+    for name in ("stiffness", "armature"):
+        if name in request:
+            set_joint_field(spec, name, _per_element(request[name], schema.damping_joints))
+    if "solref" in request:
+        set_solref(spec, request["solref"])
+    set_option(spec, request)
     if "length" in request:
         set_length(spec, _per_element(request["length"], _length_links(schema)), schema.links)
         if schema.lift:
@@ -393,7 +482,8 @@ def build_model(
         reason = " ".join(str(exc).removeprefix("Error: ").split())
         asked = ", ".join(f"{k}={v}" for k, v in request.items())
         raise ValueError(f"{env} with {asked} does not compile in MuJoCo: {reason}") from None
-    return spec, model, read_xi(model, schema, facts.index, facts.gravity_xy)
+    return spec, model, read_xi(model, schema, facts.index, facts.gravity_xy, gear=facts.gear,
+                                friction0=facts.friction)
 
 
 def _length_links(schema: PhysicsSchema) -> tuple[str, ...]:
@@ -432,6 +522,8 @@ def read_xi(
     gravity_xy: tuple[float, float],
     params: tuple[str, ...] | None = None,
     volumes: Mapping[str, float] | None = None,
+    gear: np.ndarray | None = None,
+    friction0: np.ndarray | None = None,
 ) -> dict[str, Any]:
     """The resolved parameters (or those in ``params``), read from the compiled model.
 
@@ -457,11 +549,41 @@ def read_xi(
         elif param == "damping":
             xi[param] = dict(zip(ids, model.dof_damping[list(ids.values())].tolist(), strict=True))
         elif param == "friction":
-            xi[param] = dict(zip(ids, model.geom_friction[list(ids.values()), 0].tolist(), strict=True))
+            xi[param] = _friction_read(model, friction0, ids)
+        elif param == "actuator_strength":
+            base = (model.actuator_gear if gear is None else gear)[:, 0]
+            xi[param] = {a: _derived(float(model.actuator_gear[i, 0]) / float(base[i]))
+                         if base[i] else 1.0 for a, i in ids.items()}
+        elif param == "stiffness":
+            xi[param] = dict(zip(ids, model.jnt_stiffness[list(ids.values())].tolist(), strict=True))
+        elif param == "armature":
+            xi[param] = dict(zip(ids, model.dof_armature[list(ids.values())].tolist(), strict=True))
+        elif param == "solref":
+            xi[param] = {g: model.geom_solref[i].tolist() for g, i in ids.items()}
+        elif param == "wind":
+            xi[param] = model.opt.wind.tolist()
+        elif param == "viscosity":
+            xi[param] = float(model.opt.viscosity)
+        elif param == "medium_density":
+            xi[param] = float(model.opt.density)
+        elif param == "timestep":
+            xi[param] = float(model.opt.timestep)
         elif param == "length":
             lengths = (2.0 * model.geom_size[list(ids.values()), 1]).tolist()
             xi[param] = {name: _derived(x) for name, x in zip(ids, lengths, strict=True)}
     return xi
+
+
+def _friction_read(model: mujoco.MjModel, friction0: np.ndarray | None,
+                   ids: Mapping[str, int]) -> dict[str, float | list[float]]:
+    """Each geom's friction: its sliding component, or its 3-vector where the torsional or
+    rolling component differs from the default model's (``friction0``)."""
+    out: dict[str, float | list[float]] = {}
+    for name, i in ids.items():
+        row = model.geom_friction[i]
+        same = friction0 is None or (row[1] == friction0[i, 1] and row[2] == friction0[i, 2])
+        out[name] = float(row[0]) if same else row.tolist()
+    return out
 
 
 def _derived(x: float) -> float:
@@ -494,8 +616,11 @@ def body_volume(model: mujoco.MjModel, body: str) -> float:
 
 # --- live edits: the compiled model changed in place, no recompile --------------------------------
 
-LIVE_PARAMS = ("gravity", "damping", "friction", "mass")
-"""Parameters a compiled model can take in place, as a recompile would give them."""
+LIVE_PARAMS = ("gravity", "damping", "friction", "mass", "actuator_strength", "stiffness", "solref",
+               "wind", "viscosity", "medium_density")
+"""Parameters a compiled model can take in place, as a recompile would give them (armature,
+which the compiler's constants depend on throughout, and the timestep, which the env's steps
+per step follow, are rebuilt)."""
 
 
 def can_edit_live(old: Mapping[str, Any], new: Mapping[str, Any]) -> bool:
@@ -735,6 +860,9 @@ class ScaledMassConstants:
             m.light_poscom0[:] = self.light_xpos - self.data.subtree_com[self.lights]
 
 
+_GEAR_ONLY = PhysicsSchema(params=("actuator_strength",))
+
+
 class LiveEditor:
     """Writes a request's live parameters into one compiled model, in place, with no recompile.
 
@@ -771,6 +899,16 @@ class LiveEditor:
         """A scalar mass's constants in closed form (``ScaledMassConstants``), set up at the first
         scalar mass edit; False where ``mj_setConst`` recomputes them."""
         self.stat, self.bodies, self.nv = model.stat, model.body_mass[1:], model.nv
+        # A strength scales the gear the model was built with (the request's factor is on the
+        # default gear: the model's gear over its factors as built).
+        built = read_xi(model, _GEAR_ONLY, facts.index, facts.gravity_xy, gear=facts.gear)
+        factors = np.ones(model.nu)
+        for name, value in built.get("actuator_strength", {}).items():
+            factors[facts.index["actuator_strength"][name]] = value
+        safe = np.where(factors == 0, 1.0, factors)
+        self.gear, self.base_gear = model.actuator_gear, facts.gear
+        # acc0 of a unit strength at this model's masses (to rounding: a division).
+        self.base_acc0 = model.actuator_acc0 / np.abs(safe)
 
     def apply(self, request: Mapping[str, Any]) -> None:
         """Edit the model to the checked ``request`` (``normalize_request``: plain dicts, lists and
@@ -793,9 +931,53 @@ class LiveEditor:
             friction = request["friction"]
             if isinstance(friction, dict):
                 for geom, value in friction.items():
-                    self.friction[index["friction"][geom], 0] = value
+                    if isinstance(value, list):
+                        self.friction[index["friction"][geom]] = value
+                    else:
+                        self.friction[index["friction"][geom], 0] = value
+            elif isinstance(friction, list):
+                self.friction[:] = friction
             else:
                 self.friction[:, 0] = friction
+        if "actuator_strength" in request:
+            strength = request["actuator_strength"]
+            factors = np.ones(len(self.gear))
+            if isinstance(strength, dict):
+                for name, value in strength.items():
+                    factors[index["actuator_strength"][name]] = value
+            else:
+                factors[:] = strength
+            # The gear, and the acceleration a unit control gives (|M^-1 moment|, linear in it).
+            np.multiply(self.base_gear, factors[:, None], out=self.model.actuator_gear)
+            np.multiply(self.base_acc0, np.abs(factors), out=self.model.actuator_acc0)
+        if "stiffness" in request:
+            stiffness = request["stiffness"]
+            if isinstance(stiffness, dict):
+                for joint, value in stiffness.items():
+                    self.model.jnt_stiffness[index["stiffness"][joint]] = value
+            else:
+                self.model.jnt_stiffness[list(index["stiffness"].values())] = stiffness
+        if "solref" in request:
+            solref = request["solref"]
+            rows = self.model.geom_solref
+            items = solref.items() if isinstance(solref, dict) else [(None, solref)]
+            for geom, value in items:
+                where = slice(None) if geom is None else index["solref"][geom]
+                if isinstance(value, list):
+                    rows[where] = value
+                else:
+                    rows[where, 0] = value
+        option = self.model.opt
+        if "wind" in request:
+            wind = request["wind"]
+            if isinstance(wind, list):
+                option.wind[:] = wind
+            else:
+                option.wind[0] = wind
+        if "viscosity" in request:
+            option.viscosity = request["viscosity"]
+        if "medium_density" in request:
+            option.density = request["medium_density"]
         if "mass" in request:
             mass, body_mass, inertia = request["mass"], self.body_mass, self.inertia
             if isinstance(mass, dict):

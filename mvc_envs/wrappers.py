@@ -25,7 +25,7 @@ import gymnasium as gym
 import numpy as np
 
 from mvc_envs.physics import LIVE_PARAMS
-from mvc_envs.xi import check_support, flatten_xi, merge_xi, unflatten_xi
+from mvc_envs.xi import UNIVERSAL, check_support, flatten_xi, merge_xi, unflatten_xi
 
 XI_STREAM = 3
 """The random stream of the physics draws: ``default_rng([seed, XI_STREAM])`` at ``reset(seed)``,
@@ -416,11 +416,12 @@ class XiObservation(gym.ObservationWrapper, gym.utils.RecordConstructorArgs):
     """Append the env's physics parameters, each divided by its default, to the observation.
 
     ``keys`` picks dotted entries of the resolved xi (``"mass.rod"``, ``"gravity"``) or whole
-    parameters (``"damping"``); by default every entry. At default physics the appended part is
-    all ones. Values are read again whenever the env's physics changed, at a reset or within an
-    episode, so this composes with ``RandomizedXi`` and ``ScheduledXi`` (put it outside). The
-    appended columns follow the order of ``keys`` (a whole parameter in its elements' order);
-    ``columns`` names them, e.g. ``["mass.rod", "length.rod"]``.
+    parameters (``"damping"``); by default every entry of the env's own parameters (those every
+    model has, as ``wind`` or ``solref``, only where ``keys`` names them). At default physics the
+    appended part is all ones. Values are read again whenever the env's physics changed, at a
+    reset or within an episode, so this composes with ``RandomizedXi`` and ``ScheduledXi`` (put
+    it outside). The appended columns follow the order of ``keys`` (a whole parameter in its
+    elements' order); ``columns`` names them, e.g. ``["mass.rod", "length.rod"]``.
     """
 
     def __init__(self, env: gym.Env, keys: Sequence[str] | None = None) -> None:
@@ -430,8 +431,8 @@ class XiObservation(gym.ObservationWrapper, gym.utils.RecordConstructorArgs):
         if not isinstance(base, gym.spaces.Box) or len(base.shape) != 1:
             raise ValueError(f"XiObservation needs a flat Box observation space, got {base}")
         defaults = _scalar_entries(env.unwrapped.default_xi)
-        if keys is None:
-            self.keys = list(defaults)
+        if keys is None:  # the env's own parameters; those every model has are named in keys
+            self.keys = [k for k in defaults if k.partition(".")[0] not in UNIVERSAL]
         else:
             self.keys = list(dict.fromkeys(
                 k for key in keys for k in defaults if k == key or k.startswith(f"{key}.")))
@@ -475,8 +476,11 @@ class XiObservation(gym.ObservationWrapper, gym.utils.RecordConstructorArgs):
 def _scalar_entries(xi: Mapping[str, Any]) -> dict[str, float]:
     flat = {}
     for key, value in flatten_xi(xi).items():
-        # A gravity vector counts by its z-component, so the entries do not change with its form.
-        flat[key] = value[2] if isinstance(value, list) else value
+        # A vector counts by its scalar form's component (gravity's z, wind's x, friction's
+        # sliding, solref's time constant), so the entries do not change with its form.
+        if isinstance(value, list):
+            value = value[2] if key == "gravity" else value[0]
+        flat[key] = value
     return flat
 
 

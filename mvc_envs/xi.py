@@ -28,13 +28,38 @@ PARAMETERS: dict[str, str] = {
     "length": "m",
     "damping": "N*m*s/rad; N*s/m for slides",
     "density": "kg/m^3",
-    "friction": "sliding coefficient",
+    "friction": "coefficient (torsional, rolling: m)",
+    "actuator_strength": "x default gear",
+    "stiffness": "N*m/rad; N/m for slides",
+    "armature": "kg*m^2; kg for slides",
+    "solref": "s (and a damping ratio)",
+    "wind": "m/s",
+    "viscosity": "Pa*s",
+    "medium_density": "kg/m^3",
+    "timestep": "s",
 }
 """Every physics parameter the family knows, with its unit."""
 
-# Lower bounds: mass, length and density must be positive; damping and friction may be zero.
-_POSITIVE = {"mass", "length", "density"}
-_NON_NEGATIVE = {"damping", "friction"}
+UNIVERSAL = ("actuator_strength", "stiffness", "armature", "solref", "wind", "viscosity",
+             "medium_density", "timestep")
+"""Parameters every MuJoCo model has, which every env takes unless its schema refuses them."""
+VECTORS = {"gravity": 3, "wind": 3}
+"""Parameters that are one vector for the model; the scalar form is one component of it
+(gravity's z, wind's x), the others staying the model's own."""
+ELEMENT_VECTORS = {"friction": 3, "solref": 2}
+"""Parameters whose value per element may be a vector, as MuJoCo's field is; the scalar form is
+its first component (sliding friction; the time constant), the others staying the element's."""
+SCALAR_ONLY = frozenset({"viscosity", "medium_density", "timestep"})
+"""Parameters of the whole model: one number, no mapping form."""
+AIR_DENSITY = 1.204
+"""kg/m^3 of air at 20 C: the medium a ``wind`` blows in where the request gives none (MuJoCo's
+fluid forces act only through a medium of some density or viscosity)."""
+
+# Lower bounds: mass, length, density, timestep and solref's components must be positive;
+# damping, friction, strengths, stiffness, armature and the medium's may be zero.
+_POSITIVE = {"mass", "length", "density", "timestep", "solref"}
+_NON_NEGATIVE = {"damping", "friction", "actuator_strength", "stiffness", "armature", "viscosity",
+                 "medium_density"}
 
 
 @dataclass(frozen=True, eq=False)  # compared and hashed by identity: one schema per env class
@@ -68,6 +93,14 @@ class PhysicsSchema:
     reference (a site name, or ``""`` for the lowest point of the root's geoms) stays at its default
     height in the initial pose: a legged robot keeps standing on the floor."""
 
+    def __post_init__(self) -> None:
+        # Every model has these: the env takes them unless its schema refuses them. Contact
+        # softness acts where friction does: where contacts are off, it is refused alike.
+        if "friction" in self.refused and "solref" not in self.refused:
+            object.__setattr__(self, "refused", {**self.refused, "solref": self.refused["friction"]})
+        extra = tuple(p for p in UNIVERSAL if p not in self.params and p not in self.refused)
+        object.__setattr__(self, "params", (*self.params, *extra))
+
     def scalar_meaning(self, param: str) -> str:
         """What the scalar form of ``param`` means for this env (shown by ``mvc envs``)."""
         return self.scalar_doc.get(param, SCALAR_DOC.get(param, ""))
@@ -76,7 +109,15 @@ class PhysicsSchema:
 SCALAR_DOC = {
     "gravity": "z-component of gravity",
     "density": "density of every geom",
-    "friction": "sliding friction of every geom (floor included)",
+    "friction": "sliding friction of every geom (floor included; or all three components)",
+    "actuator_strength": "one factor on every actuator's gear (1: as built)",
+    "stiffness": "stiffness of every robot joint",
+    "armature": "armature of every robot joint",
+    "solref": "contact time constant of every geom (floor included; or it and the damping ratio)",
+    "wind": "x-component of the wind (or a 3-vector; in air unless a medium is given)",
+    "viscosity": "viscosity of the medium",
+    "medium_density": "density of the medium",
+    "timestep": "simulation timestep (the env step keeps its duration)",
 }
 """The scalar forms whose meaning is the same in every env."""
 
@@ -132,20 +173,20 @@ def normalize_request(
             raise ValueError(
                 f"unknown physics parameter {param!r} for {env}; valid: {', '.join(schema.params)}"
             )
-        if _is_number(value):
-            clean[param] = _check_value(param, value, param)
+        width = ELEMENT_VECTORS.get(param)
+        if _is_number(value) or (width and _is_vector(value)):
+            clean[param] = _element_value(param, value, param, width)
             continue
-        if param == "gravity" and isinstance(value, Mapping):
-            raise ValueError("gravity has no mapping form; give a number or a 3-vector")
-        if param == "gravity":
-            if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
-                raise ValueError(
-                    f"gravity must be a number (the z-component) or a 3-vector, got {value!r}"
-                )
+        if param in VECTORS:
+            if isinstance(value, Mapping) or not _is_vector(value):
+                raise ValueError(f"{param} must be a number ({SCALAR_DOC[param]}) or a "
+                                 f"{VECTORS[param]}-vector, got {value!r}")
             vector = list(value)
-            if len(vector) != 3:
-                raise ValueError(f"gravity as a vector needs 3 components, got {len(vector)}")
-            clean[param] = [_check_value(param, v, f"gravity[{i}]") for i, v in enumerate(vector)]
+            if len(vector) != VECTORS[param]:
+                raise ValueError(f"{param} as a vector needs {VECTORS[param]} components, got {len(vector)}")
+            clean[param] = [_check_value(param, v, f"{param}[{i}]") for i, v in enumerate(vector)]
+        elif param in SCALAR_ONLY:
+            raise ValueError(f"{param} takes one number ({PARAMETERS[param]}), got {value!r}")
         elif isinstance(value, Mapping):
             names = sorted(valid_names[param])
             entries = {}
@@ -155,11 +196,13 @@ def normalize_request(
                         f"unknown {_element_kind(param)} {name!r} in {param} for {env}; "
                         f"valid: {', '.join(names)}"
                     )
-                entries[name] = _check_value(param, v, f"{param}[{name!r}]")
+                entries[name] = _element_value(param, v, f"{param}[{name!r}]", width)
             if entries:
                 clean[param] = entries
         else:
             clean[param] = _check_value(param, value, param)
+    if "wind" in clean and "medium_density" not in clean and "viscosity" not in clean:
+        clean["medium_density"] = AIR_DENSITY  # a wind blows in a medium: air, unless given
     if "mass" in clean and "density" in clean:
         raise ValueError(
             "mass and density both set the bodies' masses; pass one of them, not both (where a "
@@ -169,8 +212,24 @@ def normalize_request(
     return clean
 
 
+def _is_vector(value: Any) -> bool:
+    return not isinstance(value, (str, bytes, Mapping)) and isinstance(value, Iterable)
+
+
+def _element_value(param: str, value: Any, where: str, width: int | None) -> float | list[float]:
+    """One element's value: a number, or (``ELEMENT_VECTORS``) a vector of ``width`` numbers."""
+    if width is None or _is_number(value):
+        return _check_value(param, value, where)
+    vector = list(value) if _is_vector(value) else None
+    if vector is None or len(vector) != width:
+        raise ValueError(f"{where} must be a number or a {width}-vector ({PARAMETERS[param]}), "
+                         f"got {value!r}")
+    return [_check_value(param, v, f"{where}[{i}]") for i, v in enumerate(vector)]
+
+
 def _element_kind(param: str) -> str:
-    return {"damping": "joint", "friction": "geom", "length": "link body"}.get(param, "body")
+    return {"damping": "joint", "stiffness": "joint", "armature": "joint", "friction": "geom",
+            "solref": "geom", "length": "link body", "actuator_strength": "actuator"}.get(param, "body")
 
 
 def parse_xi(assignments: Iterable[str]) -> dict[str, Any]:

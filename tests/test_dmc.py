@@ -134,8 +134,9 @@ def test_edits_equal_the_same_change_made_to_the_live_suite_model():
 def test_pendulum_length_carries_the_bob_and_mass_scales_it():
     env = gym.make("dmc/PendulumSwingupXi-Harder-v0").unwrapped
     model = env.dm_physics.named.model
-    assert env.xi == {"gravity": -9.81, "mass": {"pole": 2.0}, "length": {"pole": 1.0},
-                      "damping": {"hinge": 0.1}}
+    own = {k: v for k, v in env.xi.items() if k in ("gravity", "mass", "length", "damping")}
+    assert own == {"gravity": -9.81, "mass": {"pole": 2.0}, "length": {"pole": 1.0},
+                   "damping": {"hinge": 0.1}}
     assert env.default_xi["length"] == {"pole": 0.5} and env.default_xi["mass"] == {"pole": 1.0}
     np.testing.assert_array_equal(model.geom_pos["mass"], [0.0, 0.0, 1.0])
     # The massless pole leaves the bob alone: a 2 kg sphere of radius 0.05 m centred 1 m out.
@@ -196,7 +197,9 @@ def test_physics_errors_are_those_of_the_gymnasium_cheetah_word_for_word(kwargs)
 @pytest.mark.filterwarnings("ignore:.*render_mode='rgb'.*:UserWarning")
 @pytest.mark.parametrize(("kwargs", "message"), [
     ({"frame_skip": 2}, "unknown keyword 'frame_skip' for dmc/CheetahRunXi-v0; physics parameters: "
-                        "gravity, mass, damping, density, friction; env keywords: environment_kwargs, "
+                        "gravity, mass, damping, density, friction, actuator_strength, stiffness, "
+                        "armature, solref, wind, viscosity, medium_density, timestep; env keywords: "
+                        "environment_kwargs, "
                         "flatten_observation, render_kwargs, render_mode, task_kwargs, visualize_reward"),
     ({"task_kwargs": {"seed": 1}}, "unknown task_kwargs 'seed' for dmc/CheetahRunXi-v0; valid: random, "
                                    "time_limit"),

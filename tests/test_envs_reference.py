@@ -124,10 +124,17 @@ def test_new_envs_take_v5_keywords(xi_id, ref_id, kwargs):
 def test_docstring_documents_every_parameter(env_id):
     # The class that declares the schema documents it: the env's own class, or for a dm_control
     # task its domain's (the tasks of a domain share its schema and its docstring).
+    from mvc_envs.base import XiParameters
+    from mvc_envs.xi import UNIVERSAL
+
     cls = next(c for c in type(gym.make(env_id).unwrapped).__mro__ if "physics" in vars(c))
     for param in cls.physics.params:
-        assert f"| `{param}`" in cls.__doc__, param
+        # The parameters every model has are documented once, for all envs.
+        where = XiParameters if param in UNIVERSAL else cls
+        assert f"| `{param}`" in where.__doc__, param
     for param in cls.physics.refused:
+        if param == "solref" and "friction" in cls.physics.refused:
+            continue  # refused with friction, for the same reason (PhysicsSchema)
         assert f"``{param}``" in cls.__doc__ and "refused" in cls.__doc__, param
 
 

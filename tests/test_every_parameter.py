@@ -33,6 +33,12 @@ def changed(default: float) -> float:
     return 1.5 * default if default else 0.5
 
 
+def first(value):
+    """A value's scalar form: a vector's first component (friction's sliding, solref's time
+    constant)."""
+    return value[0] if isinstance(value, list) else value
+
+
 def cases():
     for env_id in mvc_envs.ENVS:
         env = gym.make(env_id).unwrapped
@@ -41,10 +47,24 @@ def cases():
             if param == "gravity":
                 yield env_id, param, "scalar", (-9.81 if default == 0 else changed(default))
                 continue
+            if param == "wind":  # the x-component, blowing in air
+                yield env_id, param, "scalar", 2.0
+                yield env_id, param, "vector", [0.0, 1.0, -1.0]
+                continue
+            if param == "timestep":  # a finer one: the env step keeps its duration
+                yield env_id, param, "scalar", default / 2
+                continue
+            if not isinstance(default, dict):
+                yield env_id, param, "scalar", changed(default)
+                continue
             # A scalar: the value the scalar form's elements share (or the first one's) x 1.5.
-            yield env_id, param, "scalar", changed(next(iter(default.values())))
+            yield env_id, param, "scalar", changed(first(next(iter(default.values()))))
             name = next(iter(default))
-            yield env_id, param, "entry", {name: changed(default[name])}
+            yield env_id, param, "entry", {name: changed(first(default[name]))}
+            if param in ("friction", "solref"):  # the whole vector of one element
+                vector = list(np.asarray(env.model.geom_friction if param == "friction"
+                                         else env.model.geom_solref)[env.model.geom(name).id])
+                yield env_id, param, "vector", {name: [changed(v) for v in vector]}
 
 
 CASES = list(cases())
@@ -63,9 +83,22 @@ def test_parameter_changes_the_rollout_and_reaches_the_model(env_id, param, form
     xi, schema, model = env.xi, env.physics, env.model
     if param == "gravity":
         assert xi["gravity"] == value and model.opt.gravity[2] == value
-    elif form == "entry":
+    elif param == "wind":
+        wind = value if isinstance(value, list) else [value, 0.0, 0.0]
+        assert xi["wind"] == wind and model.opt.wind.tolist() == wind
+        assert xi["medium_density"] == model.opt.density == mvc_envs.xi.AIR_DENSITY
+    elif param in ("viscosity", "medium_density", "timestep"):
+        field = {"medium_density": "density"}.get(param, param)
+        assert xi[param] == getattr(model.opt, field) == value
+        if param == "timestep":
+            assert env.dt == gym.make(env_id).unwrapped.dt  # the env step keeps its duration
+    elif form in ("entry", "vector"):
         [(name, v)] = value.items()
-        assert xi[param][name] == pytest.approx(v, rel=1e-12)
+        got = xi[param][name]
+        if isinstance(v, list):
+            np.testing.assert_allclose(got, v, rtol=1e-12)
+        else:
+            assert first(got) == pytest.approx(v, rel=1e-12)
     elif param == "mass":
         bodies = schema.mass_bodies or list(xi["mass"])
         total = sum(xi["mass"][b] for b in bodies) if schema.mass_bodies else model.body_mass.sum()
@@ -79,6 +112,13 @@ def test_parameter_changes_the_rollout_and_reaches_the_model(env_id, param, form
         assert set(xi["damping"].values()) == {value}
     elif param == "density":
         assert xi["density"] == pytest.approx(dict.fromkeys(xi["density"], value), rel=1e-12)
+    elif param == "actuator_strength":
+        np.testing.assert_allclose(model.actuator_gear[:, 0],
+                                   value * gym.make(env_id).unwrapped.model.actuator_gear[:, 0], rtol=1e-15)
+    elif param in ("stiffness", "armature"):
+        assert set(xi[param].values()) == {value}
+    elif param == "solref":
+        np.testing.assert_array_equal(model.geom_solref[:, 0], value)
 
 
 def test_every_env_is_covered_and_refusals_say_why():
@@ -86,8 +126,9 @@ def test_every_env_is_covered_and_refusals_say_why():
     for env_id in mvc_envs.ENVS:
         env = gym.make(env_id).unwrapped
         schema = env.physics
-        # friction is offered exactly where some geom can collide.
+        # friction and contact softness are offered exactly where some geom can collide.
         assert ("friction" in schema.params) == bool(colliding_geoms(env.model)), env_id
+        assert ("solref" in schema.params) == bool(colliding_geoms(env.model)), env_id
         for param, reason in schema.refused.items():
             with pytest.raises(ValueError, match=f"{param} cannot change the physics of {env_id}: "):
                 gym.make(env_id, **{param: 1.0})
@@ -97,15 +138,16 @@ def test_every_env_is_covered_and_refusals_say_why():
 def test_refused_parameters():
     refused = {e: set(gym.make(e).unwrapped.physics.refused) for e in mvc_envs.ENVS}
     assert {e: r for e, r in refused.items() if r} == {
-        "ReacherXi-v0": {"gravity", "friction"},
-        "InvertedPendulumXi-v0": {"friction"},
-        "InvertedDoublePendulumXi-v0": {"friction"},
-        "SwimmerXi-v0": {"gravity", "friction"},
-        "PusherXi-v0": {"friction"},
-        "dmc/PendulumSwingupXi-v0": {"friction", "density"},
-        "dmc/CartpoleBalanceXi-v0": {"friction", "density"},
-        "dmc/CartpoleSwingupXi-v0": {"friction", "density"},
-        "dmc/AcrobotSwingupXi-v0": {"friction", "density"},
-        "dmc/ReacherEasyXi-v0": {"gravity", "friction"},
-        "dmc/ReacherHardXi-v0": {"gravity", "friction"},
+        "PendulumXi-v0": {"timestep", "solref"},
+        "ReacherXi-v0": {"gravity", "friction", "solref"},
+        "InvertedPendulumXi-v0": {"friction", "solref"},
+        "InvertedDoublePendulumXi-v0": {"friction", "solref"},
+        "SwimmerXi-v0": {"gravity", "friction", "solref"},
+        "PusherXi-v0": {"friction", "solref"},
+        "dmc/PendulumSwingupXi-v0": {"friction", "density", "solref"},
+        "dmc/CartpoleBalanceXi-v0": {"friction", "density", "solref"},
+        "dmc/CartpoleSwingupXi-v0": {"friction", "density", "solref"},
+        "dmc/AcrobotSwingupXi-v0": {"friction", "density", "solref"},
+        "dmc/ReacherEasyXi-v0": {"gravity", "friction", "solref"},
+        "dmc/ReacherHardXi-v0": {"gravity", "friction", "solref"},
     }

@@ -92,7 +92,11 @@ def test_xi_is_json_serialisable_and_reports_what_was_applied():
         ({"gravity": -9.81}, "gravity cannot change the physics of ReacherXi-v0: the arm moves "
          "in a horizontal plane"),
         ({"friction": 0.5}, "friction cannot change the physics of ReacherXi-v0: no geom"),
-        ({"viscosity": 1.0}, "unknown keyword 'viscosity'"),
+        ({"spin": 1.0}, "unknown keyword 'spin'"),
+        ({"viscosity": {"x": 1.0}}, "viscosity takes one number (Pa*s"),
+        ({"solref": 0.02}, "solref cannot change the physics of ReacherXi-v0: no geom"),
+        ({"actuator_strength": {"hip": 1.0}}, "unknown actuator 'hip' in actuator_strength"),
+        ({"timestep": 0.003}, "does not divide ReacherXi-v0's step of 0.02 s"),
         ({"damping": {"target_x": 1.0}},
          "unknown joint 'target_x' in damping for ReacherXi-v0; valid: joint0, joint1"),
         ({"density": {"body9": 1.0}}, "unknown body 'body9'"),
@@ -116,8 +120,22 @@ def test_numbers_of_every_numeric_type_give_the_same_physics_as_floats():
         np.testing.assert_array_equal(env.model.body_mass, plain.model.body_mass)
 
 
+def test_bad_forms_of_the_vector_parameters():
+    for kwargs, message in [({"solref": [0.02]}, "solref must be a number or a 2-vector"),
+                            ({"solref": {"ffoot": [0.02, 1, 3]}},
+                             "solref['ffoot'] must be a number or a 2-vector"),
+                            ({"solref": -0.01}, "solref must be > 0"),
+                            ({"friction": [0.4, 0.1]}, "friction must be a number or a 3-vector"),
+                            ({"friction": {"ffoot": [0.4, -0.1, 0.1]}}, "friction['ffoot'][1] must be >= 0"),
+                            ({"wind": {"x": 1}}, "wind must be a number (x-component of the wind"),
+                            ({"actuator_strength": -0.5}, "actuator_strength must be >= 0")]:
+        with pytest.raises(ValueError) as err:
+            gym.make("HalfCheetahXi-v0", **kwargs)
+        assert message in str(err.value), (kwargs, str(err.value))
+
+
 def test_bad_gravity_forms():
-    for gravity, message in [([0, -9.81], "needs 3 components"), ({"z": 1}, "no mapping form")]:
+    for gravity, message in [([0, -9.81], "needs 3 components"), ({"z": 1}, "or a 3-vector")]:
         with pytest.raises(ValueError, match=message):
             gym.make("InvertedPendulumXi-v0", gravity=gravity)
     with pytest.raises(ValueError, match="unknown geom 'nope' in friction for HalfCheetahXi-v0"):

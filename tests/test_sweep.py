@@ -88,7 +88,7 @@ def test_a_rerun_computes_only_the_missing_contexts(policies, tmp_path):
     calls = []
 
     def factory():
-        from mvc_bench.protocol import policy_of
+        from mvc_bench.agents import policy_of
 
         model = load_checkpoint(found, gym.make("PendulumXi-v0"), 0)
         policy = policy_of(model, 0)
