@@ -25,6 +25,10 @@ And per reset of a randomised env (a new gravity and damping at every reset):
   which now edits the live model (the draws, the merge and the env's own reset included).
 
 Ratios are live / recompile (target for a change: at most 0.01).
+
+A second table times each other live parameter alone (``actuator_strength``, ``stiffness``,
+``solref``, ``wind``, ``viscosity``, ``medium_density``, ``friction`` as 3-vectors): its live
+edit (``update_xi``) against the recompile of the same request (``set_xi``).
 """
 
 from __future__ import annotations
@@ -57,6 +61,51 @@ def requests(env: gym.Env, kind: str) -> list[dict]:
             request["friction"] = f
         out.append(request)
     return out
+
+
+NEW_LIVE = ("actuator_strength", "stiffness", "solref", "wind", "viscosity", "medium_density",
+            "friction3")
+
+
+def one_parameter(env: gym.Env, name: str) -> list[dict] | None:
+    """Two requests that change one parameter (``friction3``: every geom's friction 3-vector)."""
+    params = env.unwrapped.physics.params
+    param = "friction" if name == "friction3" else name
+    if param not in params:
+        return None
+    out = []
+    for f in (1.2, 0.8):
+        if name == "friction3":
+            out.append({"friction": [0.5 * f, 0.01 * f, 0.001 * f]})
+        elif name == "wind":
+            out.append({"wind": [2.0 * f, 0.0, 0.0], "medium_density": 1.2})
+        elif name in ("viscosity", "medium_density"):
+            out.append({name: f})
+        elif name == "solref":
+            out.append({"solref": 0.02 * f})
+        else:
+            out.append({name: f})
+    return out
+
+
+def per_parameter(env_ids: list[str], calls: int, rounds: int) -> None:
+    print(f"\n{'env':<24}{'parameter':<20}{'recompile us':>14}{'live us':>10}{'ratio':>9}")
+    for env_id in env_ids:
+        for name in NEW_LIVE:
+            probe = gym.make(env_id)
+            reqs = one_parameter(probe, name)
+            if reqs is None:
+                continue
+            live, rebuilt = gym.make(env_id), gym.make(env_id)
+            live.unwrapped.set_xi(reqs[0])
+            assert live.unwrapped.update_xi(reqs[1]), (env_id, name)
+            times = {"recompile": [], "live": []}
+            for _ in range(rounds):
+                times["recompile"].append(per_call(rebuilt.unwrapped.set_xi, reqs, max(calls // 10, 2)))
+                times["live"].append(per_call(live.unwrapped.update_xi, reqs, calls))
+            med = {k: statistics.median(v) * 1e6 for k, v in times.items()}
+            print(f"{env_id:<24}{name:<20}{med['recompile']:>14.1f}{med['live']:>10.1f}"
+                  f"{med['live'] / med['recompile']:>9.4f}")
 
 
 def per_call(apply, reqs: list[dict], calls: int) -> float:
@@ -116,6 +165,7 @@ def main() -> None:
               f"{med['via setConst'] / med['recompile']:>9.4f}{med['setConst']:>13.1f}"
               f"{med['reset recompile']:>20.1f}"
               f"{med['reset live']:>15.1f}{med['reset live'] / med['reset recompile']:>9.4f}")
+    per_parameter(args.envs, args.calls, args.rounds)
 
 
 if __name__ == "__main__":

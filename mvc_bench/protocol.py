@@ -595,18 +595,26 @@ def plan_split_bench(split: str, env_ids: list[str], agents: list[str], seeds: l
         chosen = splits.get(split, env_id)
         sweeps.plan_contexts(chosen, env_id)  # every context fits the env
         tasks.append(SplitTask(env_id, chosen))
-    agent_config = agent_config or {}
+    specs = _fitting_specs(agents, agent_config or {}, tasks)
+    return plan_runs(tasks, specs, seeds, config, variants=[], suite=f"split {split}")
+
+
+def _fitting_specs(agents: list[str], agent_config: dict[str, dict[str, Any]], tasks: list[Any]
+                   ) -> list[AgentSpec]:
+    """The agents' specs, each named once and able to act on every task's env (ValueError)."""
+    for text in set(agent_config) - set(agents):  # one file may serve several benches
+        parse_agent_spec(text, agent_config[text])  # but a misspelt spec is still an error
     specs = [parse_agent_spec(text, agent_config.get(text)) for text in agents]
     if len({spec.slug for spec in specs}) < len(specs):
         raise ValueError(f"an agent is named twice: {', '.join(agents)}")
-    for spec in specs:
+    for spec in specs:  # an agent that cannot act on the env: said before its schedule
         for task in tasks:
             env = task.make(None)
             try:
                 check_agent_fits(spec, env)
             finally:
                 env.close()
-    return plan_runs(tasks, specs, seeds, config, variants=[], suite=f"split {split}")
+    return specs
 
 
 def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: list[int],
@@ -622,19 +630,7 @@ def plan_suite_bench(suite: str, env_ids: list[str], agents: list[str], seeds: l
 
     loaded = mvc_envs.suites.load(suite)
     tasks = [loaded.task(env_id) for env_id in env_ids] or list(loaded.tasks.values())
-    agent_config = agent_config or {}
-    for text in set(agent_config) - set(agents):  # one file may serve several benches
-        parse_agent_spec(text, agent_config[text])  # but a misspelt spec is still an error
-    specs = [parse_agent_spec(text, agent_config.get(text)) for text in agents]
-    if len({spec.slug for spec in specs}) < len(specs):
-        raise ValueError(f"an agent is named twice: {', '.join(agents)}")
-    for spec in specs:  # an agent that cannot act on the env: said before its schedule
-        for task in tasks:
-            env = task.make(None)
-            try:
-                check_agent_fits(spec, env)
-            finally:
-                env.close()
+    specs = _fitting_specs(agents, agent_config or {}, tasks)
     runs = plan_runs(tasks, specs, seeds, config, variants=variants or None,
                      suite=loaded.name, source_from=source_from)
     _check_source_checkpoints(runs)

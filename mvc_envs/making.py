@@ -139,3 +139,24 @@ def write_atomic(path: str | Path, data: bytes | Callable[[IO[bytes]], Any]) -> 
         Path(tmp).unlink(missing_ok=True)
         raise
     _fsync_directory(path.parent)
+
+
+def read_yaml_file(name_or_path: str | Path, directory: Path, available: list[str], kind: str) -> Any:
+    """The data of a shipped YAML file (by name: ``directory/<name>.yaml``) or of one by path;
+    ``ValueError`` naming the ``kind`` of data (``suite``, ``split``) where the name is unknown,
+    the file missing or not YAML."""
+    import yaml
+
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        if str(name_or_path) not in available:
+            raise ValueError(f"unknown {kind} {str(name_or_path)!r}; shipped {kind}s: "
+                             f"{', '.join(available)} (or give the path of a .yaml {kind} file)")
+        path = Path(directory) / f"{name_or_path}.yaml"
+    if not path.is_file():
+        raise ValueError(f"{kind} file {str(path)!r} does not exist")
+    try:
+        return yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{kind} file {str(path)!r} is not valid YAML: {' '.join(str(exc).split())}"
+                         ) from None

@@ -863,6 +863,18 @@ class ScaledMassConstants:
 _GEAR_ONLY = PhysicsSchema(params=("actuator_strength",))
 
 
+def _write(array: np.ndarray, value: Any, ids: Mapping[str, int], every: Any) -> None:
+    """Write a checked request's value into a model field: per element (a mapping, by ``ids``)
+    or into every row of ``every``; a number into a 2-D field's first column (sliding friction,
+    the contact time constant), a vector into the whole row."""
+    items = [(ids[k], v) for k, v in value.items()] if isinstance(value, dict) else [(every, value)]
+    for where, v in items:
+        if array.ndim == 2 and not isinstance(v, list):
+            array[where, 0] = v
+        else:
+            array[where] = v
+
+
 class LiveEditor:
     """Writes a request's live parameters into one compiled model, in place, with no recompile.
 
@@ -920,25 +932,13 @@ class LiveEditor:
                 self.gravity[:] = gravity
             else:
                 self.gravity[2] = gravity
-        if "damping" in request:
-            damping = request["damping"]
-            if isinstance(damping, dict):
-                for joint, value in damping.items():
-                    self.damping[index["damping"][joint]] = value
-            else:
-                self.damping[self.robot_dofs] = damping
-        if "friction" in request:
-            friction = request["friction"]
-            if isinstance(friction, dict):
-                for geom, value in friction.items():
-                    if isinstance(value, list):
-                        self.friction[index["friction"][geom]] = value
-                    else:
-                        self.friction[index["friction"][geom], 0] = value
-            elif isinstance(friction, list):
-                self.friction[:] = friction
-            else:
-                self.friction[:, 0] = friction
+        fields = (("damping", self.damping, self.robot_dofs),
+                  ("friction", self.friction, slice(None)),
+                  ("stiffness", self.model.jnt_stiffness, list(index.get("stiffness", {}).values())),
+                  ("solref", self.model.geom_solref, slice(None)))
+        for name, array, every in fields:
+            if name in request:
+                _write(array, request[name], index[name], every)
         if "actuator_strength" in request:
             strength = request["actuator_strength"]
             factors = np.ones(len(self.gear))
@@ -950,23 +950,6 @@ class LiveEditor:
             # The gear, and the acceleration a unit control gives (|M^-1 moment|, linear in it).
             np.multiply(self.base_gear, factors[:, None], out=self.model.actuator_gear)
             np.multiply(self.base_acc0, np.abs(factors), out=self.model.actuator_acc0)
-        if "stiffness" in request:
-            stiffness = request["stiffness"]
-            if isinstance(stiffness, dict):
-                for joint, value in stiffness.items():
-                    self.model.jnt_stiffness[index["stiffness"][joint]] = value
-            else:
-                self.model.jnt_stiffness[list(index["stiffness"].values())] = stiffness
-        if "solref" in request:
-            solref = request["solref"]
-            rows = self.model.geom_solref
-            items = solref.items() if isinstance(solref, dict) else [(None, solref)]
-            for geom, value in items:
-                where = slice(None) if geom is None else index["solref"][geom]
-                if isinstance(value, list):
-                    rows[where] = value
-                else:
-                    rows[where, 0] = value
         option = self.model.opt
         if "wind" in request:
             wind = request["wind"]

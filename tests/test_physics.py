@@ -357,3 +357,42 @@ def test_same_physics_compares_the_entries_both_hold():
     # An entry one side lacks (a parameter an older version read back) is not a difference.
     assert same_physics({**pend, "friction": {"rod": 1.0}}, pend)
     assert same_physics(None, pend) and same_physics(pend, None)
+
+
+@pytest.mark.parametrize("request_", [
+    {"actuator_strength": 0.5}, {"actuator_strength": {"bthigh": 2.0}}, {"stiffness": 3.0},
+    {"stiffness": {"fshin": 7.0}}, {"solref": 0.05}, {"solref": {"ffoot": [0.03, 0.8]}},
+    {"wind": [1.0, 2.0, 0.0], "medium_density": 1.2}, {"viscosity": 0.2},
+    {"friction": {"ffoot": [0.5, 0.2, 0.2]}}, {"friction": [0.6, 0.01, 0.002]},
+])
+def test_a_live_edit_of_the_new_parameters_is_the_recompiled_model(request_):
+    def scaled(value, f=0.7):
+        if isinstance(value, dict):
+            return {k: scaled(v, f) for k, v in value.items()}
+        return [x * f for x in value] if isinstance(value, list) else value * f
+
+    recompiled = gym.make("HalfCheetahXi-v0", **request_).unwrapped
+    env = gym.make("HalfCheetahXi-v0", **scaled(request_)).unwrapped
+    assert env.update_xi(request_) is True  # in place
+    fields = [f for f in dir(recompiled.model) if not f.startswith("_")
+              and isinstance(getattr(recompiled.model, f), np.ndarray) and f != "actuator_acc0"]
+    for field in fields:
+        np.testing.assert_array_equal(getattr(env.model, field), getattr(recompiled.model, field), field)
+    # |M^-1 moment| scales with the gear: to rounding, as the compiler computes it afresh.
+    np.testing.assert_allclose(env.model.actuator_acc0, recompiled.model.actuator_acc0, rtol=1e-15)
+    for name in ("wind", "viscosity", "density"):
+        assert np.array_equal(getattr(env.model.opt, name), getattr(recompiled.model.opt, name))
+    assert env.xi == recompiled.xi
+
+
+def test_timestep_keeps_the_env_step_and_refuses_what_does_not_divide_it():
+    fine = gym.make("HopperXi-v0", timestep=0.001).unwrapped
+    assert (fine.frame_skip, fine.dt, fine.model.opt.timestep) == (8, 0.008, 0.001)
+    coarse = gym.make("HopperXi-v0", timestep=0.004).unwrapped
+    assert (coarse.frame_skip, coarse.dt) == (2, 0.008)
+    with pytest.raises(ValueError, match="does not divide HopperXi-v0's step of 0.008 s"):
+        gym.make("HopperXi-v0", timestep=0.003)
+    dmc = gym.make("dmc/CheetahRunXi-v0", timestep=0.005).unwrapped
+    assert dmc._env.control_timestep() == 0.01 and dmc._env._n_sub_steps == 2
+    with pytest.raises(ValueError, match="timesteps differ"):
+        mvc_envs.make_vec("HopperXi-v0", xis=[{}, {"timestep": 0.001}])

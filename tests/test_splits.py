@@ -144,7 +144,7 @@ def test_a_file_that_is_not_yaml_is_refused(tmp_path):
     path.write_text("task: PendulumXi-v0\nspace: {mass: [\n")
     with pytest.raises(ValueError, match="is not valid YAML"):
         splits.load_file(path)
-    with pytest.raises(ValueError, match="unknown split file 'nope'"):
+    with pytest.raises(ValueError, match="unknown split 'nope'; shipped splits: ant"):
         splits.get("nope:grid")
     with pytest.raises(ValueError, match="has no split 'sideways'; valid: iid"):
         splits.get("sideways", "PendulumXi-v0")

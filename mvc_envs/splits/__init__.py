@@ -626,19 +626,12 @@ def parse(data: Any, origin: str = "<split file>") -> dict[str, Split]:
 
 def load_file(name_or_path: str | Path) -> dict[str, Split]:
     """The splits of a shipped split file (``"pendulum"``) or of a YAML file by path."""
+    from mvc_envs.making import read_yaml_file
+
+    data = read_yaml_file(name_or_path, SPLIT_DIR, available(), "split")
     path = Path(name_or_path)
     if path.suffix not in (".yaml", ".yml"):
-        if str(name_or_path) not in available():
-            raise ValueError(f"unknown split file {str(name_or_path)!r}; shipped: "
-                             f"{', '.join(available())} (or give the path of a .yaml file)")
         path = SPLIT_DIR / f"{name_or_path}.yaml"
-    if not path.is_file():
-        raise ValueError(f"split file {str(path)!r} does not exist")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ValueError(f"split file {str(path)!r} is not valid YAML: {' '.join(str(exc).split())}"
-                         ) from None
     return parse(data, origin=str(path) if path.parent != SPLIT_DIR else path.stem)
 
 

@@ -26,7 +26,6 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import yaml
 
 SUITE_DIR = Path(__file__).parent
 _VARIANT = re.compile(r"^[a-z][a-z0-9_]*$")
@@ -91,20 +90,12 @@ class Suite:
 
 def load(name_or_path: str | Path) -> Suite:
     """Load a shipped suite by name (``"table2"``) or a suite YAML file by path."""
+    from mvc_envs.making import read_yaml_file
+
+    data = read_yaml_file(name_or_path, SUITE_DIR, available(), "suite")
     path = Path(name_or_path)
     if path.suffix not in (".yaml", ".yml"):
-        if str(name_or_path) not in available():
-            raise ValueError(
-                f"unknown suite {str(name_or_path)!r}; shipped suites: {', '.join(available())} "
-                "(or give the path of a .yaml suite file)"
-            )
         path = SUITE_DIR / f"{name_or_path}.yaml"
-    if not path.is_file():
-        raise ValueError(f"suite file {str(path)!r} does not exist")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ValueError(f"suite file {str(path)!r} is not valid YAML: {exc}") from None
     return parse(data, origin=str(path))
 
 
