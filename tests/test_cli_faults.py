@@ -132,14 +132,14 @@ def test_a_bench_on_a_directory_another_process_writes_is_refused(tmp_path):
 def test_kill_9_within_a_bench_phase_then_the_rerun_goes_on_from_its_last_evaluation(tmp_path):
     out = tmp_path / "bench"
     command = [sys.executable, "-m", "mvc_cli", "bench", "--agent", "sb3:TD3", "--env",
-               "PendulumXi-v0", "--variant", "hard", "--seeds", "1", "--source-steps", "600",
-               "--target-steps", "200", "--eval-every", "200", "--eval-episodes", "1", "--out", str(out)]
+               "PendulumXi-v0", "--variant", "hard", "--seeds", "1", "--source-steps", "300",
+               "--target-steps", "100", "--eval-every", "100", "--eval-episodes", "1", "--out", str(out)]
     env = dict(os.environ, **ENV)
     proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, cwd=ROOT)
     source = out / "PendulumXi-v0" / "sb3-TD3" / "seed_0" / "source"
     deadline = time.time() + 120
     while time.time() < deadline and not (
-            (source / "partial.json").is_file() and '"done": 200' in (source / "partial.json").read_text()):
+            (source / "partial.json").is_file() and '"done": 100' in (source / "partial.json").read_text()):
         time.sleep(0.05)
     time.sleep(random.Random().uniform(0.0, 0.5))
     proc.send_signal(signal.SIGKILL)
@@ -149,10 +149,10 @@ def test_kill_9_within_a_bench_phase_then_the_rerun_goes_on_from_its_last_evalua
     import json
 
     kept = json.loads((source / "partial.json").read_text())
-    assert kept["done"] in (200, 400)
+    assert kept["done"] in (100, 200)
     subprocess.run(command, check=True, capture_output=True, env=env, cwd=ROOT)
     record = json.loads((source / "metrics.json").read_text())
-    assert [p["step"] for p in record["curve"]] == [0, 200, 400, 600]
+    assert [p["step"] for p in record["curve"]] == [0, 100, 200, 300]
     assert record["curve"][:len(kept["curve"])] == kept["curve"]
-    assert [p["agent_steps"] for p in record["curve"]] == [0, 200, 400, 600]
+    assert [p["agent_steps"] for p in record["curve"]] == [0, 100, 200, 300]
     assert not (source / "partial.json").exists()
