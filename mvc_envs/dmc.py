@@ -527,3 +527,21 @@ WalkerWalkXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerWalkXi-v0", SuiteTask(
     control_timestep=0.025))
 HopperHopXiEnv = _task_env(HopperXiEnv, "dmc/HopperHopXi-v0", SuiteTask(
     "hopper", "hop", "Hopper", time_limit=20, task_arguments={"hopping": True}, control_timestep=0.02))
+# The other tasks of these domains in dm_control's BENCHMARKING list: the same models, other
+# task arguments (the loaders': sparse rewards, standing, running).
+AcrobotSwingupSparseXiEnv = _task_env(AcrobotXiEnv, "dmc/AcrobotSwingupSparseXi-v0", SuiteTask(
+    "acrobot", "swingup_sparse", "Balance", time_limit=10, task_arguments={"sparse": True}))
+CartpoleBalanceSparseXiEnv = _task_env(CartpoleXiEnv, "dmc/CartpoleBalanceSparseXi-v0", SuiteTask(
+    "cartpole", "balance_sparse", "Balance", time_limit=10,
+    task_arguments={"swing_up": False, "sparse": True}))
+CartpoleSwingupSparseXiEnv = _task_env(CartpoleXiEnv, "dmc/CartpoleSwingupSparseXi-v0", SuiteTask(
+    "cartpole", "swingup_sparse", "Balance", time_limit=10,
+    task_arguments={"swing_up": True, "sparse": True}))
+HopperStandXiEnv = _task_env(HopperXiEnv, "dmc/HopperStandXi-v0", SuiteTask(
+    "hopper", "stand", "Hopper", time_limit=20, task_arguments={"hopping": False}, control_timestep=0.02))
+WalkerStandXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerStandXi-v0", SuiteTask(
+    "walker", "stand", "PlanarWalker", time_limit=25, task_arguments={"move_speed": 0},
+    control_timestep=0.025))
+WalkerRunXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerRunXi-v0", SuiteTask(
+    "walker", "run", "PlanarWalker", time_limit=25, task_arguments={"move_speed": 8},
+    control_timestep=0.025))

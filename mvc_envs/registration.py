@@ -42,6 +42,12 @@ DMC_ENVS: dict[str, tuple[str, str]] = {
         ("CheetahRun", "cheetah", "run"),
         ("WalkerWalk", "walker", "walk"),
         ("HopperHop", "hopper", "hop"),
+        ("AcrobotSwingupSparse", "acrobot", "swingup_sparse"),
+        ("CartpoleBalanceSparse", "cartpole", "balance_sparse"),
+        ("CartpoleSwingupSparse", "cartpole", "swingup_sparse"),
+        ("HopperStand", "hopper", "stand"),
+        ("WalkerStand", "walker", "stand"),
+        ("WalkerRun", "walker", "run"),
     ]
 }
 ENVS.update(DMC_ENVS)

@@ -148,6 +148,9 @@ def test_refused_parameters():
         "dmc/CartpoleBalanceXi-v0": {"friction", "density", "solref"},
         "dmc/CartpoleSwingupXi-v0": {"friction", "density", "solref"},
         "dmc/AcrobotSwingupXi-v0": {"friction", "density", "solref"},
+        "dmc/AcrobotSwingupSparseXi-v0": {"friction", "density", "solref"},
+        "dmc/CartpoleBalanceSparseXi-v0": {"friction", "density", "solref"},
+        "dmc/CartpoleSwingupSparseXi-v0": {"friction", "density", "solref"},
         "dmc/ReacherEasyXi-v0": {"gravity", "friction", "solref"},
         "dmc/ReacherHardXi-v0": {"gravity", "friction", "solref"},
     }

@@ -53,3 +53,34 @@ tasks:
     targets:
       hard: {gravity: -15.0}
       harder: {gravity: -20.0, damping: 0.1}                  # the four leg joints, 0.05 -> 0.1
+  # The domains' other BENCHMARKING tasks: the same targets as their siblings above.
+  dmc/AcrobotSwingupSparseXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: 0.1}
+  dmc/CartpoleBalanceSparseXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {slider: 0.5, hinge_1: 0.01}}
+  dmc/CartpoleSwingupSparseXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {slider: 0.5, hinge_1: 0.01}}
+  dmc/HopperStandXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: 0.1}
+  dmc/WalkerStandXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {right_hip: 0.2, right_knee: 0.2, right_ankle: 0.2}}
+  dmc/WalkerRunXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {right_hip: 0.2, right_knee: 0.2, right_ankle: 0.2}}

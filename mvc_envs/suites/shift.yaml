@@ -109,3 +109,39 @@ tasks:
       gravity_double: {gravity: -19.62}
       friction_half: {friction: 0.5}
       friction_double: {friction: 2.0}
+  dmc/AcrobotSwingupSparseXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  dmc/CartpoleBalanceSparseXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  dmc/CartpoleSwingupSparseXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+  dmc/HopperStandXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
+  dmc/WalkerStandXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.35}
+      friction_double: {friction: 1.4}
+  dmc/WalkerRunXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.35}
+      friction_double: {friction: 1.4}
