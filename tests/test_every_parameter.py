@@ -15,7 +15,8 @@ from mvc_envs.physics import colliding_geoms
 STEPS = 40
 
 
-def rollout(env_id: str, **xi) -> np.ndarray:
+def rollout(env_id: str, **xi) -> tuple[np.ndarray, gym.Env]:
+    """A seeded rollout's observations, and the env it ran on (its physics as made)."""
     env = gym.make(env_id, **xi)
     obs, _ = env.reset(seed=3)
     rng = np.random.default_rng(0)
@@ -26,7 +27,7 @@ def rollout(env_id: str, **xi) -> np.ndarray:
         out.append(obs)
         if term or trunc:
             break
-    return np.concatenate(out)
+    return np.concatenate(out), env.unwrapped
 
 
 def changed(default: float) -> float:
@@ -39,8 +40,22 @@ def first(value):
     return value[0] if isinstance(value, list) else value
 
 
-def cases():
+def covered_ids() -> list[str]:
+    """One id per model and schema: a dm_control domain's tasks (cartpole's balance, swingup and
+    their sparse forms) share both, and so what a parameter does to the model; their tasks
+    differ in rewards and start states only (``test_a_domains_tasks_share_its_model``)."""
+    seen, ids = set(), []
     for env_id in mvc_envs.ENVS:
+        env = gym.make(env_id).unwrapped
+        key = (id(env.physics), env.fullpath)
+        if key not in seen:
+            seen.add(key)
+            ids.append(env_id)
+    return ids
+
+
+def cases():
+    for env_id in covered_ids():
         env = gym.make(env_id).unwrapped
         for param in env.physics.params:
             default = env.default_xi[param]
@@ -68,7 +83,7 @@ def cases():
 
 
 CASES = list(cases())
-REFERENCE: dict[str, np.ndarray] = {}
+REFERENCE: dict[str, tuple[np.ndarray, gym.Env]] = {}
 
 
 @pytest.mark.parametrize(("env_id", "param", "form", "value"), CASES,
@@ -76,10 +91,10 @@ REFERENCE: dict[str, np.ndarray] = {}
 def test_parameter_changes_the_rollout_and_reaches_the_model(env_id, param, form, value):
     if env_id not in REFERENCE:
         REFERENCE[env_id] = rollout(env_id)
-    changed_rollout = rollout(env_id, **{param: value})
-    assert changed_rollout.shape != REFERENCE[env_id].shape or not np.array_equal(
-        changed_rollout, REFERENCE[env_id]), f"{param}={value} changes nothing in {env_id}"
-    env = gym.make(env_id, **{param: value}).unwrapped
+    changed_rollout, env = rollout(env_id, **{param: value})
+    reference, default_env = REFERENCE[env_id]
+    assert changed_rollout.shape != reference.shape or not np.array_equal(
+        changed_rollout, reference), f"{param}={value} changes nothing in {env_id}"
     xi, schema, model = env.xi, env.physics, env.model
     if param == "gravity":
         assert xi["gravity"] == value and model.opt.gravity[2] == value
@@ -91,7 +106,7 @@ def test_parameter_changes_the_rollout_and_reaches_the_model(env_id, param, form
         field = {"medium_density": "density"}.get(param, param)
         assert xi[param] == getattr(model.opt, field) == value
         if param == "timestep":
-            assert env.dt == gym.make(env_id).unwrapped.dt  # the env step keeps its duration
+            assert env.dt == default_env.dt  # the env step keeps its duration
     elif form in ("entry", "vector"):
         [(name, v)] = value.items()
         got = xi[param][name]
@@ -114,15 +129,33 @@ def test_parameter_changes_the_rollout_and_reaches_the_model(env_id, param, form
         assert xi["density"] == pytest.approx(dict.fromkeys(xi["density"], value), rel=1e-12)
     elif param == "actuator_strength":
         np.testing.assert_allclose(model.actuator_gear[:, 0],
-                                   value * gym.make(env_id).unwrapped.model.actuator_gear[:, 0], rtol=1e-15)
+                                   value * default_env.model.actuator_gear[:, 0], rtol=1e-15)
     elif param in ("stiffness", "armature"):
         assert set(xi[param].values()) == {value}
     elif param == "solref":
         np.testing.assert_array_equal(model.geom_solref[:, 0], value)
 
 
+def test_a_domains_tasks_share_its_model():
+    # build_model is a function of the model file, the schema and the request alone: ids that
+    # share the first two get the same model from the same keywords.
+    covered = {}
+    for env_id in {e for e, *_ in CASES}:
+        env = gym.make(env_id).unwrapped
+        covered[(id(env.physics), env.fullpath)] = env_id
+    for env_id in mvc_envs.ENVS:
+        env = gym.make(env_id).unwrapped
+        twin = gym.make(covered[(id(env.physics), env.fullpath)]).unwrapped
+        assert env.physics is twin.physics and env.default_xi == twin.default_xi, env_id
+        request = {"gravity": -12.0} if "gravity" in env.physics.params else {"damping": 0.3}
+        a, b = (gym.make(e, **request).unwrapped.model for e in (env_id, twin.spec.id))
+        assert all(np.array_equal(getattr(a, f), getattr(b, f))
+                   for f in ("body_mass", "dof_damping", "geom_friction", "geom_size")), env_id
+        assert np.array_equal(a.opt.gravity, b.opt.gravity)
+
+
 def test_every_env_is_covered_and_refusals_say_why():
-    assert {e for e, *_ in CASES} == set(mvc_envs.ENVS)
+    assert {e for e, *_ in CASES} == set(covered_ids())
     for env_id in mvc_envs.ENVS:
         env = gym.make(env_id).unwrapped
         schema = env.physics
