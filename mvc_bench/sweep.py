@@ -192,29 +192,21 @@ def run_sweep(policy_factory: Callable[[], Callable[[np.ndarray], Any]], env_id:
         write_atomic(Path(out) / SWEEP_FILE, (json.dumps(data, indent=1) + "\n").encode())
         return data
 
+    def local(chunks: list[list[Context]]) -> Any:
+        policy, baseline = policy_factory(), _random(env_id, seed)
+        for index, chunk in enumerate(chunks):
+            yield index, *evaluate_chunk(policy, baseline, env_id, chunk, episodes, seed, num_threads,
+                                         settings["policy_calls"] == "per-context")
+
     data = existing if existing is not None and not missing else None
-    if chunk_runner is not None and chunks:
-        finished = len(contexts) - len(missing)
-        for index, returns, random_returns in chunk_runner(chunks):
-            for context, r, rr in zip(chunks[index], returns, random_returns, strict=True):
-                record(context, r, rr)
-            data = save()
-            finished += len(chunks[index])
-            if on_chunk is not None:
-                on_chunk(finished, len(contexts))
-    elif chunks:
-        policy = policy_factory()
-        baseline = _random(env_id, seed)
-        finished = len(contexts) - len(missing)
-        for chunk in chunks:
-            returns, random_returns = evaluate_chunk(policy, baseline, env_id, chunk, episodes, seed,
-                                                     num_threads, settings["policy_calls"] == "per-context")
-            for context, r, rr in zip(chunk, returns, random_returns, strict=True):
-                record(context, r, rr)
-            data = save()
-            finished += len(chunk)
-            if on_chunk is not None:
-                on_chunk(finished, len(contexts))
+    finished = len(contexts) - len(missing)
+    for index, returns, random_returns in (chunk_runner or local)(chunks) if chunks else ():
+        for context, r, rr in zip(chunks[index], returns, random_returns, strict=True):
+            record(context, r, rr)
+        data = save()
+        finished += len(chunks[index])
+        if on_chunk is not None:
+            on_chunk(finished, len(contexts))
     if data is None or "metrics" not in data:
         data = save()
     return data

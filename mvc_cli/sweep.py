@@ -110,7 +110,7 @@ def sweep(
     if len(contexts) > max_contexts:
         fail(f"the sweep has {len(contexts)} contexts (test and training), more than "
              f"--max-contexts {max_contexts}; raise it, or sweep fewer")
-    found, record = _policy(policy, agent, env, seed, device)
+    found, record, act = _policy(policy, agent, env, seed, device)
     try:
         settings = sweeps.settings_of(env, chosen, record, episodes, seed, policy_calls)
     except ValueError as exc:
@@ -124,14 +124,16 @@ def sweep(
             sweeps.check_resumable(existing, settings, out)
         except ValueError as exc:
             fail(str(exc))
-        data = _run(found, policy, env, chosen, contexts, episodes, seed, out, settings, batch,
-                    threads, device, backend, ray_address)
+        data = _run(found, act, env, chosen, contexts, episodes, seed, out, settings, batch,
+                    threads, backend, ray_address)
         paths = sweeps.write_outputs(data, out, chosen)
     _print_summary(data, chosen, out, paths)
 
 
-def _policy(policy: Path, agent: str | None, env: str, seed: int, device: str) -> tuple[Any, dict]:
-    """The checkpoint, checked now against the env (its spaces and one action)."""
+def _policy(policy: Path, agent: str | None, env: str, seed: int, device: str
+            ) -> tuple[Any, dict, Any]:
+    """The checkpoint, its record, and its deterministic policy, checked now against the env
+    (its spaces and one action)."""
     import gymnasium as gym
     import numpy as np
 
@@ -143,9 +145,9 @@ def _policy(policy: Path, agent: str | None, env: str, seed: int, device: str) -
         fail(str(exc))
     probe = gym.make(env)
     try:
-        model = load_checkpoint(found, probe, seed, device)
+        act = policy_of(load_checkpoint(found, probe, seed, device), seed)
         obs, _ = probe.reset(seed=seed)
-        action = np.asarray(policy_of(model, seed)(np.asarray(obs)[None]))
+        action = np.asarray(act(np.asarray(obs)[None]))
         if action.shape[1:] != probe.action_space.shape:
             raise ValueError(f"{policy} acts with shape {action.shape[1:]}, and {env}'s actions "
                              f"have shape {probe.action_space.shape}")
@@ -154,23 +156,16 @@ def _policy(policy: Path, agent: str | None, env: str, seed: int, device: str) -
     finally:
         probe.close()
     spec = "mvc" if found.spec is None else found.spec.text
-    return found, {"path": str(policy), "agent": spec}
+    return found, {"path": str(policy), "agent": spec}, act
 
 
-def _run(found: Any, policy: Path, env: str, chosen: Any, contexts: list, episodes: int, seed: int,
-         out: Path, settings: dict, batch: int, threads: int, device: str, backend: str,
+def _run(found: Any, act: Any, env: str, chosen: Any, contexts: list, episodes: int, seed: int,
+         out: Path, settings: dict, batch: int, threads: int, backend: str,
          ray_address: str | None) -> dict:
+    """Sweep with the policy ``_policy`` loaded and checked (a function of the observation: the
+    one call it answered changed nothing), or on Ray workers that load the checkpoint."""
     from mvc_bench import sweep as sweeps
-    from mvc_bench.agents import load_checkpoint
     from mvc_bench.progress import LiveProgress
-
-    def factory() -> Any:
-        import gymnasium as gym
-
-        from mvc_bench.agents import policy_of
-
-        probe = gym.make(env)
-        return policy_of(load_checkpoint(found, probe, seed, device), seed)
 
     runner = None
     if backend == "ray":
@@ -199,7 +194,7 @@ def _run(found: Any, policy: Path, env: str, chosen: Any, contexts: list, episod
                 else:
                     live.update(task, done=done)
 
-            return sweeps.run_sweep(factory, env, chosen, contexts, episodes, seed, out, settings,
+            return sweeps.run_sweep(lambda: act, env, chosen, contexts, episodes, seed, out, settings,
                                     batch=batch, num_threads=threads if backend == "local" else 1,
                                     on_chunk=on_chunk, chunk_runner=runner)
     except KeyboardInterrupt:

@@ -919,6 +919,11 @@ class LiveEditor:
             factors[facts.index["actuator_strength"][name]] = value
         safe = np.where(factors == 0, 1.0, factors)
         self.gear, self.base_gear = model.actuator_gear, facts.gear
+        # The per-element fields a request writes, with the rows its scalar form sets.
+        self.fields = (("damping", self.damping, self.robot_dofs),
+                       ("friction", self.friction, slice(None)),
+                       ("stiffness", model.jnt_stiffness, list(facts.index.get("stiffness", {}).values())),
+                       ("solref", model.geom_solref, slice(None)))
         # acc0 of a unit strength at this model's masses (to rounding: a division).
         self.base_acc0 = model.actuator_acc0 / np.abs(safe)
 
@@ -932,11 +937,7 @@ class LiveEditor:
                 self.gravity[:] = gravity
             else:
                 self.gravity[2] = gravity
-        fields = (("damping", self.damping, self.robot_dofs),
-                  ("friction", self.friction, slice(None)),
-                  ("stiffness", self.model.jnt_stiffness, list(index.get("stiffness", {}).values())),
-                  ("solref", self.model.geom_solref, slice(None)))
-        for name, array, every in fields:
+        for name, array, every in self.fields:
             if name in request:
                 _write(array, request[name], index[name], every)
         if "actuator_strength" in request:
