@@ -174,6 +174,7 @@ the numbers wrap around them."""
 
 def _table(title: str, headers: list[str], rows: list[list[str]]) -> Any:
     """A rich table whose cells wrap rather than cut: at 80 columns nothing is lost."""
+    from rich.markup import escape
     from rich.table import Table
 
     table = Table(title=title, title_justify="left")
@@ -184,7 +185,7 @@ def _table(title: str, headers: list[str], rows: list[list[str]]) -> Any:
         else:
             table.add_column(header, justify="right", overflow="fold")
     for row in rows:
-        table.add_row(*row)
+        table.add_row(*(escape(cell) for cell in row))  # "[no CI: 1 run]" is not markup
     return table
 
 

@@ -218,3 +218,13 @@ def test_a_split_bench_trains_on_the_split_and_sweeps_its_checkpoint(tmp_path):
     tables, text = build_report(results.records, ["final"], 0.9, reps=100, seed=0)
     assert "split pendulum:extrapolation (86a91f532325): robustness over 32 test contexts" in text
     assert "| sb3:TD3 | 1 |" in text
+
+
+def test_a_report_table_shows_that_one_run_has_no_interval():
+    from rich.console import Console
+
+    from mvc_bench.report import _table
+
+    console = Console(width=200, record=True)
+    console.print(_table("t", ["agent", "mean"], [["sb3:TD3", "-1364.2 [no CI: 1 run]"]]))
+    assert "-1364.2 [no CI: 1 run]" in console.export_text()
