@@ -237,7 +237,8 @@ def plot_sweep(data: dict[str, Any], split: Any, path: Path) -> list[Path]:
     if len(moved) not in (1, 2):
         return []
     box = split.training_box()
-    title = (f"{data['env_id']}: {split.file}:{split.name} ({split.id}), "
+    where = "--grid" if split.file == "--grid" else f"{split.file}:{split.name}"
+    title = (f"{data['env_id']}: {where} ({split.id}), "
              f"{data['episodes']} episodes per context")
     policy = data["policy"]
     subtitle = f"{policy.get('agent')} {Path(str(policy.get('path'))).name}"
@@ -249,7 +250,10 @@ def plot_sweep(data: dict[str, Any], split: Any, path: Path) -> list[Path]:
         ax.plot(x, mean, marker="o", color="C0")
         ax.fill_between(x, mean - std, mean + std, color="C0", alpha=0.2)
         low, high = box.get(key, (split.space.default_of(key), split.space.default_of(key)))
-        ax.axvspan(low, high, color="C1", alpha=0.15, label="training range")
+        if low < high:
+            ax.axvspan(low, high, color="C1", alpha=0.15, label="training range")
+        else:  # training at one point: the default physics
+            ax.axvline(low, color="C1", linestyle="--", label="training physics")
         if split.space.axes[key].log:
             ax.set_xscale("log")
         ax.set_xlabel(_axis_label(split, key))
