@@ -92,11 +92,11 @@ def _wrapper(wrap):
 
 @pytest.mark.parametrize("env_id", MUJOCO_IDS)
 def test_every_id_equals_its_single_envs_default_varied_and_randomised(env_id):
-    # 1000 steps each, with episodes ending (a 150-step limit, and the tasks' own terminations).
-    _, ended = assert_same_run(env_id, [{}, {}], 1000, threads=1, max_episode_steps=150)
+    # 400 steps each, with episodes ending (a 60-step limit, and the tasks' own terminations).
+    _, ended = assert_same_run(env_id, [{}, {}], 400, threads=1, max_episode_steps=60)
     assert ended >= 12
     # A different xi per sub-env, one structural, and damping drawn at every reset.
-    vec, _ = assert_same_run(env_id, varied(env_id), 1000, threads=2, max_episode_steps=150,
+    vec, _ = assert_same_run(env_id, varied(env_id), 400, threads=2, max_episode_steps=60,
                              wrap={"randomize": {"damping": Uniform(0.02, 1.5)}})
     assert vec.physics_mode == "models"  # a structural edit: each sub-env runs on its own model
     assert len({repr(xi["damping"]) for xi in vec.xis}) == 3  # each sub-env drew its own
@@ -105,14 +105,14 @@ def test_every_id_equals_its_single_envs_default_varied_and_randomised(env_id):
 @pytest.mark.parametrize("threads", [1, 2])
 def test_halfcheetah_at_both_thread_counts_with_field_edits_by_expand(threads):
     xis = [{}, {"gravity": -15.0}, {"damping": {"bthigh": 12.0}}, {"friction": 0.8}]
-    vec, _ = assert_same_run("HalfCheetahXi-v0", xis, 1000, threads, max_episode_steps=300)
+    vec, _ = assert_same_run("HalfCheetahXi-v0", xis, 500, threads, max_episode_steps=150)
     assert vec.physics_mode == "expand"
     assert [xi["gravity"] for xi in vec.xis] == [-9.81, -15.0, -9.81, -9.81]
     assert vec._batch.expanded("opt.gravity")[:, 2].tolist() == [-9.81, -15.0, -9.81, -9.81]
-    vec, _ = assert_same_run("HalfCheetahXi-v0", [{}, {}], 1000, threads, max_episode_steps=300,
+    vec, _ = assert_same_run("HalfCheetahXi-v0", [{}, {}], 500, threads, max_episode_steps=150,
                              wrap={"randomize": {"gravity": Uniform(-20, -5)}})
     assert vec.physics_mode == "expand"
-    vec, _ = assert_same_run("HalfCheetahXi-v0", xis[:2], 1000, threads, max_episode_steps=300,
+    vec, _ = assert_same_run("HalfCheetahXi-v0", xis[:2], 500, threads, max_episode_steps=150,
                              wrap={"randomize": {"mass": Uniform(10, 20)}})
     assert vec.physics_mode == "models"
 

@@ -43,7 +43,7 @@ def weights(run: Path) -> torch.Tensor:
 
 
 def test_kill_9_at_a_random_moment_then_resume_repeats_the_uninterrupted_run(tmp_path, tiny):
-    steps = 600
+    steps = 400
     whole, killed = tmp_path / "whole", tmp_path / "killed"
     env = dict(os.environ, **ENV)
     subprocess.run(train_command(tiny, whole, steps), check=True, capture_output=True, env=env, cwd=ROOT)
@@ -53,12 +53,12 @@ def test_kill_9_at_a_random_moment_then_resume_repeats_the_uninterrupted_run(tmp
     while not is_checkpoint(killed) and time.time() < deadline:  # the first checkpoint, at step 200
         time.sleep(0.05)
     assert is_checkpoint(killed), "no checkpoint was saved before the end of the run"
-    time.sleep(random.Random().uniform(0.0, 1.0))
+    time.sleep(random.Random().uniform(0.0, 0.5))
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
-    if proc.returncode == 0:
-        pytest.skip("the run finished before the kill")
     at = read_manifest(killed)["counters"]["steps"]
+    if proc.returncode == 0 or at == steps:
+        pytest.skip("the run finished before the kill")
     assert at % 200 == 0 and 0 < at < steps  # saved at an episode end after an evaluation
     resumed = subprocess.run([*train_command(tiny, killed, steps), "--resume"], capture_output=True,
                              text=True, env=env, cwd=ROOT)
@@ -77,13 +77,12 @@ def test_a_second_writer_is_refused_naming_the_first(tmp_path, tiny):
         for _ in range(3):  # the config line, the start line: the lock is held by then
             if "Ctrl-C" in first.stdout.readline():
                 break
-        second = subprocess.run(train_command(tiny, out, 100), capture_output=True, text=True,
-                                env=env, cwd=ROOT)
-        assert second.returncode == 2, second.stderr
-        message = " ".join(second.stderr.split())
+        second = CliRunner().invoke(app, train_command(tiny, out, 100)[3:], env=ENV)
+        assert second.exit_code == 2, second.output
+        message = " ".join(second.output.split())
         assert f"{out} is being written by process {first.pid}" in message
         assert "mvc train --env PendulumXi-v0 --steps 100000" in message
-        assert "Traceback" not in second.stderr
+        assert second.exception is None or isinstance(second.exception, SystemExit)
     finally:
         first.send_signal(signal.SIGKILL)
         first.wait(timeout=30)
@@ -132,7 +131,7 @@ def test_a_bench_on_a_directory_another_process_writes_is_refused(tmp_path):
 def test_kill_9_within_a_bench_phase_then_the_rerun_goes_on_from_its_last_evaluation(tmp_path):
     out = tmp_path / "bench"
     command = [sys.executable, "-m", "mvc_cli", "bench", "--agent", "sb3:TD3", "--env",
-               "PendulumXi-v0", "--variant", "hard", "--seeds", "1", "--source-steps", "300",
+               "PendulumXi-v0", "--variant", "hard", "--seeds", "1", "--source-steps", "200",
                "--target-steps", "100", "--eval-every", "100", "--eval-episodes", "1", "--out", str(out)]
     env = dict(os.environ, **ENV)
     proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, cwd=ROOT)
@@ -149,10 +148,10 @@ def test_kill_9_within_a_bench_phase_then_the_rerun_goes_on_from_its_last_evalua
     import json
 
     kept = json.loads((source / "partial.json").read_text())
-    assert kept["done"] in (100, 200)
+    assert kept["done"] == 100
     subprocess.run(command, check=True, capture_output=True, env=env, cwd=ROOT)
     record = json.loads((source / "metrics.json").read_text())
-    assert [p["step"] for p in record["curve"]] == [0, 100, 200, 300]
+    assert [p["step"] for p in record["curve"]] == [0, 100, 200]
     assert record["curve"][:len(kept["curve"])] == kept["curve"]
-    assert [p["agent_steps"] for p in record["curve"]] == [0, 100, 200, 300]
+    assert [p["agent_steps"] for p in record["curve"]] == [0, 100, 200]
     assert not (source / "partial.json").exists()

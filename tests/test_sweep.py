@@ -45,7 +45,7 @@ def _td3(env_id: str, path: Path) -> Path:
 @pytest.fixture(scope="module")
 def policies(tmp_path_factory) -> dict[str, Path]:
     root = tmp_path_factory.mktemp("policies")
-    return {"cheetah": _td3("HalfCheetahXi-v0", root / "cheetah.zip"),
+    return {"hopper": _td3("HopperXi-v0", root / "hopper.zip"),
             "pendulum": _td3("PendulumXi-v0", root / "pendulum.zip")}
 
 
@@ -57,11 +57,11 @@ def _eval(policy: Path, env_id: str, xi: dict, episodes: int, seed: int) -> list
 
 
 @pytest.mark.parametrize("env_id, grid", [
-    ("HalfCheetahXi-v0", ["gravity=-15:-5:2", "damping=0.5:2:2:log:relative"]),  # batched
+    ("HopperXi-v0", ["gravity=-15:-5:2", "damping=0.5:2:2:log:relative"]),  # batched; episodes end apart
     ("PendulumXi-v0", ["mass=0.5:2:2", "length=0.5:1.5:2"]),                    # a list of envs
 ])
 def test_every_contexts_returns_are_mvc_evals(policies, tmp_path, env_id, grid):
-    policy = policies["cheetah" if env_id.startswith("Half") else "pendulum"]
+    policy = policies["hopper" if env_id.startswith("Hopper") else "pendulum"]
     args = ["sweep", policy, "--agent", "sb3:TD3", "--env", env_id, "--episodes", 2, "--seed", 3,
             "--out", tmp_path / "sweep"]
     for g in grid:
@@ -77,7 +77,9 @@ def test_every_contexts_returns_are_mvc_evals(policies, tmp_path, env_id, grid):
     rows = (tmp_path / "sweep" / "sweep.csv").read_text().splitlines()
     assert len(rows) == 6 and rows[0].startswith("set,")
     assert (tmp_path / "sweep" / "sweep.png").stat().st_size > 10_000
-    assert set(data["metrics"]) == {"mean", "IQM", "worst", "CVaR10", "normalised", "gap"}
+    # The normalised score needs a reference score, which the pendulum has and Hopper does not.
+    normalised = {"normalised"} if env_id == "PendulumXi-v0" else set()
+    assert set(data["metrics"]) == {"mean", "IQM", "worst", "CVaR10", "gap"} | normalised
 
 
 def test_a_rerun_computes_only_the_missing_contexts(policies, tmp_path):
