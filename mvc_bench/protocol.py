@@ -54,8 +54,19 @@ class ProtocolConfig:
     """Carry the source replay buffer into the target phase (off-policy SB3 agents)."""
     torch_threads: int = 1
     """torch threads per run, fixed so results do not depend on the worker they ran on."""
+    challenge: dict[str, Any] | None = None
+    """RWRL's challenge keywords (``mvc_envs.challenges.SPEC_KEYWORDS``) for every env the bench
+    trains and evaluates on; with ``safety_spec`` enabled, each evaluation records its
+    ``violation_rate`` (the share of steps that violate a constraint)."""
 
     def __post_init__(self) -> None:
+        if self.challenge is not None:
+            from mvc_envs.challenges import SPEC_KEYWORDS
+
+            unknown = sorted(set(self.challenge) - set(SPEC_KEYWORDS))
+            if unknown:
+                raise ValueError(f"unknown challenge keyword {unknown[0]!r}; valid: "
+                                 f"{', '.join(SPEC_KEYWORDS)}")
         for name in ("source_steps", "target_steps", "eval_every", "eval_episodes",
                      "torch_threads"):
             least = 0 if name == "source_steps" else 1  # 0: the source comes from --source-from
@@ -163,18 +174,19 @@ class SplitTask:
 
         return ContextXi(gym.make(self.env_id, **kwargs), self.split)
 
-    def make_evaluation(self, variant: str | None = None) -> gym.Env:
-        """The env the source curve is evaluated on: the id at default physics."""
-        return gym.make(self.env_id)
+    def make_evaluation(self, variant: str | None = None, **kwargs: Any) -> gym.Env:
+        """The env the source curve is evaluated on: the id at default physics (``kwargs``: the
+        challenge keywords)."""
+        return gym.make(self.env_id, **kwargs)
 
     def xi(self, variant: str | None = None) -> dict[str, Any]:
         """The keywords the env is made with (none: the split sets the physics)."""
         return {}
 
 
-def _evaluation_env(task: Any, variant: str | None) -> gym.Env:
-    """The env a phase is evaluated (and recorded) on."""
-    return getattr(task, "make_evaluation", task.make)(variant)
+def _evaluation_env(task: Any, variant: str | None, challenge: dict[str, Any] | None = None) -> gym.Env:
+    """The env a phase is evaluated on (recorded without its ``challenge``)."""
+    return getattr(task, "make_evaluation", task.make)(variant, **(challenge or {}))
 
 
 def _env_id(task: Any, variant: str | None, env: gym.Env) -> str:
@@ -213,7 +225,8 @@ def _check_reusable(run: RunSpec, phase: str, pdir: Path, metrics: dict[str, Any
                              "use another --out directory")
 
 
-def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
+def evaluate(agent: Agent, env: Any, episodes: int, seed: int,
+             costs: list[dict[str, float]] | None = None) -> list[float]:
     """Returns of ``episodes`` deterministic episodes by the shared protocol
     (``mvc_envs.evaluation.evaluate_policy``, resets seeded from ``seed`` and the episode index);
     ``env`` is one env, a list of them (``side_by_side``) or a vector env (``evaluation_envs``),
@@ -221,7 +234,7 @@ def evaluate(agent: Agent, env: Any, episodes: int, seed: int) -> list[float]:
     with one policy call per step for all, for every agent alike."""
     from mvc_envs.evaluation import evaluate_policy
 
-    return evaluate_policy(policy_of(agent, seed), env, episodes, seed)
+    return evaluate_policy(policy_of(agent, seed), env, episodes, seed, costs)
 
 
 def _learn(agent: Agent, steps: int, first: bool) -> None:
@@ -308,7 +321,8 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
     from mvc_envs.evaluation import evaluation_envs
 
     cfg = run.config
-    eval_envs = evaluation_envs(_evaluation_env(task, variant), cfg.eval_episodes)
+    eval_envs = evaluation_envs(_evaluation_env(task, variant, cfg.challenge), cfg.eval_episodes)
+    safety = bool(((cfg.challenge or {}).get("safety_spec") or {}).get("enable"))
     curve: list[dict[str, Any]] = list(resumed["curve"]) if resumed else []
     timing = dict(resumed["timing"]) if resumed else {"learn_time_s": 0.0, "eval_time_s": 0.0}
     done = resumed["done"] if resumed else 0
@@ -321,10 +335,14 @@ def _phase(agent: Agent, task: Any, variant: str | None, steps: int, run: RunSpe
         if evaluate_now:
             report(done, "evaluating")
             tic = time.perf_counter()
-            returns = evaluate(agent, eval_envs, cfg.eval_episodes, run.seed)
+            costs: list[dict[str, float]] = []
+            returns = evaluate(agent, eval_envs, cfg.eval_episodes, run.seed, costs)
             timing["eval_time_s"] += time.perf_counter() - tic
             point = {"step": done, "mean": float(np.mean(returns)), "std": float(np.std(returns)),
                      "returns": returns}
+            if safety:
+                point["violation_rate"] = (sum(c["violations"] for c in costs)
+                                           / max(1, sum(c["steps"] for c in costs)))
             if hasattr(agent, "num_timesteps"):
                 point["agent_steps"] = int(agent.num_timesteps)
             curve.append(point)
@@ -490,7 +508,7 @@ def _source_phase(run: RunSpec, pdir: Path, report: Callable[[int, str], None] |
                   ) -> dict[str, Any]:
     cfg = run.config
     _seed_everything(run.seed, cfg.torch_threads)
-    env = run.task.make(None)
+    env = run.task.make(None, **(cfg.challenge or {}))
     env.reset(seed=run.seed)
     ckpt = pdir / store.CHECKPOINT
     resumed = None
@@ -517,7 +535,7 @@ def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path,
                   report: Callable[[int, str], None] | None = None) -> dict[str, Any]:
     cfg = run.config
     _seed_everything(run.seed, cfg.torch_threads)
-    env = run.task.make(variant)
+    env = run.task.make(variant, **(cfg.challenge or {}))
     env.reset(seed=run.seed)
     partial = _load_partial(run, pdir, env)
     if partial is not None:

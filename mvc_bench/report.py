@@ -21,13 +21,9 @@ from typing import Any
 
 import numpy as np
 
+from mvc_bench.adaptation import regret, threshold
 from mvc_bench.stats import area_under_curve, verdict
 from mvc_bench.store import SOURCE
-
-
-def threshold(source_score: float, fraction: float) -> float:
-    """The return a run must reach on a target: ``fraction`` of its source score."""
-    return source_score - (1.0 - fraction) * abs(source_score)
 
 
 def steps_to_threshold(curve: list[dict[str, Any]], level: float) -> int | None:
@@ -52,6 +48,8 @@ class Row:
     auc: tuple[float, float]
     steps: tuple[float, float] | None
     reached: int
+    regret: tuple[float, float] = (0.0, 0.0)
+    """The mean shortfall below the source score over the target phase (``adaptation.regret``)."""
 
 
 def _mean_std(values: list[float]) -> tuple[float, float]:
@@ -79,8 +77,16 @@ def summarize(records: list[dict[str, Any]], fraction: float = 0.9) -> list[Row]
             auc=_mean_std([area_under_curve(c) for c in curves]),
             steps=_mean_std(reached) if reached else None,
             reached=len(reached),
+            regret=_mean_std([_regret(c, s) for c, s in zip(curves, sources, strict=True)]),
         ))
     return rows
+
+
+def _regret(curve: list[dict[str, Any]], source_score: float) -> float:
+    x = [p["step"] for p in curve]
+    if x[-1] <= x[0]:  # a single evaluation: the zero-shot shortfall
+        return source_score - curve[0]["mean"]
+    return regret(x, [p["mean"] for p in curve], x[0], source_score, x[-1] - x[0])
 
 
 @dataclass
@@ -126,14 +132,14 @@ def _fmt(pair: tuple[float, float]) -> str:
     return f"{pair[0]:.1f} ± {pair[1]:.1f}"
 
 
-HEADERS = ["agent", "seeds", "source", "zero-shot", "final", "AUC", "steps to threshold"]
+HEADERS = ["agent", "seeds", "source", "zero-shot", "final", "AUC", "steps to threshold", "regret"]
 
 
 def _cells(row: Row) -> list[str]:
     fmt = _fmt
     steps = "not reached" if row.steps is None else f"{row.steps[0]:.0f} ± {row.steps[1]:.0f}"
     return [row.agent, str(len(row.seeds)), fmt(row.source), fmt(row.zero_shot), fmt(row.final),
-            fmt(row.auc), f"{steps} ({row.reached}/{len(row.seeds)})"]
+            fmt(row.auc), f"{steps} ({row.reached}/{len(row.seeds)})", fmt(row.regret)]
 
 
 def _tables(rows: list[Row]) -> dict[tuple[str, str], list[Row]]:
@@ -158,7 +164,8 @@ def markdown(rows: list[Row], fraction: float = 0.9, sources: list[SourceRow] = 
             lines.append("")
     lines += ["# Transfer results", "",
              (f"Mean ± std over seeds. Threshold: {fraction:g} of each run's own source score "
-             "(source - (1 - fraction)·|source|); AUC: average return over fine-tuning."), ""]
+             "(source - (1 - fraction)·|source|); AUC: average return over fine-tuning; regret: "
+             "the mean shortfall below the source score over fine-tuning."), ""]
     for (env_id, phase), group in _tables(rows).items():
         lines += [f"## {env_id} → {phase}", "", "| " + " | ".join(HEADERS) + " |",
                   "|" + "---|" * len(HEADERS)]
@@ -331,6 +338,37 @@ def robustness_sections(records: list[dict[str, Any]], reps: int, seed: int
     return sections
 
 
+SAFETY_HEADERS = ["agent", "runs", "violation rate, final", "over the curve"]
+
+
+def safety_sections(records: list[dict[str, Any]], reps: int, seed: int
+                    ) -> list[tuple[str, list[str], list[list[str]]]]:
+    """``(title, headers, rows)`` per (env, phase) of a bench run with ``--safety``: each agent's
+    share of evaluation steps that violate a safety constraint, at its final evaluation and over
+    all its evaluations, with a 95 % interval over runs (seeds)."""
+    from mvc_bench.robustness import _interval
+
+    groups: dict[tuple[str, str], dict[str, list[list[float]]]] = {}
+    for rec in records:
+        for phase, data in rec["phases"].items():
+            rates = [p["violation_rate"] for p in data["curve"] if "violation_rate" in p]
+            if rates:
+                key = (rec["env_id"], phase)
+                groups.setdefault(key, {}).setdefault(rec["agent"]["spec"], []).append(rates)
+    sections = []
+    for (env_id, phase), agents in sorted(groups.items()):
+        rows = []
+        for agent, runs in sorted(agents.items()):
+            final = np.array([[r[-1]] for r in runs])
+            whole = np.array([[float(np.mean(r))] for r in runs])
+            cells = [_interval([m], lambda x: x.mean(axis=0), reps, seed, 1)[0].format(3)
+                     for m in (final, whole)]
+            rows.append([agent, str(len(runs)), *cells])
+        sections.append((f"{env_id}, {phase}: safety constraints violated, share of evaluation steps "
+                         "[95 % CI over runs]", SAFETY_HEADERS, rows))
+    return sections
+
+
 def build_report(records: list[dict[str, Any]], metrics: list[str], threshold: float, reps: int,
                  seed: int) -> tuple[list[Any], str]:
     """`mvc report`'s rich tables and its Markdown: rliable's interval estimates of each metric
@@ -342,12 +380,12 @@ def build_report(records: list[dict[str, Any]], metrics: list[str], threshold: f
     summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]
     summaries = [(phase, s) for phase, s in summaries if s.tasks]
     rows, sources = summarize(records, threshold), summarize_source(records)
-    robust = robustness_sections(records, reps, seed)
+    robust = robustness_sections(records, reps, seed) + safety_sections(records, reps, seed)
     tables = [*(_table(*section) for section in robust), *stats_tables(summaries),
               *rich_tables(rows, sources)]
     text = stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources)
     if robust:
-        lines = ["# Robustness over split contexts", ""]
+        lines = ["# Robustness over split contexts, and safety", ""]
         for title, headers, body in robust:
             lines += [f"## {title}", "", "| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
             lines += ["| " + " | ".join(row) + " |" for row in body] + [""]

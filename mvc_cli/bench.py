@@ -57,6 +57,12 @@ def bench(
     ray_address: Annotated[str | None, typer.Option(
         help="Join a Ray cluster: auto or HOST:PORT (implies --backend ray).")] = None,
     threads: Annotated[int, typer.Option(help=_THREADS_HELP + " Per run, on every worker.")] = 1,
+    challenge: Annotated[str | None, typer.Option(
+        metavar="LEVEL", help="RWRL's combined challenge (easy, medium or hard: delays, noise, "
+                              "dummy dimensions, a perturbed mass) on every env.")] = None,
+    safety: Annotated[bool, typer.Option(
+        "--safety", help="Watch the safety constraints: every evaluation records its violation "
+                         "rate, which mvc report tables.")] = False,
 ) -> None:
     """Run the transfer benchmark: train on the source, fine-tune on each target, evaluate."""
     from mvc_bench.agents import load_agent_config
@@ -84,6 +90,7 @@ def bench(
             eval_episodes=eval_episodes,
             keep_replay_buffer=keep_replay_buffer,
             torch_threads=threads,
+            challenge=_challenge(challenge, safety),
         )
         agents = load_agent_config(None if agent_config is None else str(agent_config))
         if split is not None:
@@ -211,3 +218,14 @@ def _records(results: Path) -> list[dict]:
     if not records:
         fail(f"no finished runs under {results}")
     return records
+
+
+def _challenge(level: str | None, safety: bool) -> dict[str, Any] | None:
+    """The bench's challenge keywords of ``--challenge`` and ``--safety``."""
+    from mvc_envs.challenges import COMBINED
+
+    if level is not None and level not in COMBINED:
+        fail(f"--challenge must be one of {', '.join(COMBINED)}, not {level!r}")
+    specs = {**({"combined_challenge": level} if level else {}),
+             **({"safety_spec": {"enable": True}} if safety else {})}
+    return specs or None

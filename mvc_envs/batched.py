@@ -69,6 +69,8 @@ def batched_ids() -> list[str]:
 def _entry_class(env_id: str) -> type:
     spec = gym.spec(env_id)
     entry = spec.entry_point
+    if hasattr(entry, "env_class"):
+        return entry.env_class
     return gym.envs.registration.load_env_creator(entry) if isinstance(entry, str) else entry
 
 
@@ -160,6 +162,14 @@ class BatchedXiEnv(VectorEnv):
         render_envs = list(render_envs)
         if any(not (isinstance(i, int) and 0 <= i < num_envs) for i in render_envs):
             raise ValueError(f"render_envs must be sub-env indices in [0, {num_envs}), got {render_envs}")
+        from mvc_envs.challenges import SPEC_KEYWORDS
+
+        given = {k for xi in [kwargs, *xis] if isinstance(xi, Mapping) for k in xi}
+        asked = sorted(given & set(SPEC_KEYWORDS))
+        if asked:
+            raise ValueError(f"the batched env of {env_id} does not take the Real-World RL challenges "
+                             f"({', '.join(asked)}): they act in Python on each env step; use "
+                             f"gym.make_vec({env_id!r}, vectorization_mode='sync', ...) for them")
         self.env_id, self.num_envs, self.render_envs = env_id, num_envs, render_envs
         spec = gym.spec(env_id)
         self.envs: list[gym.Env] = []

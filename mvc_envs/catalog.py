@@ -41,9 +41,9 @@ class EnvInfo:
 def base_id_of(env_id: str) -> str:
     """The Xi env an id is built on (itself, or the env a variant id perturbs)."""
     spec = gym.spec(env_id)
-    for base, (entry_point, _) in ENVS.items():
-        if spec.entry_point == entry_point:
-            return base
+    entry = spec.entry_point
+    if getattr(entry, "env_id", None) in ENVS:
+        return entry.env_id
     raise ValueError(f"{env_id!r} is not an mvc_envs env; valid: {', '.join(ENVS)} and their variants")
 
 

@@ -37,18 +37,26 @@ def episode_seed(seed: int, index: int) -> int:
 
 
 def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env] | gym.vector.VectorEnv,
-                    episodes: int, seed: int) -> list[float]:
+                    episodes: int, seed: int, costs: list[dict[str, float]] | None = None) -> list[float]:
     """Returns of ``episodes`` episodes of ``policy``, episode ``i`` reset with
     ``episode_seed(seed, i)``; with a sequence of envs, or a vector env (``evaluation_envs``),
     that many episodes run side by side.
+
+    ``costs``, where given, receives one entry per episode, in episode order, from the safety
+    constraints' ``info["cost"]`` (``mvc_envs.challenges.SafetyXi``): ``steps``, ``violations``
+    (the steps with a cost) and ``cost`` (their sum); an env without constraints counts none.
 
     Raises ``ValueError`` for fewer than one episode or env, and for a policy whose batch of
     actions does not have one row per observation.
     """
     if episodes < 1:
         raise ValueError(f"an evaluation needs at least one episode, got {episodes}")
+    tally = [{"steps": 0, "violations": 0, "cost": 0.0} for _ in range(episodes)]
     if isinstance(env, gym.vector.VectorEnv):
-        return _evaluate_vector(policy, env, episodes, seed)
+        returns = _evaluate_vector(policy, env, episodes, seed, tally)
+        if costs is not None:
+            costs.extend(tally)
+        return returns
     envs = list(env) if isinstance(env, (list, tuple)) else [env]
     if not envs:
         raise ValueError("an evaluation needs at least one env")
@@ -70,14 +78,23 @@ def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env] | gym.vecto
         actions = _actions_for(policy, np.stack([running[s][1] for s in slots]))
         for slot, action in zip(slots, actions, strict=True):
             episode = running[slot][0]
-            obs, reward, terminated, truncated, _ = envs[slot].step(action)
+            obs, reward, terminated, truncated, info = envs[slot].step(action)
             returns[episode] += float(reward)
+            _count_cost(tally[episode], info.get("cost", 0.0))
             if terminated or truncated:
                 del running[slot]
                 start(slot)
             else:
                 running[slot][1] = obs
+    if costs is not None:
+        costs.extend(tally)
     return returns
+
+
+def _count_cost(entry: dict[str, float], cost: float) -> None:
+    entry["steps"] += 1
+    entry["violations"] += int(cost > 0)
+    entry["cost"] += float(cost)
 
 
 def _actions_for(policy: Policy, obs: np.ndarray) -> np.ndarray:
@@ -88,7 +105,8 @@ def _actions_for(policy: Policy, obs: np.ndarray) -> np.ndarray:
     return actions
 
 
-def _evaluate_vector(policy: Policy, vec: gym.vector.VectorEnv, episodes: int, seed: int) -> list[float]:
+def _evaluate_vector(policy: Policy, vec: gym.vector.VectorEnv, episodes: int, seed: int,
+                     tally: list[dict[str, float]]) -> list[float]:
     """``evaluate_policy`` on the sub-envs of a vector env: each slot runs episodes one after
     the other, reset (``reset_mask``) with its episode's seed; the policy sees the running slots'
     observations in slot order, as with a sequence of envs, and idle slots step with zeros."""
@@ -118,10 +136,12 @@ def _evaluate_vector(policy: Policy, vec: gym.vector.VectorEnv, episodes: int, s
         # The policy's own dtype, as a single env is given it.
         actions = np.zeros((n, *chosen.shape[1:]), dtype=chosen.dtype)
         actions[slots] = chosen
-        obs, rewards, terminated, truncated, _ = vec.step(actions)
+        obs, rewards, terminated, truncated, info = vec.step(actions)
+        cost = info.get("cost", np.zeros(n))
         ended = []
         for slot in slots:
             returns[slot_episode[slot]] += float(rewards[slot])
+            _count_cost(tally[slot_episode[slot]], cost[slot])
             if terminated[slot] or truncated[slot]:
                 ended.append(slot)
         if ended:

@@ -71,6 +71,29 @@ class BatchedEntry:
         return BatchedXiEnv(self.env_id, **kwargs)
 
 
+@dataclass(frozen=True)
+class XiEntry:
+    """The ``entry_point`` of an Xi id and of its variants: ``gym.make`` calls it with the id's
+    keywords. It makes the env class with the physics and other keywords, and stacks the
+    Real-World RL challenges that RWRL's spec keywords ask for (``mvc_envs.challenges.wrap``), so
+    that ``gym.make(id, delay_spec=...)`` works on every id and ``gym.make(env.spec)`` rebuilds it."""
+
+    env_id: str
+    path: str
+
+    @property
+    def env_class(self) -> type:
+        """The env class this entry makes (imported on first use)."""
+        return gym.envs.registration.load_env_creator(self.path)
+
+    def __call__(self, **kwargs: Any) -> gym.Env:
+        from mvc_envs.challenges import SPEC_KEYWORDS, wrap
+
+        specs = {k: kwargs.pop(k) for k in SPEC_KEYWORDS if k in kwargs}
+        env = self.env_class(**kwargs)
+        return wrap(env, env_id=self.env_id, **specs) if specs else env
+
+
 def reference_id(env_id: str) -> str:
     """The Gymnasium env an Xi env reproduces at default parameters."""
     return ENVS[env_id][1]
@@ -97,7 +120,7 @@ def _register(new_id: str, env_id: str, kwargs: dict) -> str:
         ref = None if env_id in DMC_ENVS else gym.spec(reference)
         gym.register(
             id=new_id,
-            entry_point=entry_point,
+            entry_point=XiEntry(env_id, entry_point),
             max_episode_steps=ref and ref.max_episode_steps,
             reward_threshold=ref and ref.reward_threshold,
             kwargs=dict(kwargs),

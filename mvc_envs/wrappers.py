@@ -113,6 +113,9 @@ SCHEDULES = (
 )
 """The schedule kinds, those of the Real-World RL suite's perturbation scheduler."""
 
+TIMINGS = ("episodes", "rwrl")
+"""When ``ScheduledXi``'s schedules move on across episodes (its docstring)."""
+
 
 @dataclass(frozen=True)
 class Schedule:
@@ -245,8 +248,21 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
     each also takes its next value every N steps within an episode, on the live model. The
     current values are in ``info["xi"]`` of every reset and step.
 
-    Reproducible: ``reset(seed=s)`` reseeds the wrapper's generator from ``s`` and restarts every
-    schedule at its start, so the same seed and the same actions give the same values. Values are
+    Two timings (``timing``):
+
+    - ``"episodes"`` (the default): the first ``period`` episodes run at the start values, and the
+      schedules move on at every ``period``-th reset after that. ``reset(seed=s)`` reseeds the
+      wrapper's generator from ``s`` and restarts every schedule at its start, so the same seed
+      and the same actions give the same values; a seed at every reset therefore keeps every
+      schedule at its start.
+    - ``"rwrl"``: RWRL's ``LoggingEnv.reset``: the schedules move on at every reset whose count
+      (from 0) is a multiple of ``period``, the first included, so the first episode already runs
+      one change past the start (RWRL's ``uniform`` never plays its start). A seed reseeds the
+      generator only; the schedules and the count go on, as RWRL's never restart. This is the
+      timing of ``perturb_spec`` (RWRL's name); the default keeps the start as a first, unchanged
+      episode, the baseline a transfer study compares against.
+
+    Reproducible either way: the same seeds and the same actions give the same values. Values are
     merged over the env's current request: the keywords it was made with and what wrappers inside
     this one set, so that wrappers stack (each changes only its own keys; ``info["xi"]`` holds
     all of them). A change that touches only gravity, damping,
@@ -261,9 +277,13 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         schedules: Mapping[str, Any],
         period: int = 1,
         every_steps: int | None = None,
+        timing: str = "episodes",
     ) -> None:
         gym.utils.RecordConstructorArgs.__init__(
-            self, schedules=schedules, period=period, every_steps=every_steps)
+            self, schedules=schedules, period=period, every_steps=every_steps, timing=timing)
+        if timing not in TIMINGS:
+            raise ValueError(f"timing must be one of {', '.join(TIMINGS)}, got {timing!r}")
+        self.timing = timing
         super().__init__(env)
         if not hasattr(env.unwrapped, "update_xi"):
             raise ValueError(f"{env.unwrapped} has no settable physics (not an mvc_envs Xi env)")
@@ -339,8 +359,14 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         """Take the schedules' values for this episode, apply them, then reset the env."""
         if seed is not None:
             self._rng = np.random.default_rng([seed, *self._stream])
-            self._episode = 0
-        if self._episode == 0:
+            if self.timing == "episodes":
+                self._episode = 0
+        if self.timing == "rwrl":
+            if self._episode == 0:
+                self._restart()
+            if self._episode % self.period == 0:
+                self._advance()
+        elif self._episode == 0:
             self._restart()
         elif self._episode % self.period == 0:
             self._advance()

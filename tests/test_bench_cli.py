@@ -85,7 +85,7 @@ def test_plot_writes_one_panel_per_phase(results_dir: Path, tmp_path: Path):
 
 
 def _by_hand(results_dir: Path, variant: str, fraction: float) -> list[str]:
-    zero, final, auc, steps = [], [], [], []
+    zero, final, auc, steps, regret = [], [], [], [], []
     for seed in (0, 1):
         run = results_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / f"seed_{seed}"
         source = store.read_json(run / "source" / "metrics.json")["curve"][-1]["mean"]
@@ -97,9 +97,10 @@ def _by_hand(results_dir: Path, variant: str, fraction: float) -> list[str]:
         auc.append(np.trapezoid(y, x) / (x[-1] - x[0]))
         level = source - (1 - fraction) * abs(source)
         steps += [int(x[i]) for i in range(len(y)) if y[i] >= level][:1]
+        regret.append(np.trapezoid(source - y, x) / (x[-1] - x[0]))
     cells = [f"{np.mean(v):.1f} ± {np.std(v):.1f}" for v in (zero, final, auc)]
     reached = (f"{np.mean(steps):.0f} ± {np.std(steps):.0f}" if steps else "not reached")
-    return cells + [f"{reached} ({len(steps)}/2)"]
+    return cells + [f"{reached} ({len(steps)}/2)", f"{np.mean(regret):.1f} ± {np.std(regret):.1f}"]
 
 
 def test_report_numbers_equal_those_computed_by_hand(results_dir: Path, tmp_path: Path):

@@ -1,0 +1,81 @@
+"""Agents trained with and without one of RWRL's combined challenges, each scored on the env it
+was trained on: the final return and the safety constraints' violation rate, per seed.
+
+    .venv/bin/python benchmarks/challenge_runs.py --agent sb3:TD3 --env InvertedPendulumXi-v0 \\
+        --steps 10000 --seeds 0 1 2 --challenge medium --out docs/data/challenges/ip_td3.json
+
+Both conditions carry ``safety_spec={"enable": True}`` (it only reports; the reward is
+unchanged); the challenged one adds ``combined_challenge``. Each run trains ``--steps`` steps
+with the bench's agent (``mvc_bench.agents.make_agent``), then evaluates its deterministic policy
+by the shared protocol (``evaluate_policy``, ``--episodes`` episodes, seeded from the run's seed)
+on a fresh env of its condition. Runs already in ``--out`` are kept (a rerun goes on); the table
+printed at the end is computed from the file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+import mvc_envs  # noqa: F401  (registers the ids)
+from mvc_bench.agents import make_agent, parse_agent_spec, policy_of
+from mvc_envs.evaluation import evaluate_policy, evaluation_envs
+from mvc_envs.making import write_atomic
+
+
+def make(env_id: str, challenge: str | None) -> gym.Env:
+    extra = {"combined_challenge": challenge} if challenge else {}
+    return gym.make(env_id, safety_spec={"enable": True}, **extra)
+
+
+def run(agent: str, env_id: str, steps: int, seed: int, challenge: str | None, episodes: int) -> dict:
+    start = time.perf_counter()
+    model = make_agent(parse_agent_spec(agent), make(env_id, challenge), seed)
+    model.learn(total_timesteps=steps)
+    costs: list[dict] = []
+    env = make(env_id, challenge)
+    returns = evaluate_policy(policy_of(model, seed), evaluation_envs(env, episodes), episodes, seed, costs)
+    violations = sum(c["violations"] for c in costs) / sum(c["steps"] for c in costs)
+    return {"agent": agent, "env": env_id, "steps": steps, "seed": seed, "challenge": challenge,
+            "returns": returns, "mean": float(np.mean(returns)), "violation_rate": violations,
+            "wall_s": round(time.perf_counter() - start, 1)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--agent", required=True)
+    parser.add_argument("--env", required=True)
+    parser.add_argument("--steps", type=int, required=True)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--challenge", default="medium")
+    parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    runs = json.loads(args.out.read_text()) if args.out.exists() else []
+    done = {(r["agent"], r["seed"], r["challenge"]) for r in runs}
+    for seed in args.seeds:
+        for challenge in (None, args.challenge):
+            if (args.agent, seed, challenge) in done:
+                continue
+            runs.append(run(args.agent, args.env, args.steps, seed, challenge, args.episodes))
+            print(json.dumps(runs[-1]), flush=True)
+            args.out.parent.mkdir(parents=True, exist_ok=True)
+            write_atomic(args.out, json.dumps(runs, indent=1).encode())
+    print(f"{args.agent} on {args.env}, {args.steps} steps, final return (mean of "
+          f"{args.episodes} episodes) and violation rate, per seed:")
+    for challenge in (None, args.challenge):
+        rows = [r for r in runs if r["agent"] == args.agent and r["challenge"] == challenge]
+        means = [r["mean"] for r in rows]
+        print(f"  {challenge or 'none':>6}: returns {[round(m, 1) for m in means]} (mean "
+              f"{np.mean(means):.1f}), violation rates {[round(r['violation_rate'], 3) for r in rows]}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,362 @@
+"""RWRL's challenges on the Xi envs, each against a hand computation on a short trajectory:
+delays, noise and sensor faults, dummy dimensions, safety constraints, RWRL's schedule timing, the
+combined challenges; bit-exactness when every challenge is off; seeds; the errors."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import mvc_envs  # noqa: F401
+from mvc_envs import challenges
+from mvc_envs.challenges import CHALLENGE_STREAM, COMBINED, SafetyXi
+from mvc_envs.wrappers import Schedule, ScheduledXi
+
+ID = "HalfCheetahXi-v0"
+
+
+def actions(env: gym.Env, n: int, seed: int = 0) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    space = env.action_space
+    return [rng.uniform(space.low, space.high).astype(space.dtype) for _ in range(n)]
+
+
+def rollout(env: gym.Env, acts: list[np.ndarray], seed: int = 0):
+    obs, _ = env.reset(seed=seed)
+    out = [(obs, None, {})]
+    for a in acts:
+        obs, reward, _, _, info = env.step(a)
+        out.append((obs, reward, info))
+    return out
+
+
+def stack(env: gym.Env) -> list[str]:
+    names = []
+    while isinstance(env, gym.Wrapper):
+        names.append(type(env).__name__)
+        env = env.env
+    return names
+
+
+def test_every_challenge_off_is_the_env_itself_bit_for_bit():
+    off = {"delay_spec": {"enable": False, "actions": 3},
+           "noise_spec": {"gaussian": {"enable": False, "observations": 1.0}},
+           "safety_spec": {"enable": False}, "dimensionality_spec": {"enable": False},
+           "perturb_spec": {"enable": False, "param": "gravity"}}
+    env, plain = gym.make(ID, **off), gym.make(ID)
+    assert stack(env) == stack(plain)
+    acts = actions(plain, 30)
+    for (o1, r1, _), (o2, r2, _) in zip(rollout(env, acts), rollout(plain, acts), strict=True):
+        assert np.array_equal(o1, o2) and r1 == r2
+
+
+def test_an_action_delay_feeds_the_env_rwrls_buffer():
+    # RWRL's buffer starts full of the first action: a 2-step delay feeds [a0, a0, a0, a1, ...].
+    env = gym.make(ID, delay_spec={"enable": True, "actions": 2})
+    plain = gym.make(ID)
+    acts = actions(plain, 12)
+    fed = [acts[0], acts[0], *acts[:-2]]
+    for (o1, r1, _), (o2, r2, _) in zip(rollout(env, acts), rollout(plain, fed), strict=True):
+        assert np.array_equal(o1, o2) and r1 == r2
+
+
+def test_observation_and_reward_delays_return_the_past():
+    env = gym.make(ID, delay_spec={"enable": True, "observations": 1, "rewards": 2})
+    plain = gym.make(ID)
+    acts = actions(plain, 10)
+    mine, theirs = rollout(env, acts), rollout(plain, acts)
+    obs = [o for o, _, _ in theirs]
+    rewards = [r for _, r, _ in theirs[1:]]
+    assert all(np.array_equal(m[0], o) for m, o in zip(mine, [obs[0], *obs[:-1]], strict=True))
+    assert [m[1] for m in mine[1:]] == [rewards[0], rewards[0], *rewards[:-2]]
+    # A reset empties the buffers: the next episode starts from its own observation.
+    again = env.reset(seed=5)[0]
+    assert np.array_equal(again, gym.make(ID).reset(seed=5)[0])
+
+
+def test_gaussian_noise_is_the_challenge_streams_draws_and_actions_are_clipped():
+    std = {"gaussian": {"enable": True, "observations": 0.1, "actions": 0.5}}
+    env, plain = gym.make(ID, noise_spec=std), gym.make(ID)
+    acts = actions(plain, 8)
+    rng = np.random.default_rng([3, CHALLENGE_STREAM, 0])
+    obs0 = plain.reset(seed=3)[0]
+    expected = [rng.normal(obs0, 0.1)]
+    fed = []
+    for a in acts:
+        noisy = np.clip(rng.normal(a, 0.5), -1, 1).astype(np.float32)
+        fed.append(noisy)
+        expected.append(rng.normal(plain.step(noisy)[0], 0.1))
+    assert any(np.abs(f).max() == 1.0 for f in fed)  # some were clipped
+    got = [o for o, _, _ in rollout(env, acts, seed=3)]
+    for g, e in zip(got, expected, strict=True):
+        np.testing.assert_array_equal(g, e)
+
+
+def rwrl_faults(values: list[np.ndarray], prob: float, steps: int, rng, stuck: bool) -> list[np.ndarray]:
+    """RWRL's dropped / stuck rule (``realworld_env.Base.get_observation``), transcribed."""
+    counter, held, out = np.zeros(values[0].shape), None, []
+    for v in values:
+        v = v.copy()
+        if stuck and held is None:
+            held = v.copy()
+        starts = rng.binomial(n=1, p=prob, size=v.shape)
+        counter[(counter == 0) & (starts == 1)] = steps
+        if stuck:
+            v[counter > 0] = held[counter > 0]
+            held = v
+        else:
+            v[counter > 0] = 0.0
+        counter[counter > 0] -= 1
+        out.append(v.copy())
+    return out
+
+
+@pytest.mark.parametrize("kind", ["dropped", "stuck"])
+def test_dropped_and_stuck_observations_follow_rwrls_rule(kind):
+    spec = {kind: {"enable": True, "observations_prob": 0.2, "observations_steps": 3}}
+    env, plain = gym.make(ID, noise_spec=spec), gym.make(ID)
+    acts = actions(plain, 25)
+    clean = [o for o, _, _ in rollout(plain, acts, seed=1)]
+    expected = rwrl_faults(clean, 0.2, 3, np.random.default_rng([1, CHALLENGE_STREAM, 0]), kind == "stuck")
+    got = [o for o, _, _ in rollout(env, acts, seed=1)]
+    for g, e in zip(got, expected, strict=True):
+        np.testing.assert_array_equal(g, e)
+    changed = sum(int((g != c).sum()) for g, c in zip(got, clean, strict=True))
+    assert changed > 10
+
+
+def test_repeated_actions_hold_each_chosen_action_for_its_steps():
+    # actions_prob 1, actions_steps 2: every other action is the one before.
+    env = gym.make(ID, noise_spec={"repetition": {"enable": True, "actions_prob": 1.0, "actions_steps": 2}})
+    plain = gym.make(ID)
+    acts = actions(plain, 10)
+    fed = [acts[i - i % 2] for i in range(10)]
+    for (o1, _, _), (o2, _, _) in zip(rollout(env, acts), rollout(plain, fed), strict=True):
+        assert np.array_equal(o1, o2)
+
+
+def test_dropped_actions_are_zero():
+    env = gym.make(ID, noise_spec={"dropped": {"enable": True, "actions_prob": 1.0, "actions_steps": 1}})
+    plain = gym.make(ID)
+    acts = actions(plain, 5)
+    zero = [np.zeros(6, np.float32)] * 5
+    for (o1, _, _), (o2, _, _) in zip(rollout(env, acts), rollout(plain, zero), strict=True):
+        assert np.array_equal(o1, o2)
+
+
+def test_dummy_dimensions_are_unit_gaussian_draws_appended():
+    env = gym.make(ID, dimensionality_spec={"enable": True, "num_random_state_observations": 4})
+    assert env.observation_space.shape == (21,)
+    obs = [o for o, _, _ in rollout(env, actions(env, 3), seed=2)]
+    rng = np.random.default_rng([2, CHALLENGE_STREAM, 1])
+    for o in obs:
+        np.testing.assert_array_equal(o[17:], rng.normal(size=4))
+
+
+def test_the_same_seed_gives_the_same_noise_and_another_seed_other():
+    spec = {"noise_spec": {"gaussian": {"enable": True, "observations": 0.1, "actions": 0.1}},
+            "combined_challenge": None}
+    acts = actions(gym.make(ID), 20)
+    a, b = rollout(gym.make(ID, **spec), acts, 4), rollout(gym.make(ID, **spec), acts, 4)
+    c = rollout(gym.make(ID, **spec), acts, 5)
+    assert all(np.array_equal(x[0], y[0]) for x, y in zip(a, b, strict=True))
+    assert not np.array_equal(a[5][0], c[5][0])
+
+
+def test_gym_make_of_the_spec_rebuilds_the_stack():
+    env = gym.make(ID, delay_spec={"enable": True, "actions": 1},
+                   noise_spec={"gaussian": {"enable": True, "observations": 0.2}},
+                   safety_spec={"enable": True})
+    again = gym.make(env.spec)
+    assert stack(again) == stack(env) == ["TimeLimit", "OrderEnforcing", "PassiveEnvChecker",
+                                          "DelayXi", "NoiseXi", "SafetyXi"]
+    acts = actions(env, 15)
+    for x, y in zip(rollout(env, acts, 7), rollout(again, acts, 7), strict=True):
+        assert np.array_equal(x[0], y[0]) and x[1] == y[1]
+
+
+def test_safety_constraints_are_read_from_the_physics():
+    env = gym.make(ID, safety_spec={"enable": True, "penalty": 2.0})
+    plain = gym.make(ID)
+    env.reset(seed=0), plain.reset(seed=0)
+    inner = env.unwrapped
+    safety = env.get_wrapper_attr("limits")
+    assert safety["joint_velocity"] == challenges.JOINT_SPEED_LIMITS[ID]
+    np.testing.assert_array_equal(safety["joint_angle"], inner.model.jnt_range[3:].T)
+    assert safety["upright"] == 0.0
+    np.testing.assert_allclose(safety["action_roc"], np.full(6, 1.55))
+    # Alternating full actions change by 2 > 1.55 a step: action_roc is violated from step 2 on.
+    seen = []
+    for t in range(12):
+        a = np.full(6, 1.0 if t % 2 else -1.0, np.float32)
+        _, reward, _, _, info = env.step(a)
+        _, base, _, _, _ = plain.step(a)
+        speeds = np.abs(inner.data.qvel[3:]).max()
+        q = inner.data.qpos[3:]
+        assert info["constraints"]["joint_velocity"] == (speeds < challenges.JOINT_SPEED_LIMITS[ID])
+        lo, hi = inner.model.jnt_range[3:].T
+        assert info["constraints"]["joint_angle"] == bool(np.all((q >= lo) & (q <= hi)))
+        assert info["constraints"]["action_roc"] == (t == 0)
+        assert info["cost"] == sum(not v for v in info["constraints"].values())
+        assert reward == base - 2.0 * info["cost"]
+        seen.append(info["constraints"]["upright"])
+    assert all(seen)
+    # Upside down: the torso's z-axis points down.
+    qpos = inner.data.qpos.copy()
+    qpos[2] = np.pi
+    inner.set_state(qpos, inner.data.qvel.copy())
+    assert env.get_wrapper_attr("satisfied")(np.zeros(6))["upright"] is False
+
+
+def test_constraints_apply_where_they_can_and_can_be_picked_and_observed():
+    names = {env_id: SafetyXi(gym.make(env_id)).names
+             for env_id in ("PendulumXi-v0", "HopperXi-v0", "AntXi-v0", "SwimmerXi-v0",
+                            "dmc/CheetahRunXi-v0", "dmc/CartpoleBalanceXi-v0")}
+    assert names == {
+        "PendulumXi-v0": ["joint_velocity", "action_roc"],
+        "HopperXi-v0": ["joint_angle", "joint_velocity", "upright", "action_roc"],
+        "AntXi-v0": ["joint_angle", "joint_velocity", "upright", "action_roc"],
+        "SwimmerXi-v0": ["joint_angle", "joint_velocity", "action_roc"],  # it cannot tip over
+        "dmc/CheetahRunXi-v0": ["joint_angle", "joint_velocity", "upright", "action_roc"],
+        "dmc/CartpoleBalanceXi-v0": ["joint_angle", "joint_velocity", "action_roc"],  # the rail
+    }
+    env = gym.make("HopperXi-v0", safety_spec={"enable": True, "constraints": ["upright"],
+                                               "observations": True, "limits": {"upright": 0.99}})
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space.shape == (12,) and obs[-1] == 1.0
+    for _ in range(30):
+        obs, _, terminated, _, info = env.step(np.ones(3, np.float32))
+        assert list(info["constraints"]) == ["upright"]
+        assert obs[-1] == float(info["constraints"]["upright"])
+        if terminated:
+            break
+    assert info["constraints"]["upright"] is False  # tipped past 0.99
+
+
+def test_rwrl_timing_moves_at_the_first_reset_and_goes_on_across_seeds():
+    def rwrl(start, std, low, high, rng, n):
+        """RWRL's ``_generate_parameter`` for drift_pos, transcribed: one update per reset."""
+        cur, out = start, []
+        for _ in range(n):
+            cur = float(np.clip(cur + abs(rng.normal(0.0, std)), low, high))
+            out.append(cur)
+        return out
+
+    drift = {"mass": Schedule("drift_pos", 1.0, 1.0, 3.0, std=1.0)}
+    env = ScheduledXi(gym.make("PendulumXi-v0"), drift, timing="rwrl")
+    played = []
+    for episode in range(5):
+        _, info = env.reset(seed=11 if episode == 0 else None)
+        played.append(info["xi"]["mass"])
+    expected = rwrl(1.0, 1.0, 1.0, 3.0, np.random.default_rng([11, 3]), 5)
+    assert played == expected and played[0] != 1.0
+    assert [round(v, 6) for v in played] == [1.3321, 1.976961, 1.992674, 3.0, 3.0]
+    # A seed at every reset reseeds the draws; the schedule goes on (here: this package's
+    # default timing would stay at the start for ever).
+    walk = {"gravity": Schedule("random_walk", -9.81, -15, -5, std=1.0)}
+    env = ScheduledXi(gym.make("PendulumXi-v0"), walk, timing="rwrl")
+    values = [env.reset(seed=i)[1]["xi"]["gravity"] for i in range(4)]
+    assert len(set(values)) == 4
+    default = ScheduledXi(gym.make("PendulumXi-v0"), walk)
+    assert {default.reset(seed=i)[1]["xi"]["gravity"] for i in range(4)} == {-9.81}
+
+
+def test_the_combined_challenges_are_rwrls_and_perturb_the_mass():
+    medium, hard = COMBINED["medium"], COMBINED["hard"]
+    assert medium["delay_spec"] == {"enable": True, "actions": 6, "observations": 6, "rewards": 20}
+    assert hard["noise_spec"]["gaussian"] == {"enable": True, "actions": 1.0, "observations": 1.0}
+    assert COMBINED["easy"]["noise_spec"]["dropped"] == {"enable": True, "observations_prob": 0.01,
+                                                         "observations_steps": 1}
+    assert COMBINED["medium"]["noise_spec"]["repetition"]["actions_steps"] == 2
+    assert COMBINED["hard"]["dimensionality_spec"]["num_random_state_observations"] == 50
+    env = gym.make("InvertedPendulumXi-v0", combined_challenge="medium")
+    assert stack(env)[3:] == ["DimensionalityXi", "DelayXi", "NoiseXi", "ScheduledXi"]
+    assert env.observation_space.shape == (24,)
+    total = sum(gym.make("InvertedPendulumXi-v0").unwrapped.xi["mass"].values())
+    masses = [env.reset(seed=s)[1]["xi"]["mass"] for s in range(3)]
+    assert all(total < m <= total * 0.4 / 0.225 for m in masses) and len(set(masses)) == 3
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"delay_spec": {"enable": True, "action": 2}},
+     "unknown key 'action' in delay_spec; valid: enable, actions"),
+    ({"delay_spec": {"enable": True, "actions": -1}},
+     r"delay_spec\['actions'\] must be an integer >= 0, got -1"),
+    ({"noise_spec": {"dropped": {"enable": True, "observations_prob": 1.5}}},
+     r"noise_spec\['dropped'\]\['observations_prob'\] \(a probability\) must be a finite number "
+     r"in \[0.0, 1.0\], got 1.5"),
+    ({"noise_spec": {"jitter": {}}},
+     "unknown key 'jitter' in noise_spec; valid: gaussian, dropped, stuck, repetition"),
+    ({"noise_spec": {"stuck": {"enable": True, "observations_steps": 0}}}, "must be an integer >= 1"),
+    ({"combined_challenge": "extreme"}, "combined_challenge must be one of easy, medium, hard"),
+    ({"combined_challenge": "easy", "delay_spec": {"enable": True, "actions": 1}},
+     "sets delay_spec itself"),
+    ({"safety_spec": {"enable": True, "safety_coeff": 2}},
+     r"safety_coeff'\] must be a finite number in \[0.0, 1.0\]"),
+    ({"safety_spec": {"enable": True, "constraints": ["upright"]}},
+     "unknown constraint 'upright' for PendulumXi-v0"),
+    ({"perturb_spec": {"enable": True, "param": "spin"}},
+     r"perturb_spec\['param'\] 'spin' is not a scalar"),
+])
+def test_bad_specs_are_refused_naming_what_is_valid(kwargs, message):
+    env_id = "PendulumXi-v0"
+    with pytest.raises(ValueError, match=message):
+        gym.make(env_id, **kwargs)
+
+
+def test_a_dm_control_id_takes_the_challenges():
+    noise = {"gaussian": {"enable": True, "observations": 0.5}}
+    env = gym.make("dmc/CheetahRunXi-v0", noise_spec=noise, safety_spec={"enable": True})
+    plain = gym.make("dmc/CheetahRunXi-v0")
+    acts = actions(plain, 5)
+    mine, theirs = rollout(env, acts, 2), rollout(plain, acts, 2)
+    assert [m[1] for m in mine[1:]] == [t[1] for t in theirs[1:]]  # the reward is unchanged
+    assert not np.array_equal(mine[3][0], theirs[3][0])
+    assert set(mine[3][2]["constraints"]) == {"joint_angle", "joint_velocity", "upright", "action_roc"}
+
+
+def test_the_batched_env_refuses_the_challenges_and_names_the_sync_mode():
+    with pytest.raises(ValueError, match="does not take the Real-World RL challenges \\(delay_spec\\).*"
+                                         "vectorization_mode='sync'"):
+        gym.make_vec(ID, num_envs=2, delay_spec={"enable": True, "actions": 1})
+    vec = gym.make_vec(ID, num_envs=2, vectorization_mode="sync", delay_spec={"enable": True, "actions": 1})
+    assert vec.reset(seed=0)[0].shape == (2, 17)
+
+
+def test_a_bench_with_the_challenge_and_safety_records_and_reports_violation_rates(tmp_path):
+    from typer.testing import CliRunner
+
+    from mvc_bench import store
+    from mvc_bench.agents import load_agent, parse_agent_spec, policy_of
+    from mvc_cli import app
+    from mvc_envs.evaluation import evaluate_policy, evaluation_envs
+
+    out = tmp_path / "bench"
+    result = CliRunner().invoke(app, [
+        "bench", "--agent", "sb3:TD3", "--env", "InvertedPendulumXi-v0", "--variant", "hard",
+        "--seeds", "2", "--source-steps", "100", "--target-steps", "50", "--eval-every", "50",
+        "--eval-episodes", "2", "--challenge", "medium", "--safety", "--out", str(out)],
+        env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    run = out / "InvertedPendulumXi-v0" / "sb3-TD3" / "seed_1"
+    record = store.read_json(run / "results.json")
+    challenge = {"combined_challenge": "medium", "safety_spec": {"enable": True}}
+    assert record["protocol"]["challenge"] == challenge
+    last = record["phases"]["source"]["curve"][-1]
+    # The rate is the evaluation's own: the checkpoint on a fresh challenged env, by the protocol.
+    env = gym.make("InvertedPendulumXi-v0", **challenge)
+    agent = load_agent(parse_agent_spec("sb3:TD3"), str(run / "source" / "model"), env, 1)
+    costs = []
+    returns = evaluate_policy(policy_of(agent, 1), evaluation_envs(env, 2), 2, 1, costs)
+    assert returns == last["returns"]
+    assert last["violation_rate"] == sum(c["violations"] for c in costs) / sum(c["steps"] for c in costs)
+    report = CliRunner().invoke(app, ["report", str(out), "--out", str(tmp_path / "r.md")],
+                                env={"COLUMNS": "200"})
+    assert report.exit_code == 0, report.output
+    text = (tmp_path / "r.md").read_text()
+    rates = [store.read_json(out / "InvertedPendulumXi-v0" / "sb3-TD3" / f"seed_{s}" / "results.json")
+             ["phases"]["source"]["curve"][-1]["violation_rate"] for s in (0, 1)]
+    section = text.split("InvertedPendulumXi-v0, source: safety constraints violated")[1]
+    row = section.split("| sb3:TD3 | 2 | ")[1]
+    assert row.startswith(f"{np.mean(rates):.3f} [")
