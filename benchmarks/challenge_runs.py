@@ -3,6 +3,8 @@ was trained on: the final return and the safety constraints' violation rate, per
 
     .venv/bin/python benchmarks/challenge_runs.py --agent sb3:TD3 --env InvertedPendulumXi-v0 \\
         --steps 10000 --seeds 0 1 2 --challenge medium --out docs/data/challenges/ip_td3.json
+    .venv/bin/python benchmarks/challenge_runs.py --agent mvc --preset invertedpendulum \
+        --env InvertedPendulumXi-v0 --steps 10000 --out docs/data/challenges/ip_mvc.json
 
 Both conditions carry ``safety_spec={"enable": True}`` (it only reports; the reward is
 unchanged); the challenged one adds ``combined_challenge``. Each run trains ``--steps`` steps
@@ -34,15 +36,17 @@ def make(env_id: str, challenge: str | None) -> gym.Env:
     return gym.make(env_id, safety_spec={"enable": True}, **extra)
 
 
-def run(agent: str, env_id: str, steps: int, seed: int, challenge: str | None, episodes: int) -> dict:
+def run(agent: str, env_id: str, steps: int, seed: int, challenge: str | None, episodes: int,
+        preset: str | None = None) -> dict:
     start = time.perf_counter()
-    model = make_agent(parse_agent_spec(agent), make(env_id, challenge), seed)
+    spec = parse_agent_spec(agent, {"preset": preset} if preset else None)
+    model = make_agent(spec, make(env_id, challenge), seed)
     model.learn(total_timesteps=steps)
     costs: list[dict] = []
     env = make(env_id, challenge)
     returns = evaluate_policy(policy_of(model, seed), evaluation_envs(env, episodes), episodes, seed, costs)
     violations = sum(c["violations"] for c in costs) / sum(c["steps"] for c in costs)
-    return {"agent": agent, "env": env_id, "steps": steps, "seed": seed, "challenge": challenge,
+    return {"agent": agent, "preset": preset, "env": env_id, "steps": steps, "seed": seed, "challenge": challenge,
             "returns": returns, "mean": float(np.mean(returns)), "violation_rate": violations,
             "wall_s": round(time.perf_counter() - start, 1)}
 
@@ -55,6 +59,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--challenge", default="medium")
     parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--preset", help="An MVC config preset (mvc only), e.g. invertedpendulum.")
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -64,7 +69,8 @@ def main() -> None:
         for challenge in (None, args.challenge):
             if (args.agent, seed, challenge) in done:
                 continue
-            runs.append(run(args.agent, args.env, args.steps, seed, challenge, args.episodes))
+            runs.append(run(args.agent, args.env, args.steps, seed, challenge, args.episodes,
+                            args.preset))
             print(json.dumps(runs[-1]), flush=True)
             args.out.parent.mkdir(parents=True, exist_ok=True)
             write_atomic(args.out, json.dumps(runs, indent=1).encode())

@@ -496,6 +496,123 @@ class HopperXiEnv(DmcXiEnv):
     )
 
 
+NO_GRAVITY = "the model disables gravity (<flag gravity=\"disable\"/>), so it never acts"
+
+
+class PointMassXiEnv(DmcXiEnv):
+    """The dm_control point mass with settable physics.
+
+    A 0.3 kg ball on two horizontal slides, pushed toward the origin by two tendons.
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys     |
+    |------------|------------------------------------------|---------|------------------|
+    | `mass`     | mass of the ball, kg                     | 0.3     | pointmass        |
+    | `damping`  | damping of both slides, N*s/m            | 1       | root_x, root_y   |
+
+    ``gravity``, ``friction`` and ``density`` are refused (``ValueError``): the slides are
+    horizontal, so gravity does no work; contacts are off; the ball's mass is explicit.
+    ``dmc`` suite: Hard doubles the mass (0.3 -> 0.6); Harder also doubles the damping (1 -> 2).
+    """
+
+    physics = PhysicsSchema(
+        params=("mass", "damping"),
+        refused={"gravity": "the ball moves on two horizontal slides, so gravity does no work on it",
+                 "friction": NO_CONTACT, "density": EXPLICIT_MASSES},
+        mass_bodies=("pointmass",),
+        damping_joints=("root_x", "root_y"),
+        scalar_doc={"mass": "mass of the ball", "damping": "damping of both slides"},
+    )
+
+
+class BallInCupXiEnv(DmcXiEnv):
+    """The dm_control ball in cup with settable physics.
+
+    A cup on two actuated slides, with a ball on a tendon below it.
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys  |
+    |------------|------------------------------------------|---------|---------------|
+    | `gravity`  | z-component of gravity, m/s^2            | -9.81   | - (or a 3-vector) |
+    | `mass`     | total mass of the cup and the ball, kg   | 0.1306  | cup, ball     |
+    | `damping`  | damping of the cup's slides, N*s/m       | 3       | cup_x, cup_z  |
+    | `density`  | density of every geom, kg/m^3            | 1000    | cup, ball     |
+    | `friction` | sliding friction of the cup's and the ball's geoms | 1 | cup_part_0..4, ball |
+
+    The ball's slides are undamped by default and not among the damped joints. The ground lies
+    below the ball's reach (3000 random steps touch it never), so ``friction`` and ``solref`` do
+    not offer it: the scalar forms set the cup and the ball.
+    ``dmc`` suite: Hard sets gravity to -15; Harder sets it to -20 and doubles the ball's mass.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density", "friction"),
+        mass_bodies=("cup", "ball"),
+        damping_joints=("cup_x", "cup_z"),
+        unreachable_geoms=("ground",),
+        scalar_doc={"mass": "total mass of the cup and the ball",
+                    "damping": "damping of the cup's slides (cup_x, cup_z)"},
+    )
+
+
+class FishXiEnv(DmcXiEnv):
+    """The dm_control fish with settable physics.
+
+    A fish with a free root, a two-joint tail and two two-joint fins, in a fluid of 5000 kg/m^3
+    (the model's ``density``: ``medium_density`` here).
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys     |
+    |------------|------------------------------------------|---------|------------------|
+    | `mass`     | total mass of the fish, kg               | 0.0345  | torso, tail1, tail2, finright, finleft |
+    | `damping`  | damping of the seven tail and fin joints, N*m*s/rad | 0 | tail1, tail_twist, tail2, finright_roll, finright_pitch, finleft_roll, finleft_pitch |
+
+    ``gravity``, ``friction`` and ``density`` are refused (``ValueError``): the model disables
+    gravity, and all constraints, contacts among them; the torso's visible geoms have explicit
+    zero masses, its mass being a hidden box's.
+    ``dmc`` suite: Hard halves the medium's density (5000 -> 2500), Harder quarters it (1250).
+    """
+
+    physics = PhysicsSchema(
+        params=("mass", "damping"),
+        refused={"gravity": NO_GRAVITY, "friction": NO_CONSTRAINT,
+                 "density": "the torso's visible geoms have explicit zero masses and its mass is a "
+                            "hidden box's (torso_massive): a density would not set what it sets "
+                            "elsewhere, the mass of every geom's volume"},
+        mass_bodies=("torso", "tail1", "tail2", "finright", "finleft"),
+        damping_joints=("tail1", "tail_twist", "tail2", "finright_roll", "finright_pitch",
+                        "finleft_roll", "finleft_pitch"),
+        scalar_doc={"mass": "total mass of the fish", "damping": "damping of the tail and fin joints"},
+    )
+
+
+class HumanoidXiEnv(DmcXiEnv):
+    """The dm_control humanoid with settable physics.
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys     |
+    |------------|------------------------------------------|---------|------------------|
+    | `gravity`  | z-component of gravity, m/s^2            | -9.81   | - (or a 3-vector) |
+    | `mass`     | total mass of the humanoid, kg           | 40.8    | its 16 bodies    |
+    | `damping`  | damping of the 21 joints, N*m*s/rad      | abdomen and hips 5, the others 0.2 | the 21 joints |
+    | `density`  | density of every geom, kg/m^3            | 1000    | its 16 bodies    |
+    | `friction` | sliding friction of every geom (floor included) | 0.7 | any geom name |
+
+    The free root joint is not damped. ``dmc`` suite: Hard sets gravity to -15; Harder sets it to
+    -20 and doubles the damping of the right leg (hip, knee, ankle).
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density", "friction"),
+        mass_bodies=("torso", "head", "lower_waist", "pelvis", "right_thigh", "right_shin",
+                     "right_foot", "left_thigh", "left_shin", "left_foot", "right_upper_arm",
+                     "right_lower_arm", "right_hand", "left_upper_arm", "left_lower_arm", "left_hand"),
+        damping_joints=("abdomen_z", "abdomen_y", "abdomen_x", "right_hip_x", "right_hip_z",
+                        "right_hip_y", "right_knee", "right_ankle_y", "right_ankle_x", "left_hip_x",
+                        "left_hip_z", "left_hip_y", "left_knee", "left_ankle_y", "left_ankle_x",
+                        "right_shoulder1", "right_shoulder2", "right_elbow", "left_shoulder1",
+                        "left_shoulder2", "left_elbow"),
+        scalar_doc={"mass": "total mass of the humanoid", "damping": "damping of the 21 joints",
+                    "friction": "sliding friction of every geom (floor included)"},
+    )
+
+
 # --- the tasks: one id each ------------------------------------------------------------------------
 
 
@@ -544,4 +661,24 @@ WalkerStandXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerStandXi-v0", SuiteTask(
     control_timestep=0.025))
 WalkerRunXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerRunXi-v0", SuiteTask(
     "walker", "run", "PlanarWalker", time_limit=25, task_arguments={"move_speed": 8},
+    control_timestep=0.025))
+# More BENCHMARKING tasks, of domains whose models are MJCF files of the suite (swimmer,
+# manipulator and quadruped build theirs in Python; the finger's friction changed no rollout of
+# random actions in 400 steps, which the every-parameter test requires: neither is here yet).
+PointMassEasyXiEnv = _task_env(PointMassXiEnv, "dmc/PointMassEasyXi-v0", SuiteTask(
+    "point_mass", "easy", "PointMass", time_limit=20, task_arguments={"randomize_gains": False}))
+BallInCupCatchXiEnv = _task_env(BallInCupXiEnv, "dmc/BallInCupCatchXi-v0", SuiteTask(
+    "ball_in_cup", "catch", "BallInCup", time_limit=20, control_timestep=0.02))
+FishUprightXiEnv = _task_env(FishXiEnv, "dmc/FishUprightXi-v0", SuiteTask(
+    "fish", "upright", "Upright", time_limit=40, control_timestep=0.04))
+FishSwimXiEnv = _task_env(FishXiEnv, "dmc/FishSwimXi-v0", SuiteTask(
+    "fish", "swim", "Swim", time_limit=40, control_timestep=0.04))
+HumanoidStandXiEnv = _task_env(HumanoidXiEnv, "dmc/HumanoidStandXi-v0", SuiteTask(
+    "humanoid", "stand", "Humanoid", time_limit=25, task_arguments={"move_speed": 0, "pure_state": False},
+    control_timestep=0.025))
+HumanoidWalkXiEnv = _task_env(HumanoidXiEnv, "dmc/HumanoidWalkXi-v0", SuiteTask(
+    "humanoid", "walk", "Humanoid", time_limit=25, task_arguments={"move_speed": 1, "pure_state": False},
+    control_timestep=0.025))
+HumanoidRunXiEnv = _task_env(HumanoidXiEnv, "dmc/HumanoidRunXi-v0", SuiteTask(
+    "humanoid", "run", "Humanoid", time_limit=25, task_arguments={"move_speed": 10, "pure_state": False},
     control_timestep=0.025))

@@ -13,6 +13,7 @@ a length edit, and its ``angle="degree"`` touches only joint ranges, which no ed
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -62,6 +63,10 @@ class ReacherXiEnv(XiEnv, ReacherEnv):
     task follows the arm: the target is drawn in a disc of radius 0.2 x reach / 0.21 (reach: base
     to fingertip, 0.21 m by default), so every target stays within reach, and its slide range
     (+-0.27) is scaled alike. At default lengths this is ``Reacher-v5``'s 0.2 bit for bit.
+
+    ``goal_radius`` (m, default 0.2, ``Reacher-v5``'s) sets the goal range: the radius of that
+    disc at default lengths (scaled with the reach as above). The draws are v5's, scaled, so a
+    seed gives the same target directions at every radius.
     """
 
     env_id = "ReacherXi-v0"
@@ -83,10 +88,24 @@ class ReacherXiEnv(XiEnv, ReacherEnv):
         },
     )
     _target_scale = 1.0
+    GOAL_RADIUS = 0.2
+    """``Reacher-v5``'s target disc radius, m."""
+
+    def __init__(self, *args: Any, goal_radius: float = GOAL_RADIUS, **kwargs: Any) -> None:
+        if isinstance(goal_radius, bool) or not isinstance(goal_radius, (int, float)) \
+                or not 0 < goal_radius < float("inf"):
+            raise ValueError(f"goal_radius must be a finite number > 0 (m; Reacher-v5's is 0.2), "
+                             f"got {goal_radius!r}")
+        self.goal_radius = float(goal_radius)
+        """The radius of the disc the target is drawn in at default lengths, m."""
+        super().__init__(*args, **kwargs)
+        self._ezpickle_kwargs["goal_radius"] = self.goal_radius
 
     def adapt_task(self, model: mujoco.MjModel) -> None:
-        """Scale the target's disc and slide range with the arm's reach (1 at default lengths)."""
-        self._target_scale = _reach(model) / _reach(_default_model(self.fullpath))
+        """Scale the target's disc and slide range with the arm's reach (1 at default lengths)
+        and with ``goal_radius``."""
+        self._target_scale = (_reach(model) / _reach(_default_model(self.fullpath))
+                              * self.goal_radius / self.GOAL_RADIUS)
         if self._target_scale != 1.0:
             for joint in ("target_x", "target_y"):
                 model.jnt_range[model.joint(joint).id] *= self._target_scale

@@ -60,12 +60,15 @@ class PendulumTask(MujocoEnv, utils.EzPickle):
         self.set_state(np.array([theta]), np.array([theta_dot]))
         return self._get_obs()
 
+    x_init, y_init = DEFAULT_X, DEFAULT_Y
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Reset; ``options`` may carry ``x_init`` and ``y_init`` as in ``Pendulum-v1``."""
+        """Reset; ``options`` may carry ``x_init`` and ``y_init`` as in ``Pendulum-v1`` (the
+        env's own bounds, its keywords, otherwise)."""
         options = options or {}
         self._reset_bounds = (
-            float(options.get("x_init", DEFAULT_X)),
-            float(options.get("y_init", DEFAULT_Y)),
+            float(options.get("x_init", self.x_init)),
+            float(options.get("y_init", self.y_init)),
         )
         return super().reset(seed=seed, options=options)
 
@@ -90,8 +93,9 @@ class PendulumXiEnv(XiEnv, PendulumTask):
     ``-(theta^2 + 0.1 theta_dot^2 + 0.001 u^2)``, theta normalised to [-pi, pi), before the step.
 
     ## Starting state
-    theta ~ U(-pi, pi), theta_dot ~ U(-1, 1); ``options={"x_init": ..., "y_init": ...}`` changes
-    the bounds, as in ``Pendulum-v1``.
+    theta ~ U(-x_init, x_init), theta_dot ~ U(-y_init, y_init): ``Pendulum-v1``'s bounds, pi and
+    1, unless the keywords ``x_init`` and ``y_init`` (rad, rad/s) set the env's own;
+    ``options={"x_init": ..., "y_init": ...}`` changes them for one reset, as in ``Pendulum-v1``.
 
     ## Episode end
     Never terminates; truncated after 200 steps (the ``TimeLimit`` added by ``gym.make``).
@@ -111,6 +115,17 @@ class PendulumXiEnv(XiEnv, PendulumTask):
     """
 
     env_id = "PendulumXi-v0"
+
+    def __init__(self, *args: Any, x_init: float = DEFAULT_X, y_init: float = DEFAULT_Y,
+                 **kwargs: Any) -> None:
+        for name, value in (("x_init", x_init), ("y_init", y_init)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value < float("inf"):
+                raise ValueError(f"{name} must be a finite number >= 0 (the half-width of the start "
+                                 f"{'angle, rad' if name == 'x_init' else 'speed, rad/s'}), got {value!r}")
+        self.x_init, self.y_init = float(x_init), float(y_init)
+        super().__init__(*args, **kwargs)
+        self._ezpickle_kwargs.update(x_init=self.x_init, y_init=self.y_init)
+
     physics = PhysicsSchema(
         params=("gravity", "mass", "length", "damping"),
         mass_bodies=("rod",),

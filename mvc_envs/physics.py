@@ -121,7 +121,8 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
             b.name for b in _mass_bodies(spec, schema) if b.geoms and not b.explicitinertial
         ),
         "damping": schema.damping_joints,
-        "friction": tuple(n for i in colliding_geoms(model) if (n := model.geom(i).name)),
+        "friction": tuple(n for i in colliding_geoms(model)
+                          if (n := model.geom(i).name) and n not in schema.unreachable_geoms),
         "length": tuple(schema.links),
         "actuator_strength": tuple(actuator_name(model, i) for i in range(model.nu)),
     }

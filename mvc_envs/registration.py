@@ -48,6 +48,13 @@ DMC_ENVS: dict[str, tuple[str, str]] = {
         ("HopperStand", "hopper", "stand"),
         ("WalkerStand", "walker", "stand"),
         ("WalkerRun", "walker", "run"),
+        ("PointMassEasy", "point_mass", "easy"),
+        ("BallInCupCatch", "ball_in_cup", "catch"),
+        ("FishUpright", "fish", "upright"),
+        ("FishSwim", "fish", "swim"),
+        ("HumanoidStand", "humanoid", "stand"),
+        ("HumanoidWalk", "humanoid", "walk"),
+        ("HumanoidRun", "humanoid", "run"),
     ]
 }
 ENVS.update(DMC_ENVS)

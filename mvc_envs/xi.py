@@ -88,6 +88,9 @@ class PhysicsSchema:
     """Bodies whose mass never acts on the task (a target moved only by ``reset``): not offered."""
     length_bodies: tuple[str, ...] = ()
     """Link bodies the scalar ``length`` sets (default: every link)."""
+    unreachable_geoms: tuple[str, ...] = ()
+    """Geoms that could collide but that nothing can reach (ball_in_cup's ground, below the
+    ball's reach): ``friction`` and ``solref`` do not offer them, as they would never act."""
     lift: tuple[str, str] | None = None
     """``(root body, reference)``: after a length edit the root body is raised or lowered so the
     reference (a site name, or ``""`` for the lowest point of the root's geoms) stays at its default

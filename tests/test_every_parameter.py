@@ -186,4 +186,7 @@ def test_refused_parameters():
         "dmc/CartpoleSwingupSparseXi-v0": {"friction", "density", "solref"},
         "dmc/ReacherEasyXi-v0": {"gravity", "friction", "solref"},
         "dmc/ReacherHardXi-v0": {"gravity", "friction", "solref"},
+        "dmc/PointMassEasyXi-v0": {"gravity", "friction", "density", "solref"},
+        "dmc/FishUprightXi-v0": {"gravity", "friction", "density", "solref"},
+        "dmc/FishSwimXi-v0": {"gravity", "friction", "density", "solref"},
     }

@@ -84,3 +84,38 @@ tasks:
     targets:
       hard: {gravity: -15.0}
       harder: {gravity: -20.0, damping: {right_hip: 0.2, right_knee: 0.2, right_ankle: 0.2}}
+  dmc/PointMassEasyXi-v0:
+    source: {}
+    targets:
+      hard: {mass: 0.6}
+      harder: {mass: 0.6, damping: 2.0}
+  dmc/BallInCupCatchXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, mass: {ball: 0.13089969389957473}}
+  dmc/FishUprightXi-v0:
+    source: {}
+    targets:
+      hard: {medium_density: 2500.0}
+      harder: {medium_density: 1250.0}
+  dmc/FishSwimXi-v0:
+    source: {}
+    targets:
+      hard: {medium_density: 2500.0}
+      harder: {medium_density: 1250.0}
+  dmc/HumanoidStandXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {right_hip_x: 10.0, right_hip_z: 10.0, right_hip_y: 10.0, right_knee: 0.4, right_ankle_y: 0.4, right_ankle_x: 0.4}}
+  dmc/HumanoidWalkXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {right_hip_x: 10.0, right_hip_z: 10.0, right_hip_y: 10.0, right_knee: 0.4, right_ankle_y: 0.4, right_ankle_x: 0.4}}
+  dmc/HumanoidRunXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {right_hip_x: 10.0, right_hip_z: 10.0, right_hip_y: 10.0, right_knee: 0.4, right_ankle_y: 0.4, right_ankle_x: 0.4}}

@@ -5,8 +5,9 @@
 # SwimmerXi-v0 (planar in a horizontal plane, no contacts), PusherXi-v0 (its default gravity is
 # 0, which 0.5x and 2x leave at 0; friction is refused: frictionless contacts), and the
 # dm_control reacher's dmc/ReacherEasyXi-v0 and
-# dmc/ReacherHardXi-v0 (horizontal plane, contacts off). The dm_control pendulum, cart-pole and
-# acrobot have contacts off: gravity only. Each target is registered as an id, like table2's:
+# dmc/ReacherHardXi-v0 (horizontal plane, contacts off), dmc/PointMassEasyXi-v0 (horizontal
+# slides, contacts off) and the fish (gravity and all constraints off). The dm_control pendulum,
+# cart-pole and acrobot have contacts off: gravity only. Each target is registered as an id, like table2's:
 # HopperXi-GravityHalf-v0, HopperXi-FrictionDouble-v0, dmc/CheetahRunXi-GravityHalf-v0, ...
 name: shift
 description: Gravity and friction at 0.5x and 2x their defaults, for every env where they act.
@@ -145,3 +146,31 @@ tasks:
       gravity_double: {gravity: -19.62}
       friction_half: {friction: 0.35}
       friction_double: {friction: 1.4}
+  dmc/BallInCupCatchXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
+  dmc/HumanoidStandXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {floor: 0.5, torso: 0.35, upper_waist: 0.35, head: 0.35, lower_waist: 0.35, butt: 0.35, right_thigh: 0.35, right_shin: 0.35, right_right_foot: 0.35, left_right_foot: 0.35, left_thigh: 0.35, left_shin: 0.35, left_left_foot: 0.35, right_left_foot: 0.35, right_upper_arm: 0.35, right_lower_arm: 0.35, right_hand: 0.35, left_upper_arm: 0.35, left_lower_arm: 0.35, left_hand: 0.35}}
+      friction_double: {friction: {floor: 2.0, torso: 1.4, upper_waist: 1.4, head: 1.4, lower_waist: 1.4, butt: 1.4, right_thigh: 1.4, right_shin: 1.4, right_right_foot: 1.4, left_right_foot: 1.4, left_thigh: 1.4, left_shin: 1.4, left_left_foot: 1.4, right_left_foot: 1.4, right_upper_arm: 1.4, right_lower_arm: 1.4, right_hand: 1.4, left_upper_arm: 1.4, left_lower_arm: 1.4, left_hand: 1.4}}
+  dmc/HumanoidWalkXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {floor: 0.5, torso: 0.35, upper_waist: 0.35, head: 0.35, lower_waist: 0.35, butt: 0.35, right_thigh: 0.35, right_shin: 0.35, right_right_foot: 0.35, left_right_foot: 0.35, left_thigh: 0.35, left_shin: 0.35, left_left_foot: 0.35, right_left_foot: 0.35, right_upper_arm: 0.35, right_lower_arm: 0.35, right_hand: 0.35, left_upper_arm: 0.35, left_lower_arm: 0.35, left_hand: 0.35}}
+      friction_double: {friction: {floor: 2.0, torso: 1.4, upper_waist: 1.4, head: 1.4, lower_waist: 1.4, butt: 1.4, right_thigh: 1.4, right_shin: 1.4, right_right_foot: 1.4, left_right_foot: 1.4, left_thigh: 1.4, left_shin: 1.4, left_left_foot: 1.4, right_left_foot: 1.4, right_upper_arm: 1.4, right_lower_arm: 1.4, right_hand: 1.4, left_upper_arm: 1.4, left_lower_arm: 1.4, left_hand: 1.4}}
+  dmc/HumanoidRunXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {floor: 0.5, torso: 0.35, upper_waist: 0.35, head: 0.35, lower_waist: 0.35, butt: 0.35, right_thigh: 0.35, right_shin: 0.35, right_right_foot: 0.35, left_right_foot: 0.35, left_thigh: 0.35, left_shin: 0.35, left_left_foot: 0.35, right_left_foot: 0.35, right_upper_arm: 0.35, right_lower_arm: 0.35, right_hand: 0.35, left_upper_arm: 0.35, left_lower_arm: 0.35, left_hand: 0.35}}
+      friction_double: {friction: {floor: 2.0, torso: 1.4, upper_waist: 1.4, head: 1.4, lower_waist: 1.4, butt: 1.4, right_thigh: 1.4, right_shin: 1.4, right_right_foot: 1.4, left_right_foot: 1.4, left_thigh: 1.4, left_shin: 1.4, left_left_foot: 1.4, right_left_foot: 1.4, right_upper_arm: 1.4, right_lower_arm: 1.4, right_hand: 1.4, left_upper_arm: 1.4, left_lower_arm: 1.4, left_hand: 1.4}}
