@@ -46,7 +46,8 @@ def run(agent: str, env_id: str, steps: int, seed: int, challenge: str | None, e
     env = make(env_id, challenge)
     returns = evaluate_policy(policy_of(model, seed), evaluation_envs(env, episodes), episodes, seed, costs)
     violations = sum(c["violations"] for c in costs) / sum(c["steps"] for c in costs)
-    return {"agent": agent, "preset": preset, "env": env_id, "steps": steps, "seed": seed, "challenge": challenge,
+    return {"agent": agent, "preset": preset, "env": env_id, "steps": steps, "seed": seed,
+            "challenge": challenge,
             "returns": returns, "mean": float(np.mean(returns)), "violation_rate": violations,
             "wall_s": round(time.perf_counter() - start, 1)}
 
