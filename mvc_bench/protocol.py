@@ -59,6 +59,14 @@ class ProtocolConfig:
     trains and evaluates on; with ``safety_spec`` enabled, each evaluation records its
     ``violation_rate`` (the share of steps that violate a constraint)."""
 
+    def record(self) -> dict[str, Any]:
+        """The settings as a run records them (``challenge`` only where one is given, so that
+        benches without one keep the records they had)."""
+        out = asdict(self)
+        if out["challenge"] is None:
+            del out["challenge"]
+        return out
+
     def __post_init__(self) -> None:
         if self.challenge is not None:
             from mvc_envs.challenges import SPEC_KEYWORDS
@@ -452,7 +460,7 @@ def execute_run(run: RunSpec, directory: Path, backend: str = "local",
             "agent": run.agent.to_record(),
             "seed": run.seed,
             "seeds": list(run.seeds),
-            "protocol": asdict(run.config),
+            "protocol": run.config.record(),
             "source_from": None if run.source_from is None else str(run.source_from),
             "source_score": phases[SOURCE]["final_return"],
             "phases": {name: {k: v for k, v in m.items() if k not in ("schema_version", "agent",
@@ -692,7 +700,7 @@ def run_bench(runs: list[RunSpec], out: Path, backend: str = "local",
     out = Path(out)
     if runs:
         _check_source_checkpoints(runs)
-        store.check_bench_settings(out, asdict(runs[0].config))
+        store.check_bench_settings(out, runs[0].config.record())
         import_source_checkpoints(runs, out)
     if backend == "local":
         outcomes = []

@@ -316,7 +316,8 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
             f"{kind}_{what}": _Faults(noise[kind][f"{what}_prob"], noise[kind][f"{what}_steps"])
             for kind in ("dropped", "stuck") if kind in noise for what in ("observations", "actions")
         }
-        self._held_obs = self._held_action = self._repeated = None
+        self._held: dict[str, np.ndarray] = {}
+        self._repeated = None
         self._repeat_counter = 0
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -334,15 +335,18 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
         obs = np.array(obs, copy=True)
         if "gaussian" in noise:
             obs = rng.normal(obs, noise["gaussian"]["observations"]).astype(obs.dtype)
-        if "dropped" in noise:
-            obs[self._faults["dropped_observations"].active(obs.shape, rng)] = 0
-        if "stuck" in noise:
-            if self._held_obs is None:
-                self._held_obs = obs.copy()
-            on = self._faults["stuck_observations"].active(obs.shape, rng)
-            obs[on] = self._held_obs[on]
-            self._held_obs = obs.copy()
-        return obs
+        return self._faulted(obs, "observations")
+
+    def _faulted(self, values: np.ndarray, what: str) -> np.ndarray:
+        """RWRL's dropped, then stuck, components of ``what`` (observations or actions)."""
+        if "dropped" in self.noise:
+            values[self._faults[f"dropped_{what}"].active(values.shape, self._rng)] = 0
+        if "stuck" in self.noise:
+            held = self._held.setdefault(what, values.copy())
+            on = self._faults[f"stuck_{what}"].active(values.shape, self._rng)
+            values[on] = held[on]
+            self._held[what] = values.copy()
+        return values
 
     def _action(self, action: Any) -> np.ndarray:
         noise, rng = self.noise, self._rng
@@ -350,14 +354,7 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
         if "gaussian" in noise:
             action = np.clip(rng.normal(action, noise["gaussian"]["actions"]), self._low,
                              self._high).astype(action.dtype)
-        if "dropped" in noise:
-            action[self._faults["dropped_actions"].active(action.shape, rng)] = 0
-        if "stuck" in noise:
-            if self._held_action is None:
-                self._held_action = action.copy()
-            on = self._faults["stuck_actions"].active(action.shape, rng)
-            action[on] = self._held_action[on]
-            self._held_action = action.copy()
+        action = self._faulted(action, "actions")
         if "repetition" in noise:
             if self._repeated is None:
                 self._repeated = action.copy()
