@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from mvc_bench.store import SOURCE
+
 PANEL_INCHES = (4.5, 3.5)
 DPI = 100
 """Each panel is 450 x 350 pixels; a figure of n phases is (450 n) x 350."""
@@ -57,7 +59,12 @@ def plot_env(records: list[dict[str, Any]], path: Path) -> Path:
             color = f"C{index}"
             ax.plot(steps, mean, color=color, label=f"{agent} (n={n})")
             ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
-        ax.set_title(phase)
+            if phase != SOURCE:
+                # The level before the change: recovery is measured to it, regret is the mean gap.
+                level = np.mean([r["source_score"] for r in records if r["agent"]["spec"] == agent
+                                 and phase in r["phases"] and "source_score" in r])
+                ax.axhline(level, color=color, linestyle="--", linewidth=1)
+        ax.set_title(phase if phase == SOURCE else f"{phase} (dashed: source score)")
         ax.set_xlabel("env steps")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("return (deterministic evaluation)")
