@@ -334,19 +334,21 @@ def test_a_bench_with_the_challenge_and_safety_records_and_reports_violation_rat
 
     out = tmp_path / "bench"
     result = CliRunner().invoke(app, [
-        "bench", "--agent", "sb3:TD3", "--env", "InvertedPendulumXi-v0", "--variant", "hard",
+        "bench", "--agent", "tiny_agents:make_tiny_agent", "--env", "InvertedPendulumXi-v0",
+        "--variant", "hard",
         "--seeds", "2", "--source-steps", "100", "--target-steps", "50", "--eval-every", "50",
         "--eval-episodes", "2", "--challenge", "medium", "--safety", "--out", str(out)],
         env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
-    run = out / "InvertedPendulumXi-v0" / "sb3-TD3" / "seed_1"
+    run = out / "InvertedPendulumXi-v0" / "tiny_agents-make_tiny_agent" / "seed_1"
     record = store.read_json(run / "results.json")
     challenge = {"combined_challenge": "medium", "safety_spec": {"enable": True}}
     assert record["protocol"]["challenge"] == challenge
     last = record["phases"]["source"]["curve"][-1]
     # The rate is the evaluation's own: the checkpoint on a fresh challenged env, by the protocol.
     env = gym.make("InvertedPendulumXi-v0", **challenge)
-    agent = load_agent(parse_agent_spec("sb3:TD3"), str(run / "source" / "model"), env, 1)
+    spec = parse_agent_spec("tiny_agents:make_tiny_agent")
+    agent = load_agent(spec, str(run / "source" / "model"), env, 1)
     costs = []
     returns = evaluate_policy(policy_of(agent, 1), evaluation_envs(env, 2), 2, 1, costs)
     assert returns == last["returns"]
@@ -355,8 +357,8 @@ def test_a_bench_with_the_challenge_and_safety_records_and_reports_violation_rat
                                 env={"COLUMNS": "200"})
     assert report.exit_code == 0, report.output
     text = (tmp_path / "r.md").read_text()
-    rates = [store.read_json(out / "InvertedPendulumXi-v0" / "sb3-TD3" / f"seed_{s}" / "results.json")
+    rates = [store.read_json(run.parent / f"seed_{s}" / "results.json")
              ["phases"]["source"]["curve"][-1]["violation_rate"] for s in (0, 1)]
     section = text.split("InvertedPendulumXi-v0, source: safety constraints violated")[1]
-    row = section.split("| sb3:TD3 | 2 | ")[1]
+    row = section.split("| tiny_agents:make_tiny_agent | 2 | ")[1]
     assert row.startswith(f"{np.mean(rates):.3f} [")
