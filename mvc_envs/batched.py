@@ -49,6 +49,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from mujoco import batch as mjbatch
 
+from mvc_envs.challenges import SafetyXi, challenges_of
 from mvc_envs.physics import UNSTABLE_WARNINGS, unstable_message
 from mvc_envs.registration import BatchedEntry
 from mvc_envs.tasks import Fields, PerEnv, Task, task_of
@@ -164,12 +165,10 @@ class BatchedXiEnv(VectorEnv):
             raise ValueError(f"render_envs must be sub-env indices in [0, {num_envs}), got {render_envs}")
         from mvc_envs.challenges import SPEC_KEYWORDS
 
-        given = {k for xi in [kwargs, *xis] if isinstance(xi, Mapping) for k in xi}
-        asked = sorted(given & set(SPEC_KEYWORDS))
-        if asked:
-            raise ValueError(f"the batched env of {env_id} does not take the Real-World RL challenges "
-                             f"({', '.join(asked)}): they act in Python on each env step; use "
-                             f"gym.make_vec({env_id!r}, vectorization_mode='sync', ...) for them")
+        per_env = sorted({k for xi in xis if isinstance(xi, Mapping) for k in xi} & set(SPEC_KEYWORDS))
+        if per_env:
+            raise ValueError(f"the Real-World RL challenges ({', '.join(per_env)}) apply to every "
+                             f"sub-env alike: give them as keywords of the batched env, not in xis")
         self.env_id, self.num_envs, self.render_envs = env_id, num_envs, render_envs
         spec = gym.spec(env_id)
         self.envs: list[gym.Env] = []
@@ -195,7 +194,7 @@ class BatchedXiEnv(VectorEnv):
         self.metadata = {**first.metadata, "autoreset_mode": self.autoreset_mode}
         self.render_mode = first.render_mode
         self.spec = None
-        self.single_observation_space = first.observation_space
+        self.single_observation_space = self.envs[0].observation_space  # a challenge may add dims
         self.single_action_space = first.action_space
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
@@ -204,7 +203,13 @@ class BatchedXiEnv(VectorEnv):
         self.num_threads = num_threads
 
         models = [e.unwrapped.model for e in self.envs]
-        dynamic = {key.partition(".")[0] for key in [*(randomize or {}), *(schedules or {})]}
+        # The RWRL challenges of each sub-env (outermost first), which step() applies as the
+        # sub-env's stack does; a perturb_spec inside the stack is a schedule like the others.
+        self._challenges = [challenges_of(e) for e in self.envs]
+        self._safety_data = mujoco.MjData(models[0]) if any(
+            isinstance(c, SafetyXi) for c in self._challenges[0]) else None
+        inner = {k for e in self.envs for k in (scheduled_values(e) or {})}
+        dynamic = {key.partition(".")[0] for key in [*(randomize or {}), *(schedules or {}), *inner]}
         requests = [repr(sorted(e.unwrapped._xi_checked.items())) for e in self.envs]
         self.physics_mode, fields = _choose_mode(models, requests, dynamic)
         self._fields = sorted(fields)
@@ -234,7 +239,7 @@ class BatchedXiEnv(VectorEnv):
         self._state = np.zeros(mujoco.mj_stateSize(models[0], _INTEGRATION))
         self._unstable_rows = [int(w) for w in UNSTABLE_WARNINGS]
         self._warned: set[int] = set()
-        self._scheduled = any(isinstance(e, ScheduledXi) for e in self.envs)
+        self._scheduled = any(scheduled_values(e) is not None for e in self.envs)
         self._ticking = bool(schedules) and every_steps is not None
         self._xi_info: dict[str, np.ndarray] = {}
         self._elapsed = np.zeros(num_envs, dtype=np.int64)
@@ -337,6 +342,14 @@ class BatchedXiEnv(VectorEnv):
         all_step = bool(stepping.all())
         ids = None if all_step else np.flatnonzero(stepping)
         task, f, batch = self._task, self._f, self._batch
+        challenged = [i for i in np.flatnonzero(stepping).tolist() if self._challenges[i]]
+        if challenged:  # each sub-env's challenges turn its action into the one it acts on
+            actions = actions.copy()
+            for i in challenged:
+                action = actions[i]
+                for layer in self._challenges[i]:
+                    action = layer.act(action)
+                actions[i] = action
         controls = task.controls(actions)
         if all_step:
             f.ctrl[:] = controls
@@ -354,8 +367,22 @@ class BatchedXiEnv(VectorEnv):
         if self._contact_forces:
             self._post_constraint(np.flatnonzero(stepping & ~failed).tolist())
         out = task.step(f, before, actions, self._per)
-        obs = np.asarray(out.obs, dtype=self.single_observation_space.dtype).copy()
         rewards = np.array(out.reward, dtype=np.float64)
+        if self._challenges[0]:
+            obs = np.zeros(self.observation_space.shape, dtype=self.single_observation_space.dtype)
+            added: dict[int, dict[str, Any]] = {}
+            for i in challenged:
+                state = None
+                if self._safety_data is not None:
+                    data = batch.get_data(i, self._safety_data)
+                    state = (data.qpos, data.qvel)
+                row, reward, info = np.asarray(out.obs[i]), float(rewards[i]), {}
+                for layer in reversed(self._challenges[i]):
+                    row, reward, info = layer.observe(row, reward, info, state)
+                obs[i], rewards[i], added[i] = row, reward, info
+        else:
+            obs = np.asarray(out.obs, dtype=self.single_observation_space.dtype).copy()
+            added = {}
         terminated = (np.zeros(n, dtype=bool) if out.terminated is None
                       else np.array(out.terminated, dtype=bool))
         self._elapsed[stepping] += 1
@@ -367,6 +394,8 @@ class BatchedXiEnv(VectorEnv):
         infos: dict[str, Any] = {}
         if stepping.any():
             infos = self._step_infos(out.info, stepping)
+            for i, info in added.items():
+                infos = self._add_info(infos, info, i)
         if unstable.any():  # as each single env reports it (XiEnv.step)
             truncated |= unstable
             infos["physics_unstable"], infos["_physics_unstable"] = unstable.copy(), unstable.copy()

@@ -10,12 +10,14 @@ RWRL's key names and meanings (``realworldrl_suite/environments/realworld_env.py
              safety_spec={"enable": True})
     gym.make("InvertedPendulumXi-v0", combined_challenge="medium")
 
-Each challenge is a small wrapper (``DelayXi``, ``NoiseXi``, ``SafetyXi``, ``DimensionalityXi``;
+Each challenge is a small wrapper (a ``Challenge``: ``DelayXi``, ``NoiseXi``, ``SafetyXi``, ``DimensionalityXi``;
 ``perturb_spec`` is a ``ScheduledXi``), stacked by ``wrap`` in RWRL's order: the safety variables
 are read from the physics, observations get their noise, then their delay, then the dummy
 dimensions; an action is delayed first, then noised. The keywords stay in ``env.spec.kwargs``, so
 ``gym.make(env.spec)`` rebuilds the same stack. A spec that is absent or not enabled adds no
-wrapper: the env is then the env without the challenge, bit for bit.
+wrapper: the env is then the env without the challenge, bit for bit. The batched env
+(``gym.make_vec(id, num_envs=N, delay_spec=...)``) applies each sub-env's stack through the
+wrappers' ``act`` and ``observe`` hooks, as their own ``step`` does.
 
 Randomness: every challenge draws from a generator of its own, ``default_rng([seed,
 CHALLENGE_STREAM, k])`` at ``reset(seed)`` (k: 0 for noise, 1 for the dummy dimensions), so the
@@ -201,7 +203,35 @@ def resolve_specs(env: gym.Env, specs: Mapping[str, Any]) -> dict[str, Any]:
 # --- the wrappers -----------------------------------------------------------------------------
 
 
-class _Seeded(gym.Wrapper):
+class Challenge(gym.Wrapper):
+    """A challenge's step as two hooks, which the batched env (``mvc_envs.batched``) calls for
+    each sub-env as ``step`` does here: ``act`` maps the action given to the action passed on,
+    ``observe`` maps what the env returned (observation, reward, info) to what is returned."""
+
+    def act(self, action: Any) -> Any:
+        return action
+
+    def observe(self, obs: np.ndarray, reward: float, info: dict[str, Any],
+                state: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, float, dict]:
+        return obs, reward, info
+
+    def step(self, action: Any):
+        obs, reward, terminated, truncated, info = self.env.step(self.act(action))
+        obs, reward, info = self.observe(obs, reward, info)
+        return obs, reward, terminated, truncated, info
+
+
+def challenges_of(env: gym.Env) -> list[Challenge]:
+    """The challenge wrappers of ``env``'s stack, outermost first."""
+    out = []
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, Challenge):
+            out.append(env)
+        env = env.env
+    return out
+
+
+class _Seeded(Challenge):
     """A wrapper with its own generator, reseeded from the reset seed (``[seed, STREAM, k]``)."""
 
     stream = 0
@@ -225,7 +255,7 @@ def _delayed(buffer: list, length: int, item: Any) -> Any:
     return buffer.pop(0)
 
 
-class DelayXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
+class DelayXi(Challenge, gym.utils.RecordConstructorArgs):
     """RWRL's delays: the env acts on the action given ``actions`` steps ago, and returns the
     observation and reward of ``observations`` and ``rewards`` steps ago.
 
@@ -253,11 +283,11 @@ class DelayXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         obs, info = self.env.reset(seed=seed, options=options)
         return self._pass("observations", obs), info
 
-    def step(self, action: Any):
-        obs, reward, terminated, truncated, info = self.env.step(
-            self._pass("actions", np.array(action, copy=True)))
-        return (self._pass("observations", obs), self._pass("rewards", reward), terminated,
-                truncated, info)
+    def act(self, action: Any) -> Any:
+        return self._pass("actions", np.array(action, copy=True))
+
+    def observe(self, obs, reward, info, state=None):
+        return self._pass("observations", obs), self._pass("rewards", reward), info
 
 
 class _Faults:
@@ -326,9 +356,11 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
         obs, info = self.env.reset(seed=seed, options=options)
         return self._observation(obs), info
 
-    def step(self, action: Any):
-        obs, reward, terminated, truncated, info = self.env.step(self._action(action))
-        return self._observation(obs), reward, terminated, truncated, info
+    def act(self, action: Any) -> Any:
+        return self._action(action)
+
+    def observe(self, obs, reward, info, state=None):
+        return self._observation(obs), reward, info
 
     def _observation(self, obs: np.ndarray) -> np.ndarray:
         noise, rng = self.noise, self._rng
@@ -393,9 +425,8 @@ class DimensionalityXi(_Seeded, gym.utils.RecordConstructorArgs):
         obs, info = self.env.reset(seed=seed, options=options)
         return self._add(obs), info
 
-    def step(self, action: Any):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        return self._add(obs), reward, terminated, truncated, info
+    def observe(self, obs, reward, info, state=None):
+        return self._add(obs), reward, info
 
 
 # --- safety -----------------------------------------------------------------------------------
@@ -441,7 +472,7 @@ def _torso(model: Any) -> int | None:
     return None
 
 
-class SafetyXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
+class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
     """Safety constraints in RWRL's spirit, on every Xi env, read from the physics after each step.
 
     ``info["constraints"]`` maps each constraint's name to True where it is satisfied (RWRL's
@@ -475,7 +506,7 @@ class SafetyXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         spec = check_safety_spec({"enable": True, "safety_coeff": safety_coeff, "penalty": penalty,
                                   "observations": observations, "constraints": constraints,
                                   "limits": limits})
-        self.coeff, self.penalty, self.observe = spec["safety_coeff"], spec["penalty"], observations
+        self.coeff, self.penalty, self.observed = spec["safety_coeff"], spec["penalty"], observations
         model, _ = mujoco_state(env)
         self.limits = self._limits(env, model)
         self.names = [n for n in ("joint_angle", "joint_velocity", UPRIGHT, "action_roc") if n in self.limits]
@@ -498,6 +529,8 @@ class SafetyXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
                 np.concatenate([space.low, np.zeros(n)]).astype(space.dtype),
                 np.concatenate([space.high, np.ones(n)]).astype(space.dtype), dtype=space.dtype)
         self._last: np.ndarray | None = None
+        self._applied = np.zeros(env.action_space.shape)
+        self._scratch: _Scratch | None = None
 
     def _limits(self, env: gym.Env, model: Any) -> dict[str, Any]:
         coeff, root = self.coeff, _root_dofs(model)
@@ -517,26 +550,33 @@ class SafetyXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         out["action_roc"] = coeff * ACTION_ROC * (np.asarray(space.high) - np.asarray(space.low))
         return out
 
-    def satisfied(self, action: np.ndarray) -> dict[str, bool]:
-        """Each constraint's state after the step that took ``action``."""
-        _, data = mujoco_state(self.env)
+    def satisfied(self, action: np.ndarray, state: tuple[np.ndarray, np.ndarray] | None = None
+                  ) -> dict[str, bool]:
+        """Each constraint's state after the step that took ``action``, in the env's state
+        ``(qpos, qvel)`` (by default its ``MjData``'s). The torso's tilt is computed from
+        ``qpos`` on a scratch ``MjData``: the env's own holds the kinematics of the last
+        sub-step's start, and the tasks read them (v5's Reacher, for one), so they stay."""
+        model, data = mujoco_state(self.env)
+        qpos, qvel = state if state is not None else (data.qpos, data.qvel)
         out = {}
         for name in self.names:
             limit = self.limits[name]
             if name == "joint_angle":
-                q = data.qpos[self._angle_qpos]
+                q = qpos[self._angle_qpos]
                 ok = bool(np.all((q >= limit[0]) & (q <= limit[1])))
             elif name == "joint_velocity":
-                ok = bool(np.max(np.abs(data.qvel[self._speed_dofs])) < limit)
+                ok = bool(np.max(np.abs(qvel[self._speed_dofs])) < limit)
             elif name == UPRIGHT:
-                ok = bool(data.xmat[self._torso][8] > limit)
+                if self._scratch is None or self._scratch.model is not model:
+                    self._scratch = _Scratch(model)
+                ok = bool(self._scratch.z_up(qpos, self._torso) > limit)
             else:
                 ok = self._last is None or bool(np.all(np.abs(action - self._last) < limit))
             out[name] = ok
         return out
 
     def _observe(self, obs: np.ndarray, constraints: dict[str, bool]) -> np.ndarray:
-        if not self.observe:
+        if not self.observed:
             return obs
         return np.concatenate([obs, np.array([float(constraints[n]) for n in self.names], obs.dtype)])
 
@@ -545,16 +585,33 @@ class SafetyXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         obs, info = self.env.reset(seed=seed, options=options)
         return self._observe(obs, dict.fromkeys(self.names, True)), info
 
-    def step(self, action: Any):
-        obs, reward, terminated, truncated, info = self.env.step(action)
-        action = np.array(action, dtype=float)
-        constraints = self.satisfied(action)
-        self._last = action
+    def act(self, action: Any) -> Any:
+        self._applied = np.array(action, dtype=float)
+        return action
+
+    def observe(self, obs, reward, info, state=None):
+        constraints = self.satisfied(self._applied, state)
+        self._last = self._applied
         cost = float(sum(not ok for ok in constraints.values()))
         if self.penalty:
             reward = reward - self.penalty * cost
         info = {**info, "constraints": constraints, "cost": cost}
-        return self._observe(obs, constraints), reward, terminated, truncated, info
+        return self._observe(obs, constraints), reward, info
+
+
+class _Scratch:
+    """An ``MjData`` for the kinematics of a given ``qpos``, apart from the env's own."""
+
+    def __init__(self, model: Any) -> None:
+        import mujoco
+
+        self.model, self.data, self._kinematics = model, mujoco.MjData(model), mujoco.mj_kinematics
+
+    def z_up(self, qpos: np.ndarray, body: int) -> float:
+        """The vertical component of ``body``'s z-axis at ``qpos``."""
+        self.data.qpos[:] = qpos
+        self._kinematics(self.model, self.data)
+        return float(self.data.xmat[body][8])
 
 
 def _id(env: gym.Env) -> str:

@@ -316,12 +316,38 @@ def test_a_dm_control_id_takes_the_challenges():
     assert set(mine[3][2]["constraints"]) == {"joint_angle", "joint_velocity", "upright", "action_roc"}
 
 
-def test_the_batched_env_refuses_the_challenges_and_names_the_sync_mode():
-    with pytest.raises(ValueError, match="does not take the Real-World RL challenges \\(delay_spec\\).*"
-                                         "vectorization_mode='sync'"):
-        gym.make_vec(ID, num_envs=2, delay_spec={"enable": True, "actions": 1})
-    vec = gym.make_vec(ID, num_envs=2, vectorization_mode="sync", delay_spec={"enable": True, "actions": 1})
-    assert vec.reset(seed=0)[0].shape == (2, 17)
+@pytest.mark.parametrize("env_id", ["HopperXi-v0", "HalfCheetahXi-v0"])
+def test_the_batched_env_applies_the_challenges_per_sub_env_as_sync_does(env_id):
+    from gymnasium.vector import SyncVectorEnv
+
+    from mvc_envs.batched import BatchedXiEnv
+
+    kw = {"combined_challenge": "medium", "safety_spec": {"enable": True}, "max_episode_steps": 60}
+    vec = BatchedXiEnv(env_id, 3, num_threads=1, **kw)
+    sync = SyncVectorEnv([lambda: gym.make(env_id, **kw)] * 3)
+    assert vec.single_observation_space == sync.single_observation_space
+    obs, info = vec.reset(seed=4)
+    ref, ref_info = sync.reset(seed=4)
+    np.testing.assert_array_equal(obs, ref)
+    np.testing.assert_array_equal(info["xi"]["mass"], ref_info["xi"]["mass"])
+    assert len(set(info["xi"]["mass"])) == 3  # each sub-env drew its own perturbed mass
+    rng, ended, costs = np.random.default_rng(0), 0, 0.0
+    space = sync.single_action_space
+    for t in range(200):
+        actions = rng.uniform(space.low, space.high, (3, *space.shape)).astype(space.dtype)
+        mine, theirs = vec.step(actions), sync.step(actions)
+        for name, a, b in zip(("obs", "reward", "terminated", "truncated"), mine, theirs, strict=False):
+            np.testing.assert_array_equal(a, b, err_msg=f"step {t}: {name}")
+        if "cost" in theirs[4]:
+            np.testing.assert_array_equal(mine[4]["cost"], theirs[4]["cost"])
+            np.testing.assert_array_equal(mine[4]["_cost"], theirs[4]["_cost"])
+            for name, values in theirs[4]["constraints"].items():
+                np.testing.assert_array_equal(mine[4]["constraints"][name], values)
+            costs += float(theirs[4]["cost"].sum())
+        ended += int(theirs[2].sum() + theirs[3].sum())
+    assert ended >= 6 and costs > 0
+    with pytest.raises(ValueError, match="apply to every sub-env alike"):
+        BatchedXiEnv(env_id, 2, xis=[{}, {"delay_spec": {"enable": True, "actions": 1}}])
 
 
 def test_a_bench_with_the_challenge_and_safety_records_and_reports_violation_rates(tmp_path):
