@@ -10,7 +10,8 @@ RWRL's key names and meanings (``realworldrl_suite/environments/realworld_env.py
              safety_spec={"enable": True})
     gym.make("InvertedPendulumXi-v0", combined_challenge="medium")
 
-Each challenge is a small wrapper (a ``Challenge``: ``DelayXi``, ``NoiseXi``, ``SafetyXi``, ``DimensionalityXi``;
+Each challenge is a small wrapper (a ``Challenge``: ``DelayXi``, ``NoiseXi``, ``SafetyXi``,
+``DimensionalityXi``;
 ``perturb_spec`` is a ``ScheduledXi``), stacked by ``wrap`` in RWRL's order: the safety variables
 are read from the physics, observations get their noise, then their delay, then the dummy
 dimensions; an action is delayed first, then noised. The keywords stay in ``env.spec.kwargs``, so
