@@ -553,6 +553,38 @@ class BallInCupXiEnv(DmcXiEnv):
     )
 
 
+class FingerXiEnv(DmcXiEnv):
+    """The dm_control finger with settable physics.
+
+    A two-link planar finger (``proximal``, ``distal``) that turns a free ``spinner`` on a hinge.
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys     |
+    |------------|------------------------------------------|---------|------------------|
+    | `mass`     | total mass of the finger and spinner, kg | 3.98    | proximal, distal, spinner |
+    | `damping`  | damping of the three hinges, N*m*s/rad   | proximal 2.5, distal 2.5, hinge 0.5 | proximal, distal, hinge |
+    | `density`  | density of every geom, kg/m^3            | 1000    | the three bodies |
+    | `friction` | sliding friction of the fingertip and the spinner's caps | 1 | fingertip, cap1, cap2 |
+
+    ``gravity`` is refused (``ValueError``): the model disables it. The spinner's hinge is among
+    the damped joints: its damping is what the finger works against. Only the fingertip and the
+    spinner's two caps ever touch (30 starts x 300 random steps: 269 contacts, all fingertip-cap),
+    so ``friction`` and ``solref`` offer those three: the ground, the proximal link and the
+    decorations lie out of reach.
+    ``dmc`` suite: Hard doubles the spinner's mass; Harder also doubles the damping of its hinge.
+    """
+
+    physics = PhysicsSchema(
+        params=("mass", "damping", "density", "friction"),
+        refused={"gravity": NO_GRAVITY},
+        mass_bodies=("proximal", "distal", "spinner"),
+        damping_joints=("proximal", "distal", "hinge"),
+        unreachable_geoms=("ground", "proximal_decoration", "proximal", "spinner_decoration"),
+        scalar_doc={"mass": "total mass of the finger and the spinner",
+                    "damping": "damping of the three hinges (proximal, distal, hinge)",
+                    "friction": "sliding friction of the fingertip and the spinner's caps"},
+    )
+
+
 class FishXiEnv(DmcXiEnv):
     """The dm_control fish with settable physics.
 
@@ -663,12 +695,19 @@ WalkerRunXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerRunXi-v0", SuiteTask(
     "walker", "run", "PlanarWalker", time_limit=25, task_arguments={"move_speed": 8},
     control_timestep=0.025))
 # More BENCHMARKING tasks, of domains whose models are MJCF files of the suite (swimmer,
-# manipulator and quadruped build theirs in Python; the finger's friction changed no rollout of
-# random actions in 400 steps, which the every-parameter test requires: neither is here yet).
+# manipulator and quadruped build theirs in Python, and are not here yet).
 PointMassEasyXiEnv = _task_env(PointMassXiEnv, "dmc/PointMassEasyXi-v0", SuiteTask(
     "point_mass", "easy", "PointMass", time_limit=20, task_arguments={"randomize_gains": False}))
 BallInCupCatchXiEnv = _task_env(BallInCupXiEnv, "dmc/BallInCupCatchXi-v0", SuiteTask(
     "ball_in_cup", "catch", "BallInCup", time_limit=20, control_timestep=0.02))
+FingerSpinXiEnv = _task_env(FingerXiEnv, "dmc/FingerSpinXi-v0", SuiteTask(
+    "finger", "spin", "Spin", time_limit=20, control_timestep=0.02))
+FingerTurnEasyXiEnv = _task_env(FingerXiEnv, "dmc/FingerTurnEasyXi-v0", SuiteTask(
+    "finger", "turn_easy", "Turn", time_limit=20, task_arguments={"target_radius": 0.07},
+    control_timestep=0.02))
+FingerTurnHardXiEnv = _task_env(FingerXiEnv, "dmc/FingerTurnHardXi-v0", SuiteTask(
+    "finger", "turn_hard", "Turn", time_limit=20, task_arguments={"target_radius": 0.03},
+    control_timestep=0.02))
 FishUprightXiEnv = _task_env(FishXiEnv, "dmc/FishUprightXi-v0", SuiteTask(
     "fish", "upright", "Upright", time_limit=40, control_timestep=0.04))
 FishSwimXiEnv = _task_env(FishXiEnv, "dmc/FishSwimXi-v0", SuiteTask(

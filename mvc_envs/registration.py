@@ -55,6 +55,9 @@ DMC_ENVS: dict[str, tuple[str, str]] = {
         ("HumanoidStand", "humanoid", "stand"),
         ("HumanoidWalk", "humanoid", "walk"),
         ("HumanoidRun", "humanoid", "run"),
+        ("FingerSpin", "finger", "spin"),
+        ("FingerTurnEasy", "finger", "turn_easy"),
+        ("FingerTurnHard", "finger", "turn_hard"),
     ]
 }
 ENVS.update(DMC_ENVS)

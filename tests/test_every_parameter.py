@@ -15,10 +15,15 @@ from mvc_envs.physics import colliding_geoms
 STEPS = 40
 
 
+START_SEEDS = {"dmc/FingerSpinXi-v0": 5}
+"""The finger touches the spinner from some starts only: from seed 3's, not within 400 random
+steps; from seed 5's, at step 6. Friction acts only through such a contact."""
+
+
 def rollout(env_id: str, **xi) -> tuple[np.ndarray, gym.Env]:
     """A seeded rollout's observations, and the env it ran on (its physics as made)."""
     env = gym.make(env_id, **xi)
-    obs, _ = env.reset(seed=3)
+    obs, _ = env.reset(seed=START_SEEDS.get(env_id, 3))
     rng = np.random.default_rng(0)
     out = [obs]
     for _ in range(STEPS):
@@ -187,6 +192,9 @@ def test_refused_parameters():
         "dmc/ReacherEasyXi-v0": {"gravity", "friction", "solref"},
         "dmc/ReacherHardXi-v0": {"gravity", "friction", "solref"},
         "dmc/PointMassEasyXi-v0": {"gravity", "friction", "density", "solref"},
+        "dmc/FingerSpinXi-v0": {"gravity"},
+        "dmc/FingerTurnEasyXi-v0": {"gravity"},
+        "dmc/FingerTurnHardXi-v0": {"gravity"},
         "dmc/FishUprightXi-v0": {"gravity", "friction", "density", "solref"},
         "dmc/FishSwimXi-v0": {"gravity", "friction", "density", "solref"},
     }

@@ -119,3 +119,18 @@ tasks:
     targets:
       hard: {gravity: -15.0}
       harder: {gravity: -20.0, damping: {right_hip_x: 10.0, right_hip_z: 10.0, right_hip_y: 10.0, right_knee: 0.4, right_ankle_y: 0.4, right_ankle_x: 0.4}}
+  dmc/FingerSpinXi-v0:
+    source: {}
+    targets:
+      hard: {mass: {spinner: 4.917639700419223}}
+      harder: {mass: {spinner: 4.917639700419223}, damping: {hinge: 1.0}}
+  dmc/FingerTurnEasyXi-v0:
+    source: {}
+    targets:
+      hard: {mass: {spinner: 4.917639700419223}}
+      harder: {mass: {spinner: 4.917639700419223}, damping: {hinge: 1.0}}
+  dmc/FingerTurnHardXi-v0:
+    source: {}
+    targets:
+      hard: {mass: {spinner: 4.917639700419223}}
+      harder: {mass: {spinner: 4.917639700419223}, damping: {hinge: 1.0}}

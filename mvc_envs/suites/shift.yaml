@@ -7,7 +7,7 @@
 # dm_control reacher's dmc/ReacherEasyXi-v0 and
 # dmc/ReacherHardXi-v0 (horizontal plane, contacts off), dmc/PointMassEasyXi-v0 (horizontal
 # slides, contacts off) and the fish (gravity and all constraints off). The dm_control pendulum,
-# cart-pole and acrobot have contacts off: gravity only. Each target is registered as an id, like table2's:
+# cart-pole and acrobot have contacts off: gravity only; the finger has gravity off: friction only. Each target is registered as an id, like table2's:
 # HopperXi-GravityHalf-v0, HopperXi-FrictionDouble-v0, dmc/CheetahRunXi-GravityHalf-v0, ...
 name: shift
 description: Gravity and friction at 0.5x and 2x their defaults, for every env where they act.
@@ -174,3 +174,18 @@ tasks:
       gravity_double: {gravity: -19.62}
       friction_half: {friction: {floor: 0.5, torso: 0.35, upper_waist: 0.35, head: 0.35, lower_waist: 0.35, butt: 0.35, right_thigh: 0.35, right_shin: 0.35, right_right_foot: 0.35, left_right_foot: 0.35, left_thigh: 0.35, left_shin: 0.35, left_left_foot: 0.35, right_left_foot: 0.35, right_upper_arm: 0.35, right_lower_arm: 0.35, right_hand: 0.35, left_upper_arm: 0.35, left_lower_arm: 0.35, left_hand: 0.35}}
       friction_double: {friction: {floor: 2.0, torso: 1.4, upper_waist: 1.4, head: 1.4, lower_waist: 1.4, butt: 1.4, right_thigh: 1.4, right_shin: 1.4, right_right_foot: 1.4, left_right_foot: 1.4, left_thigh: 1.4, left_shin: 1.4, left_left_foot: 1.4, right_left_foot: 1.4, right_upper_arm: 1.4, right_lower_arm: 1.4, right_hand: 1.4, left_upper_arm: 1.4, left_lower_arm: 1.4, left_hand: 1.4}}
+  dmc/FingerSpinXi-v0:
+    source: {}
+    targets:
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
+  dmc/FingerTurnEasyXi-v0:
+    source: {}
+    targets:
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
+  dmc/FingerTurnHardXi-v0:
+    source: {}
+    targets:
+      friction_half: {friction: 0.5}
+      friction_double: {friction: 2.0}
