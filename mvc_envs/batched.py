@@ -70,9 +70,8 @@ def batched_ids() -> list[str]:
 def _entry_class(env_id: str) -> type:
     spec = gym.spec(env_id)
     entry = spec.entry_point
-    if hasattr(entry, "env_class"):
-        return entry.env_class
-    return gym.envs.registration.load_env_creator(entry) if isinstance(entry, str) else entry
+    creator = gym.envs.registration.load_env_creator(entry) if isinstance(entry, str) else entry
+    return getattr(creator, "env_class", creator)  # an Xi id's XiEntry makes its class
 
 
 def _model_fields(model: mujoco.MjModel) -> dict[str, Any]:

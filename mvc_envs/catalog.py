@@ -41,9 +41,11 @@ class EnvInfo:
 def base_id_of(env_id: str) -> str:
     """The Xi env an id is built on (itself, or the env a variant id perturbs)."""
     spec = gym.spec(env_id)
+    from mvc_envs.registration import ENTRY_NAMES
+
     entry = spec.entry_point
-    if getattr(entry, "env_id", None) in ENVS:
-        return entry.env_id
+    if isinstance(entry, str) and entry.partition(":")[2] in ENTRY_NAMES:
+        return ENTRY_NAMES[entry.partition(":")[2]]
     raise ValueError(f"{env_id!r} is not an mvc_envs env; valid: {', '.join(ENVS)} and their variants")
 
 

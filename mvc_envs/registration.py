@@ -104,6 +104,23 @@ class XiEntry:
         return wrap(env, env_id=self.env_id, **specs) if specs else env
 
 
+def entry_name(env_id: str) -> str:
+    """The attribute of this module that is ``env_id``'s entry point (``HalfCheetahXi_v0``,
+    ``dmc_CheetahRunXi_v0``): a string entry point, as Gymnasium's ``EnvSpec.to_json`` needs."""
+    return env_id.replace("/", "_").replace("-", "_")
+
+
+ENTRY_NAMES = {entry_name(env_id): env_id for env_id in ENVS}
+
+
+def __getattr__(name: str) -> XiEntry:
+    """``mvc_envs.registration:<entry name>`` resolves to that id's ``XiEntry``."""
+    env_id = ENTRY_NAMES.get(name)
+    if env_id is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return XiEntry(env_id, ENVS[env_id][0])
+
+
 def reference_id(env_id: str) -> str:
     """The Gymnasium env an Xi env reproduces at default parameters."""
     return ENVS[env_id][1]
@@ -123,14 +140,14 @@ def register_envs() -> list[str]:
 
 
 def _register(new_id: str, env_id: str, kwargs: dict) -> str:
-    entry_point, reference = ENVS[env_id]
+    reference = ENVS[env_id][1]
     if new_id not in gym.registry:
         # A dm_control task ends its episodes itself and has no reward threshold, as Shimmy
         # registers it (whose ids exist only once shimmy, and so dm_control, is imported).
         ref = None if env_id in DMC_ENVS else gym.spec(reference)
         gym.register(
             id=new_id,
-            entry_point=XiEntry(env_id, entry_point),
+            entry_point=f"{__name__}:{entry_name(env_id)}",
             max_episode_steps=ref and ref.max_episode_steps,
             reward_threshold=ref and ref.reward_threshold,
             kwargs=dict(kwargs),

@@ -176,6 +176,17 @@ def test_gym_make_of_the_spec_rebuilds_the_stack():
         assert np.array_equal(x[0], y[0]) and x[1] == y[1]
 
 
+def test_the_spec_is_json_and_rebuilds_from_it():
+    from gymnasium.envs.registration import EnvSpec
+
+    env = gym.make("dmc/CheetahRunXi-v0", delay_spec={"enable": True, "observations": 2})
+    again = gym.make(EnvSpec.from_json(env.spec.to_json()))
+    assert stack(again) == stack(env)
+    acts = actions(env, 6)
+    for x, y in zip(rollout(env, acts, 1), rollout(again, acts, 1), strict=True):
+        assert np.array_equal(x[0], y[0]) and x[1] == y[1]
+
+
 def test_safety_constraints_are_read_from_the_physics():
     env = gym.make(ID, safety_spec={"enable": True, "penalty": 2.0})
     plain = gym.make(ID)
