@@ -31,6 +31,7 @@ def _files(out: Path) -> dict[str, object]:
     return found
 
 
+@pytest.mark.slow
 def test_ray_and_local_backends_write_identical_results(tmp_path: Path):
     task = mvc_envs.suites.load("table2").task("PendulumXi-v0")
     spec = parse_agent_spec("sb3:TD3", {"policy_kwargs": {"net_arch": [16, 16]}, "learning_starts": 50})

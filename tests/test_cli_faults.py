@@ -42,6 +42,7 @@ def weights(run: Path) -> torch.Tensor:
     return torch.nn.utils.parameters_to_vector(MVC.load(run).agent.nets.parameters()).detach()
 
 
+@pytest.mark.slow
 def test_kill_9_at_a_random_moment_then_resume_repeats_the_uninterrupted_run(tmp_path, tiny):
     steps = 400
     whole, killed = tmp_path / "whole", tmp_path / "killed"
@@ -128,6 +129,7 @@ def test_a_bench_on_a_directory_another_process_writes_is_refused(tmp_path):
         holder.wait(timeout=30)
 
 
+@pytest.mark.slow
 def test_kill_9_within_a_bench_phase_then_the_rerun_goes_on_from_its_last_evaluation(tmp_path):
     out = tmp_path / "bench"
     command = [sys.executable, "-m", "mvc_cli", "bench", "--agent", "sb3:TD3", "--env",

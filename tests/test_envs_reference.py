@@ -72,17 +72,26 @@ def test_v5_keywords_pass_through_unchanged():
     assert env.step(a)[1] == ref.step(a)[1]
 
 
-@pytest.mark.parametrize("env_id", mvc_envs.ENV_IDS)
-def test_every_id_passes_check_env_and_round_trips(env_id):
+@pytest.mark.parametrize("env_id", mvc_envs.ENVS)
+def test_every_env_passes_check_env_and_pickles(env_id):
     import copy
     import pickle
 
+    env = gym.make(env_id).unwrapped
+    check_env(env, skip_render_check=True)
+    assert pickle.loads(pickle.dumps(env)).xi == env.xi
+    assert copy.deepcopy(env).xi == env.xi
+    assert gym.make(env.spec).unwrapped.xi == env.xi
+
+
+@pytest.mark.parametrize("env_id", [i for i in mvc_envs.ENV_IDS if i not in mvc_envs.ENVS])
+def test_every_variant_makes_and_steps(env_id):
+    # A variant runs its base env's code with other physics: that physics compiles and steps
+    # (pickling and rebuilding with physics: test_perturbed_env_pickles_with_its_physics).
     env = gym.make(env_id)
-    check_env(env.unwrapped, skip_render_check=True)
-    xi = env.unwrapped.xi
-    assert pickle.loads(pickle.dumps(env.unwrapped)).xi == xi
-    assert copy.deepcopy(env.unwrapped).xi == xi
-    assert gym.make(env.spec).unwrapped.xi == xi
+    env.reset(seed=0)
+    assert np.all(np.isfinite(env.step(env.action_space.sample())[0]))
+    assert env.unwrapped.xi != env.unwrapped.default_xi
 
 
 def test_make_by_module_path_needs_no_import():

@@ -150,6 +150,8 @@ def test_a_domains_tasks_share_its_model():
         covered[(id(env.physics), env.fullpath)] = env_id
     for env_id in mvc_envs.ENVS:
         env = gym.make(env_id).unwrapped
+        if covered[(id(env.physics), env.fullpath)] == env_id:
+            continue  # the covered id itself
         twin = gym.make(covered[(id(env.physics), env.fullpath)]).unwrapped
         assert env.physics is twin.physics and env.default_xi == twin.default_xi, env_id
         request = {"gravity": -12.0} if "gravity" in env.physics.params else {"damping": 0.3}

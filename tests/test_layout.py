@@ -146,9 +146,11 @@ def test_ci_runs_the_readmes_test_command_which_lints_before_the_tests():
     root = Path(__file__).parents[1]
     ci = [line for line in (root / ".ci" / "run").read_text().splitlines()
           if line and not line.startswith("#")]
-    assert ci[-2:] == ["bash scripts/test.sh", "bash scripts/smoke_latest.sh"]
+    # The README's command (the suite but its slow tests), the slow tests, the newest releases.
+    assert ci[-3:] == ["bash scripts/test.sh", "bash scripts/test.sh -m slow",
+                       "bash scripts/smoke_latest.sh"]
     assert "bash scripts/test.sh" in (root / "README.md").read_text()
     steps = [line for line in (root / "scripts" / "test.sh").read_text().splitlines()
              if line.startswith((".venv/", "exec ", "bash "))]
     assert steps == ["bash scripts/setup.sh", ".venv/bin/ruff check .",
-                     'exec .venv/bin/python -m pytest -n auto "$@"']
+                     'exec .venv/bin/python -m pytest -n auto -m "not slow" "$@"']

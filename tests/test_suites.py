@@ -133,7 +133,8 @@ def test_shift_suite_halves_and_doubles_gravity_and_friction():
         "ReacherXi-v0", "SwimmerXi-v0", "PusherXi-v0", "dmc/ReacherEasyXi-v0", "dmc/ReacherHardXi-v0",
         "dmc/PointMassEasyXi-v0", "dmc/FishUprightXi-v0", "dmc/FishSwimXi-v0"}
     for env_id, task in shift.tasks.items():
-        default = gym.make(env_id).unwrapped.default_xi
+        base = gym.make(env_id).unwrapped
+        default = base.default_xi
         for variant in task.targets:
             param, which = variant.split("_")
             factor = {"half": 0.5, "double": 2.0}[which]
@@ -145,8 +146,7 @@ def test_shift_suite_halves_and_doubles_gravity_and_friction():
                 assert env.xi["friction"] == pytest.approx(
                     {g: factor * v for g, v in default["friction"].items()}, rel=1e-12)
                 # Every colliding geom is edited alike: no contact changes its condim.
-                np.testing.assert_array_equal(env.model.geom_condim,
-                                              gym.make(env_id).unwrapped.model.geom_condim)
+                np.testing.assert_array_equal(env.model.geom_condim, base.model.geom_condim)
     assert mvc_envs.variant_id("HopperXi-v0", "gravity_half", suite="shift") == "HopperXi-GravityHalf-v0"
     assert gym.make("HopperXi-FrictionDouble-v0").unwrapped.xi["friction"]["foot_geom"] == 4.0
     assert mvc_envs.variant_id("dmc/HopperHopXi-v0", "friction_half", suite="shift") == (
