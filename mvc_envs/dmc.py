@@ -20,6 +20,7 @@ import it: only making a ``dmc/`` id does.
 from __future__ import annotations
 
 import importlib
+import math
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass, field
@@ -512,7 +513,30 @@ class PointMassXiEnv(DmcXiEnv):
     ``gravity``, ``friction`` and ``density`` are refused (``ValueError``): the slides are
     horizontal, so gravity does no work; contacts are off; the ball's mass is explicit.
     ``dmc`` suite: Hard doubles the mass (0.3 -> 0.6); Harder also doubles the damping (1 -> 2).
+
+    ``goal`` (an ``(x, y)`` in metres, default ``(0, 0)``, the suite's) moves the target: the
+    task's reward is the ball's closeness to it. It must lie inside the walls, within 0.29 m.
     """
+
+    GOAL_BOUND = 0.29
+    """How far from the centre a goal may lie, m (the arena's walls stand at 0.3)."""
+
+    def __init__(self, *args: Any, goal: Any = (0.0, 0.0), **kwargs: Any) -> None:
+        try:
+            x, y = (float(v) for v in goal)
+        except (TypeError, ValueError):
+            raise ValueError(f"goal must be (x, y) in metres, got {goal!r}") from None
+        if not all(math.isfinite(v) and abs(v) <= self.GOAL_BOUND for v in (x, y)):
+            raise ValueError(f"goal must lie inside the walls (|x|, |y| <= {self.GOAL_BOUND} m), "
+                             f"got {goal!r}")
+        self.goal = (x, y)
+        super().__init__(*args, **kwargs)
+        self._ezpickle_kwargs["goal"] = self.goal
+
+    def adapt_task(self, model: mujoco.MjModel) -> None:
+        """Put the target at ``goal``."""
+        if self.goal != (0.0, 0.0):
+            model.geom_pos[model.geom("target").id, :2] = self.goal
 
     physics = PhysicsSchema(
         params=("mass", "damping"),

@@ -45,3 +45,28 @@ def test_reachers_goal_radius_scales_v5s_draws():
     np.testing.assert_allclose(wide.unwrapped.data.qpos[-2:], goal)
     with pytest.raises(ValueError, match="goal_radius must be a finite number > 0"):
         gym.make("ReacherXi-v0", goal_radius=0)
+
+
+def test_the_point_mass_goal_moves_the_suites_target():
+    from dm_control import suite
+
+    env = gym.make("dmc/PointMassEasyXi-v0", goal=(0.1, -0.2))
+    ref = suite.load("point_mass", "easy", task_kwargs={"random": 4})
+    ref.physics.named.model.geom_pos["target", "x"] = 0.1
+    ref.physics.named.model.geom_pos["target", "y"] = -0.2
+    ref.reset()
+    env.reset(seed=4)
+    rng = np.random.default_rng(0)
+    rewards = []
+    for _ in range(50):
+        action = rng.uniform(-1, 1, 2)
+        timestep = ref.step(action)
+        _, reward, *_ = env.step(action)
+        assert reward == timestep.reward
+        rewards.append(reward)
+    default = gym.make("dmc/PointMassEasyXi-v0")
+    default.reset(seed=4)
+    assert [default.step(a)[1] for a in np.random.default_rng(0).uniform(-1, 1, (50, 2))] != rewards
+    assert pickle.loads(pickle.dumps(env.unwrapped)).goal == (0.1, -0.2)
+    with pytest.raises(ValueError, match=r"goal must lie inside the walls \(\|x\|, \|y\| <= 0.29 m\)"):
+        gym.make("dmc/PointMassEasyXi-v0", goal=(0.5, 0))
