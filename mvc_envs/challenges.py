@@ -36,7 +36,8 @@ Where this package differs from RWRL, on purpose:
 - ``safety_spec["penalty"]`` (not RWRL's) subtracts ``penalty * cost`` from the reward; by default
   the reward never changes.
 - The combined challenges' physics perturbation is RWRL's (a ``uniform`` schedule, every episode,
-  RWRL's timing), on the total ``mass``, over the range RWRL's walker gives its thigh length as
+  RWRL's timing), on the scalar ``mass`` (``default_total_mass``: what the scalar form sets,
+  the robot's total, InvertedPendulum's pole), over the range RWRL's walker gives its thigh length as
   factors of the default: easy [1, 1.11], medium [1, 1.78], hard [1, 2.44] times the default mass.
   RWRL perturbs one domain-specific quantity per domain, which most of these tasks lack.
 """
@@ -178,6 +179,16 @@ def check_safety_spec(spec: Mapping[str, Any]) -> dict[str, Any] | None:
     return out if _enabled(spec, "safety_spec") else None
 
 
+def default_total_mass(env: gym.Env) -> float:
+    """What the scalar ``mass`` of ``env`` is at default physics: the total of the bodies it
+    scales (the Ant's unnamed lower legs among them; not a passive target)."""
+    from mvc_envs.physics import model_facts
+
+    inner = env.unwrapped
+    facts = model_facts(inner.fullpath, inner.physics)
+    return float(facts.body_masses[list(facts.scalar_mass_ids)].sum())
+
+
 def resolve_specs(env: gym.Env, specs: Mapping[str, Any]) -> dict[str, Any]:
     """The specs with ``combined_challenge`` expanded into RWRL's delays, noise, dimensions and
     physics perturbation; ``ValueError`` where it is not easy, medium or hard, or where a spec it
@@ -193,8 +204,7 @@ def resolve_specs(env: gym.Env, specs: Mapping[str, Any]) -> dict[str, Any]:
         raise ValueError(f"combined_challenge={level!r} sets {', '.join(clash)} itself; give either "
                          "the combined challenge or the specs (safety_spec goes with either)")
     combined = copy.deepcopy(COMBINED[level])
-    mass = env.unwrapped.default_xi["mass"]
-    total = float(sum(mass.values())) if isinstance(mass, Mapping) else float(mass)
+    total = default_total_mass(env)
     factor = combined.pop("mass_factor")
     combined["perturb_spec"] = {"enable": True, "param": "mass", "scheduler": "uniform",
                                 "start": total, "min": total, "max": total * factor, "period": 1}
@@ -706,9 +716,8 @@ def _schedule(env: gym.Env, perturb: dict[str, Any], schedule: type) -> Any:
     param = perturb.get("param", "mass")
     defaults = flatten_xi(env.unwrapped.default_xi)
     if param not in defaults:
-        mass = env.unwrapped.default_xi.get("mass")
-        if param == "mass" and isinstance(mass, Mapping):
-            defaults["mass"] = float(sum(mass.values()))
+        if param == "mass" and "mass" in env.unwrapped.default_xi:
+            defaults["mass"] = default_total_mass(env)
         else:
             scalars = sorted(k for k, v in defaults.items() if isinstance(v, Real))
             raise ValueError(f"perturb_spec['param'] {param!r} is not a scalar parameter of "

@@ -284,9 +284,14 @@ def test_the_combined_challenges_are_rwrls_and_perturb_the_mass():
     env = gym.make("InvertedPendulumXi-v0", combined_challenge="medium")
     assert stack(env)[3:] == ["DimensionalityXi", "DelayXi", "NoiseXi", "ScheduledXi"]
     assert env.observation_space.shape == (24,)
-    total = sum(gym.make("InvertedPendulumXi-v0").unwrapped.xi["mass"].values())
+    total = gym.make("InvertedPendulumXi-v0").unwrapped.xi["mass"]["pole"]  # its scalar mass
     masses = [env.reset(seed=s)[1]["xi"]["mass"] for s in range(3)]
     assert all(total < m <= total * 0.4 / 0.225 for m in masses) and len(set(masses)) == 3
+    # The range is of the scalar mass: the Ant's includes its four unnamed lower legs.
+    ant = gym.make("AntXi-v0", combined_challenge="easy")
+    ant.reset(seed=0)
+    built = float(gym.make("AntXi-v0").unwrapped.model.body_mass.sum())
+    assert built < float(ant.unwrapped.model.body_mass.sum()) <= built * 0.25 / 0.225 + 1e-9
 
 
 @pytest.mark.parametrize("kwargs, message", [
