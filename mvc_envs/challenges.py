@@ -242,6 +242,15 @@ def challenges_of(env: gym.Env) -> list[Challenge]:
     return out
 
 
+def _box_only(env: gym.Env, what: str) -> None:
+    """Refuse an observation space that is not a ``Box`` (a ``dmc/`` id with
+    ``flatten_observation=False`` has a ``Dict``)."""
+    if not isinstance(env.observation_space, gym.spaces.Box):
+        raise ValueError(f"{what} acts on a Box observation, and this env's is "
+                         f"{type(env.observation_space).__name__}; make it with "
+                         "flatten_observation=True (the dmc/ ids' default)")
+
+
 class _Seeded(Challenge):
     """A wrapper with its own generator, reseeded from the reset seed (``[seed, STREAM, k]``)."""
 
@@ -249,6 +258,7 @@ class _Seeded(Challenge):
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
+        _box_only(env, type(self).__name__)
         self._rng = np.random.default_rng()
 
     def _reseed(self, seed: int | None) -> None:
@@ -534,6 +544,7 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
             self.limits[key] = np.asarray(value, dtype=float) if key == "joint_angle" else \
                 _number(value, f"limits[{key!r}]", -math.inf)
         if observations:
+            _box_only(env, "safety_spec['observations']")
             space = env.observation_space
             n = len(self.names)
             self.observation_space = gym.spaces.Box(

@@ -332,6 +332,19 @@ def test_a_dm_control_id_takes_the_challenges():
     assert set(mine[3][2]["constraints"]) == {"joint_angle", "joint_velocity", "upright", "action_roc"}
 
 
+def test_noise_on_a_dict_observation_is_refused_naming_the_flat_one():
+    with pytest.raises(ValueError, match="NoiseXi acts on a Box observation, and this env's is Dict; "
+                                         "make it with flatten_observation=True"):
+        gym.make("dmc/CheetahRunXi-v0", flatten_observation=False,
+                 noise_spec={"gaussian": {"enable": True, "observations": 0.1}})
+    # Delays and constraints in info take any observation.
+    env = gym.make("dmc/CheetahRunXi-v0", flatten_observation=False, safety_spec={"enable": True},
+                   delay_spec={"enable": True, "observations": 1})
+    first, _ = env.reset(seed=0)
+    again, _, _, _, info = env.step(np.zeros(6))
+    assert again == first and "cost" in info
+
+
 @pytest.mark.parametrize("env_id", ["HopperXi-v0", "HalfCheetahXi-v0"])
 def test_the_batched_env_applies_the_challenges_per_sub_env_as_sync_does(env_id):
     from gymnasium.vector import SyncVectorEnv
