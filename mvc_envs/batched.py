@@ -343,7 +343,7 @@ class BatchedXiEnv(VectorEnv):
         task, f, batch = self._task, self._f, self._batch
         challenged = [i for i in np.flatnonzero(stepping).tolist() if self._challenges[i]]
         if challenged:  # each sub-env's challenges turn its action into the one it acts on
-            actions = actions.copy()
+            actions = actions.astype(np.promote_types(actions.dtype, np.float32))
             for i in challenged:
                 action = actions[i]
                 for layer in self._challenges[i]:

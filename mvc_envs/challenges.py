@@ -167,6 +167,13 @@ def check_dimensionality_spec(spec: Mapping[str, Any]) -> int:
 def check_safety_spec(spec: Mapping[str, Any]) -> dict[str, Any] | None:
     """An RWRL ``safety_spec`` with its defaults, or None where it is not enabled."""
     spec = _keys(spec, SAFETY_KEYS, "safety_spec")
+    constraints, limits = spec.get("constraints"), spec.get("limits")
+    if constraints is not None and (isinstance(constraints, str) or not all(
+            isinstance(c, str) for c in constraints)):
+        raise ValueError("safety_spec['constraints'] must be a list of constraint names, got "
+                         f"{constraints!r}")
+    if limits is not None and not isinstance(limits, Mapping):
+        raise ValueError(f"safety_spec['limits'] must be a dict of constraint name -> limit, got {limits!r}")
     out = {
         "safety_coeff": _number(spec.get("safety_coeff", 1.0), "safety_spec['safety_coeff']", 0.0, 1.0),
         "penalty": _number(spec.get("penalty", 0.0), "safety_spec['penalty']"),
@@ -197,7 +204,7 @@ def resolve_specs(env: gym.Env, specs: Mapping[str, Any]) -> dict[str, Any]:
     level = specs.pop("combined_challenge", None)
     if level is None:
         return specs
-    if level not in COMBINED:
+    if not isinstance(level, str) or level not in COMBINED:
         raise ValueError(f"combined_challenge must be one of {', '.join(COMBINED)}, got {level!r}")
     clash = [k for k in ("delay_spec", "noise_spec", "dimensionality_spec", "perturb_spec") if specs.get(k)]
     if clash:
@@ -269,10 +276,11 @@ class _Seeded(Challenge):
 def _delayed(buffer: list, length: int, item: Any) -> Any:
     """RWRL's ``delayed_buffer_item``: the first item fills the buffer, so the first ``length``
     outputs are it; after that each output is the item ``length - 1`` calls back."""
+    clone = copy.deepcopy if isinstance(item, Mapping) else copy.copy  # a Dict's arrays too
     if not buffer:
-        buffer.extend(copy.copy(item) for _ in range(length))
+        buffer.extend(clone(item) for _ in range(length))
     else:
-        buffer.append(copy.copy(item))
+        buffer.append(clone(item))
     return buffer.pop(0)
 
 
@@ -512,22 +520,22 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
     ``constraints`` picks a subset by name; ``limits`` overrides a limit (``joint_velocity`` in rad/s
     or m/s, ``upright`` as the vertical component, ``action_roc`` as a change, ``joint_angle`` as a
     ``[low, high]`` per constrained joint). ``penalty`` subtracts ``penalty * cost`` from the
-    reward (by default the reward is unchanged); ``observations=True`` appends the constraints
-    (1.0 satisfied, 0.0 violated) to the observation, as RWRL does by default.
+    reward (by default the reward is unchanged); ``safety_spec["observations"]=True`` appends the
+    constraints to the observation (``ObservedConstraints``, which ``wrap`` puts after the
+    noise), as RWRL does by default.
     """
 
     def __init__(self, env: gym.Env, env_id: str | None = None, safety_coeff: float = 1.0,
                  constraints: list[str] | None = None, limits: Mapping[str, Any] | None = None,
-                 observations: bool = False, penalty: float = 0.0) -> None:
+                 penalty: float = 0.0) -> None:
         gym.utils.RecordConstructorArgs.__init__(
             self, env_id=env_id, safety_coeff=safety_coeff, constraints=constraints, limits=limits,
-            observations=observations, penalty=penalty)
+            penalty=penalty)
         super().__init__(env)
         self.env_id = env_id or _base_id(env)
         spec = check_safety_spec({"enable": True, "safety_coeff": safety_coeff, "penalty": penalty,
-                                  "observations": observations, "constraints": constraints,
-                                  "limits": limits})
-        self.coeff, self.penalty, self.observed = spec["safety_coeff"], spec["penalty"], observations
+                                  "constraints": constraints, "limits": limits})
+        self.coeff, self.penalty = spec["safety_coeff"], spec["penalty"]
         model, _ = mujoco_state(env)
         self.limits = self._limits(env, model)
         self.names = [n for n in ("joint_angle", "joint_velocity", UPRIGHT, "action_roc") if n in self.limits]
@@ -541,18 +549,28 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
             if key not in self.names:
                 raise ValueError(f"limits names {key!r}, not a constraint of {self.env_id}; valid: "
                                  f"{', '.join(self.names)}")
-            self.limits[key] = np.asarray(value, dtype=float) if key == "joint_angle" else \
+            self.limits[key] = self._angle_limits(value) if key == "joint_angle" else \
                 _number(value, f"limits[{key!r}]", -math.inf)
-        if observations:
-            _box_only(env, "safety_spec['observations']")
-            space = env.observation_space
-            n = len(self.names)
-            self.observation_space = gym.spaces.Box(
-                np.concatenate([space.low, np.zeros(n)]).astype(space.dtype),
-                np.concatenate([space.high, np.ones(n)]).astype(space.dtype), dtype=space.dtype)
         self._last: np.ndarray | None = None
         self._applied = np.zeros(env.action_space.shape)
         self._scratch: _Scratch | None = None
+
+    def _angle_limits(self, value: Any) -> np.ndarray:
+        """``limits["joint_angle"]`` as rows (low, high) over the constrained joints: one
+        ``[low, high]`` for all, or one per joint (``(n, 2)``, or ``(2, n)``)."""
+        n = len(self._angle_qpos)
+        try:
+            a = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            a = np.empty(0)
+        if a.shape == (2,):
+            return np.repeat(a[:, None], n, axis=1)
+        if a.shape == (n, 2):
+            return a.T.copy()
+        if a.shape == (2, n):
+            return a
+        raise ValueError(f"limits['joint_angle'] must be [low, high] or one [low, high] per "
+                         f"constrained joint ({n} here), got {value!r}")
 
     def _limits(self, env: gym.Env, model: Any) -> dict[str, Any]:
         coeff, root = self.coeff, _root_dofs(model)
@@ -597,15 +615,9 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
             out[name] = ok
         return out
 
-    def _observe(self, obs: np.ndarray, constraints: dict[str, bool]) -> np.ndarray:
-        if not self.observed:
-            return obs
-        return np.concatenate([obs, np.array([float(constraints[n]) for n in self.names], obs.dtype)])
-
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         self._last = None
-        obs, info = self.env.reset(seed=seed, options=options)
-        return self._observe(obs, dict.fromkeys(self.names, True)), info
+        return self.env.reset(seed=seed, options=options)
 
     def act(self, action: Any) -> Any:
         self._applied = np.array(action, dtype=float)
@@ -618,7 +630,32 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
         if self.penalty:
             reward = reward - self.penalty * cost
         info = {**info, "constraints": constraints, "cost": cost}
-        return self._observe(obs, constraints), reward, info
+        return obs, reward, info
+
+
+class ObservedConstraints(Challenge, gym.utils.RecordConstructorArgs):
+    """``safety_spec["observations"]``: the constraints (1.0 satisfied, 0.0 violated) appended to
+    the observation, after its noise and before its delay, where RWRL appends them."""
+
+    def __init__(self, env: gym.Env, names: list[str]) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self, names=list(names))
+        super().__init__(env)
+        _box_only(env, "safety_spec['observations']")
+        self.names = list(names)
+        space, n = env.observation_space, len(self.names)
+        self.observation_space = gym.spaces.Box(
+            np.concatenate([space.low, np.zeros(n)]).astype(space.dtype),
+            np.concatenate([space.high, np.ones(n)]).astype(space.dtype), dtype=space.dtype)
+
+    def _add(self, obs: np.ndarray, constraints: Mapping[str, bool]) -> np.ndarray:
+        return np.concatenate([obs, np.array([float(constraints[n]) for n in self.names], obs.dtype)])
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        obs, info = self.env.reset(seed=seed, options=options)
+        return self._add(obs, dict.fromkeys(self.names, True)), info
+
+    def observe(self, obs, reward, info, state=None):
+        return self._add(obs, info["constraints"]), reward, info
 
 
 class _Scratch:
@@ -675,6 +712,16 @@ JOINT_SPEED_LIMITS: dict[str, float] = {
     "dmc/HopperStandXi-v0": 12.0,
     "dmc/WalkerStandXi-v0": 32.0,
     "dmc/WalkerRunXi-v0": 32.0,
+    "dmc/PointMassEasyXi-v0": 0.029,
+    "dmc/BallInCupCatchXi-v0": 2.0,
+    "dmc/FishUprightXi-v0": 9.3,
+    "dmc/FishSwimXi-v0": 9.3,
+    "dmc/HumanoidStandXi-v0": 51.0,
+    "dmc/HumanoidWalkXi-v0": 51.0,
+    "dmc/HumanoidRunXi-v0": 51.0,
+    "dmc/FingerSpinXi-v0": 9.7,
+    "dmc/FingerTurnEasyXi-v0": 9.4,
+    "dmc/FingerTurnHardXi-v0": 9.4,
 }
 """Each base id's joint speed limit (rad/s, or m/s for a slide), before ``safety_coeff``: the 99th
 percentile of the largest joint speed per step under uniform random actions, over 5 episodes of
@@ -705,11 +752,13 @@ def wrap(env: gym.Env, env_id: str | None = None, **specs: Any) -> gym.Env:
                               timing=perturb.get("timing", "rwrl"))
     safety = check_safety_spec(specs.get("safety_spec") or {})
     if safety:
-        env = SafetyXi(env, env_id=env_id, **{k: safety[k] for k in ("safety_coeff", "constraints", "limits",
-                                                      "observations", "penalty")})
+        env = SafetyXi(env, env_id=env_id, **{k: safety[k] for k in ("safety_coeff", "constraints",
+                                                                     "limits", "penalty")})
     noise = check_noise_spec(specs.get("noise_spec") or {})
     if noise:
         env = NoiseXi(env, **noise)
+    if safety and safety["observations"]:
+        env = ObservedConstraints(env, env.get_wrapper_attr("names"))
     delays = check_delay_spec(specs.get("delay_spec") or {})
     if delays:
         env = DelayXi(env, **delays)
@@ -726,7 +775,7 @@ def _schedule(env: gym.Env, perturb: dict[str, Any], schedule: type) -> Any:
 
     param = perturb.get("param", "mass")
     defaults = flatten_xi(env.unwrapped.default_xi)
-    if param not in defaults:
+    if param not in defaults or not isinstance(defaults[param], Real):
         if param == "mass" and "mass" in env.unwrapped.default_xi:
             defaults["mass"] = default_total_mass(env)
         else:

@@ -161,7 +161,13 @@ def test_the_same_seed_gives_the_same_noise_and_another_seed_other():
     a, b = rollout(gym.make(ID, **spec), acts, 4), rollout(gym.make(ID, **spec), acts, 4)
     c = rollout(gym.make(ID, **spec), acts, 5)
     assert all(np.array_equal(x[0], y[0]) for x, y in zip(a, b, strict=True))
-    assert not np.array_equal(a[5][0], c[5][0])
+    # The noise itself (the noisy observation less the plain env's from the same seed and the
+    # same noisy actions) differs with the seed.
+    def noise(run, seed):
+        plain = gym.make(ID)
+        obs, _ = plain.reset(seed=seed)
+        return run[0][0] - obs
+    assert not np.array_equal(noise(a, 4), noise(c, 5))
 
 
 def test_gym_make_of_the_spec_rebuilds_the_stack():
@@ -218,6 +224,34 @@ def test_safety_constraints_are_read_from_the_physics():
     qpos[2] = np.pi
     inner.set_state(qpos, inner.data.qvel.copy())
     assert env.get_wrapper_attr("satisfied")(np.zeros(6))["upright"] is False
+
+
+@pytest.mark.parametrize("env_id", list(mvc_envs.ENVS))
+def test_every_env_takes_the_safety_spec(env_id):
+    env = gym.make(env_id, safety_spec={"enable": True})
+    env.reset(seed=0)
+    info = env.step(env.action_space.sample())[4]
+    assert set(info["constraints"]) <= {"joint_angle", "joint_velocity", "upright", "action_roc"}
+    assert info["cost"] == sum(not v for v in info["constraints"].values())
+
+
+def test_observed_constraints_follow_the_noise_and_joint_angle_limits_take_every_form():
+    noisy = {"gaussian": {"enable": True, "observations": 0.5}}
+    env = gym.make("HopperXi-v0", noise_spec=noisy, safety_spec={"enable": True, "observations": True})
+    obs, _ = env.reset(seed=0)
+    for _ in range(5):
+        obs, *_, info = env.step(env.action_space.sample())
+        flags = [float(info["constraints"][n]) for n in ("joint_angle", "joint_velocity", "upright",
+                                                          "action_roc")]
+        assert list(obs[-4:]) == flags  # exact 0/1: appended after the noise
+    n = 3  # the hopper's thigh, leg and foot joints
+    for limits in ([-1.0, 1.0], [[-1.0, 1.0]] * n, [[-1.0] * n, [1.0] * n]):
+        safety = SafetyXi(gym.make("HopperXi-v0"), limits={"joint_angle": limits})
+        np.testing.assert_array_equal(safety.limits["joint_angle"], [[-1.0] * n, [1.0] * n])
+    with pytest.raises(ValueError, match=r"one \[low, high\] per constrained joint \(3 here\)"):
+        SafetyXi(gym.make("HopperXi-v0"), limits={"joint_angle": [[0, 1]] * 4})
+    with pytest.raises(ValueError, match="must be a list of constraint names, got 'upright'"):
+        gym.make("HopperXi-v0", safety_spec={"enable": True, "constraints": "upright"})
 
 
 def test_constraints_apply_where_they_can_and_can_be_picked_and_observed():
@@ -342,7 +376,8 @@ def test_noise_on_a_dict_observation_is_refused_naming_the_flat_one():
                    delay_spec={"enable": True, "observations": 1})
     first, _ = env.reset(seed=0)
     again, _, _, _, info = env.step(np.zeros(6))
-    assert again == first and "cost" in info
+    assert list(again) == list(first) and all(np.array_equal(again[k], first[k]) for k in first)
+    assert again["position"] is not first["position"] and "cost" in info  # a copy, not an alias
 
 
 @pytest.mark.parametrize("env_id", ["HopperXi-v0", "HalfCheetahXi-v0"])
