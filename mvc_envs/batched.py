@@ -341,7 +341,8 @@ class BatchedXiEnv(VectorEnv):
         all_step = bool(stepping.all())
         ids = None if all_step else np.flatnonzero(stepping)
         task, f, batch = self._task, self._f, self._batch
-        challenged = [i for i in np.flatnonzero(stepping).tolist() if self._challenges[i]]
+        # Every sub-env has the same challenges (they come from the env's keywords), or none.
+        challenged = np.flatnonzero(stepping).tolist() if self._challenges[0] else []
         if challenged:  # each sub-env's challenges turn its action into the one it acts on
             actions = actions.astype(np.promote_types(actions.dtype, np.float32))
             for i in challenged:
