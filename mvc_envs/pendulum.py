@@ -108,10 +108,10 @@ class PendulumXiEnv(XiEnv, PendulumTask):
     | `length`      | 1       | length of the rod, m (mapping key: ``rod``)                 |
     | `damping`     | 0       | hinge damping, N*m*s/rad (mapping key: ``hinge``); Pendulum-v1 has none |
     | `render_mode` | None    | ``"human"``, ``"rgb_array"`` or ``"depth_array"``           |
+    | `width`, `height` | 480 | render size, pixels                                         |
 
     ``timestep`` and ``solref`` are refused (``ValueError``): Pendulum-v1's dynamics are one
     0.05 s integrator step per env step, and the rod touches nothing.
-    | `width`, `height` | 480 | render size, pixels                                         |
     """
 
     env_id = "PendulumXi-v0"

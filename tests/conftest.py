@@ -1,4 +1,4 @@
-"""Fixtures the test files share: the tiny MVC config, and the `slow` marker."""
+"""Fixtures the test files share: the tiny MVC config, and the markers."""
 
 from __future__ import annotations
 
@@ -51,5 +51,7 @@ def scalars():
 def pytest_configure(config) -> None:
     config.addinivalue_line(
         "markers", "slow: a test of more than ~10 s; `pytest -m 'not slow'` leaves them out")
+    config.addinivalue_line(
+        "markers", "docs: the built site in Chromium (tests/test_docs_site.py); scripts/docs.sh runs them")
     config.addinivalue_line(
         "markers", "smoke: the subset CI also runs against the newest releases the ranges allow")

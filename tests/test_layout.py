@@ -146,11 +146,12 @@ def test_ci_runs_the_readmes_test_command_which_lints_before_the_tests():
     root = Path(__file__).parents[1]
     ci = [line for line in (root / ".ci" / "run").read_text().splitlines()
           if line and not line.startswith("#")]
-    # The README's command (the suite but its slow tests), the slow tests, the newest releases.
-    assert ci[-3:] == ["bash scripts/test.sh", "bash scripts/test.sh -m slow",
-                       "bash scripts/smoke_latest.sh"]
+    # The README's command (the suite but its slow tests), the slow tests, the newest releases,
+    # the docs site.
+    assert ci[-4:] == ["bash scripts/test.sh", "bash scripts/test.sh -m slow",
+                       "bash scripts/smoke_latest.sh", "bash scripts/docs.sh"]
     assert "bash scripts/test.sh" in (root / "README.md").read_text()
     steps = [line for line in (root / "scripts" / "test.sh").read_text().splitlines()
              if line.startswith((".venv/", "exec ", "bash "))]
     assert steps == ["bash scripts/setup.sh", ".venv/bin/ruff check .",
-                     'exec .venv/bin/python -m pytest -n auto -m "not slow" "$@"']
+                     'exec .venv/bin/python -m pytest -n auto -m "not slow and not docs" "$@"']
