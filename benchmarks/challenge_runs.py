@@ -10,7 +10,9 @@ Both conditions carry ``safety_spec={"enable": True}`` (it only reports; the rew
 unchanged); the challenged one adds ``combined_challenge``. Each run trains ``--steps`` steps
 with the bench's agent (``mvc_bench.agents.make_agent``), then evaluates its deterministic policy
 by the shared protocol (``evaluate_policy``, ``--episodes`` episodes, seeded from the run's seed)
-on a fresh env of its condition. Runs already in ``--out`` are kept (a rerun goes on); the table
+on a fresh env of its condition. ``--agent zero`` and ``--agent random`` are the untrained
+references: all-zero actions, and actions drawn uniformly from the action space (seeded); they
+train nothing (``--steps`` is recorded as 0). Runs already in ``--out`` are kept (a rerun goes on); the table
 printed at the end is computed from the file.
 """
 
@@ -26,6 +28,7 @@ import numpy as np
 import torch
 
 import mvc_envs  # noqa: F401  (registers the ids)
+from mvc_bench import runtime
 from mvc_bench.agents import make_agent, parse_agent_spec, policy_of
 from mvc_envs.evaluation import evaluate_policy, evaluation_envs
 from mvc_envs.making import write_atomic
@@ -36,20 +39,41 @@ def make(env_id: str, challenge: str | None) -> gym.Env:
     return gym.make(env_id, safety_spec={"enable": True}, **extra)
 
 
+def _zero(space: gym.spaces.Box, seed: int):
+    return lambda obs: np.zeros((len(obs), *space.shape), space.dtype)
+
+
+def _random(space: gym.spaces.Box, seed: int):
+    rng = np.random.default_rng(seed)
+    return lambda obs: rng.uniform(space.low, space.high, (len(obs), *space.shape)).astype(space.dtype)
+
+
+REFERENCES = {"zero": _zero, "random": _random}
+"""The untrained references: ``--agent zero`` and ``--agent random``."""
+
+
 def run(agent: str, env_id: str, steps: int, seed: int, challenge: str | None, episodes: int,
         preset: str | None = None) -> dict:
     start = time.perf_counter()
-    spec = parse_agent_spec(agent, {"preset": preset} if preset else None)
-    model = make_agent(spec, make(env_id, challenge), seed)
-    model.learn(total_timesteps=steps)
-    costs: list[dict] = []
     env = make(env_id, challenge)
-    returns = evaluate_policy(policy_of(model, seed), evaluation_envs(env, episodes), episodes, seed, costs)
-    violations = sum(c["violations"] for c in costs) / sum(c["steps"] for c in costs)
+    if agent in REFERENCES:
+        policy, steps = REFERENCES[agent](env.action_space, seed), 0
+    else:
+        spec = parse_agent_spec(agent, {"preset": preset} if preset else None)
+        model = make_agent(spec, make(env_id, challenge), seed)
+        model.learn(total_timesteps=steps)
+        policy = policy_of(model, seed)
+    costs: list[dict] = []
+    returns = evaluate_policy(policy, evaluation_envs(env, episodes), episodes, seed, costs)
+    steps = sum(c["steps"] for c in costs)
+    violations = sum(c["violations"] for c in costs) / steps
+    by_constraint = {name: sum(c["violated"].get(name, 0) for c in costs) / steps
+                     for name in costs[0]["violated"]}
     return {"agent": agent, "preset": preset, "env": env_id, "steps": steps, "seed": seed,
             "challenge": challenge,
             "returns": returns, "mean": float(np.mean(returns)), "violation_rate": violations,
-            "wall_s": round(time.perf_counter() - start, 1)}
+            "violation_rates": by_constraint,
+            "wall_s": round(time.perf_counter() - start, 1), "cpu": runtime.cpu()}
 
 
 def main() -> None:

@@ -44,14 +44,16 @@ def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env] | gym.vecto
 
     ``costs``, where given, receives one entry per episode, in episode order, from the safety
     constraints' ``info["cost"]`` (``mvc_envs.challenges.SafetyXi``): ``steps``, ``violations``
-    (the steps with a cost) and ``cost`` (their sum); an env without constraints counts none.
+    (the steps with a cost), ``cost`` (their sum) and ``violated`` (for each constraint of
+    ``info["constraints"]``, the steps it was not satisfied); an env without constraints counts none.
 
     Raises ``ValueError`` for fewer than one episode or env, and for a policy whose batch of
     actions does not have one row per observation.
     """
     if episodes < 1:
         raise ValueError(f"an evaluation needs at least one episode, got {episodes}")
-    tally = [{"steps": 0, "violations": 0, "cost": 0.0} for _ in range(episodes)]
+    tally: list[dict[str, Any]] = [{"steps": 0, "violations": 0, "cost": 0.0, "violated": {}}
+                                   for _ in range(episodes)]
     if isinstance(env, gym.vector.VectorEnv):
         returns = _evaluate_vector(policy, env, episodes, seed, tally)
         if costs is not None:
@@ -80,7 +82,7 @@ def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env] | gym.vecto
             episode = running[slot][0]
             obs, reward, terminated, truncated, info = envs[slot].step(action)
             returns[episode] += float(reward)
-            _count_cost(tally[episode], info.get("cost", 0.0))
+            _count_cost(tally[episode], info.get("cost", 0.0), info.get("constraints", {}))
             if terminated or truncated:
                 del running[slot]
                 start(slot)
@@ -91,10 +93,12 @@ def evaluate_policy(policy: Policy, env: gym.Env | Sequence[gym.Env] | gym.vecto
     return returns
 
 
-def _count_cost(entry: dict[str, float], cost: float) -> None:
+def _count_cost(entry: dict[str, Any], cost: float, constraints: Any) -> None:
     entry["steps"] += 1
     entry["violations"] += int(cost > 0)
     entry["cost"] += float(cost)
+    for name, satisfied in constraints.items():
+        entry["violated"][name] = entry["violated"].get(name, 0) + int(not satisfied)
 
 
 def _actions_for(policy: Policy, obs: np.ndarray) -> np.ndarray:
@@ -138,10 +142,12 @@ def _evaluate_vector(policy: Policy, vec: gym.vector.VectorEnv, episodes: int, s
         actions[slots] = chosen
         obs, rewards, terminated, truncated, info = vec.step(actions)
         cost = info.get("cost", np.zeros(n))
+        constraints = {k: v for k, v in info.get("constraints", {}).items() if not k.startswith("_")}
         ended = []
         for slot in slots:
             returns[slot_episode[slot]] += float(rewards[slot])
-            _count_cost(tally[slot_episode[slot]], cost[slot])
+            _count_cost(tally[slot_episode[slot]], cost[slot],
+                        {k: v[slot] for k, v in constraints.items()})
             if terminated[slot] or truncated[slot]:
                 ended.append(slot)
         if ended:
