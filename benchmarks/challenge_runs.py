@@ -65,9 +65,9 @@ def run(agent: str, env_id: str, steps: int, seed: int, challenge: str | None, e
         policy = policy_of(model, seed)
     costs: list[dict] = []
     returns = evaluate_policy(policy, evaluation_envs(env, episodes), episodes, seed, costs)
-    steps = sum(c["steps"] for c in costs)
-    violations = sum(c["violations"] for c in costs) / steps
-    by_constraint = {name: sum(c["violated"].get(name, 0) for c in costs) / steps
+    evaluated = sum(c["steps"] for c in costs)
+    violations = sum(c["violations"] for c in costs) / evaluated
+    by_constraint = {name: sum(c["violated"].get(name, 0) for c in costs) / evaluated
                      for name in costs[0]["violated"]}
     return {"agent": agent, "preset": preset, "env": env_id, "steps": steps, "seed": seed,
             "challenge": challenge,

@@ -155,6 +155,7 @@ class XiParameters:
             facts = model_facts(self.fullpath, self.physics)
             self._xi.update(read_xi(self.model, self.physics, facts.index, facts.gravity_xy,
                                     params=stale, volumes=self._volumes, gear=facts.gear,
+                                    massless=facts.massless_geoms,
                                     friction0=facts.friction))
             self._xi_stale = set()
         return _copy(self._xi)
@@ -207,7 +208,8 @@ class XiParameters:
         if editor is None or editor.model is not self.model:  # made once per compiled model
             facts = model_facts(self.fullpath, self.physics)
             editor = self._editor = LiveEditor(self.model, facts)
-            self._volumes = {b: body_volume(self.model, b) for b in facts.names["density"]}
+            self._volumes = {b: body_volume(self.model, b, facts.massless_geoms)
+                             for b in facts.names["density"]}
         editor.apply(checked)
         # ``xi`` reads back, when next asked, what a live edit can change (a mass changes the
         # density too): a change within an episode does not pay for a read nobody makes.

@@ -722,6 +722,11 @@ JOINT_SPEED_LIMITS: dict[str, float] = {
     "dmc/FingerSpinXi-v0": 9.7,
     "dmc/FingerTurnEasyXi-v0": 9.4,
     "dmc/FingerTurnHardXi-v0": 9.4,
+    "dmc/SwimmerSwimmer6Xi-v0": 3.7,
+    "dmc/SwimmerSwimmer15Xi-v0": 4.3,
+    "dmc/ManipulatorBringBallXi-v0": 5.6,
+    "dmc/QuadrupedWalkXi-v0": 8.0,
+    "dmc/QuadrupedRunXi-v0": 8.0,
 }
 """Each base id's joint speed limit (rad/s, or m/s for a slide), before ``safety_coeff``: the 99th
 percentile of the largest joint speed per step under uniform random actions, over 5 episodes of

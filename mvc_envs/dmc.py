@@ -33,7 +33,7 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from mvc_envs.base import XiParameters, rendered
-from mvc_envs.physics import model_facts, unstable_message
+from mvc_envs.physics import MODEL_SOURCES, model_facts, unstable_message
 from mvc_envs.xi import PhysicsSchema
 
 try:
@@ -78,11 +78,15 @@ class SuiteTask:
     """Keywords the loader passes to the task class, besides ``random``."""
     control_timestep: float | None = None
     """Seconds per env step where the loader sets one; else one physics step per env step."""
+    model: str | None = None
+    """Where the loader builds its model in Python: the name of that builder in
+    ``mvc_envs.physics.MODEL_SOURCES``; else the model is the domain's MJCF file."""
 
     @property
     def model_path(self) -> str:
-        """The domain's MJCF file, which ``get_model_and_assets`` reads (its includes resolve beside it)."""
-        return str(SUITE_DIR / f"{self.domain}.xml")
+        """The domain's MJCF file, which ``get_model_and_assets`` reads (its includes resolve
+        beside it), or the name of the model the loader builds in Python."""
+        return self.model or str(SUITE_DIR / f"{self.domain}.xml")
 
 
 class DmcXiEnv(XiParameters, DmControlCompatibilityV0):
@@ -669,6 +673,138 @@ class HumanoidXiEnv(DmcXiEnv):
     )
 
 
+class SwimmerXiEnv(DmcXiEnv):
+    """The dm_control swimmer with settable physics.
+
+    A chain of ``n`` capsule links (``head``, ``segment_0`` ... ``segment_<n-2>``) on horizontal
+    slides and a vertical hinge, driven at the ``n - 1`` joints between links, in a fluid of
+    3000 kg/m^3 (the model's ``density``: ``medium_density`` here), which is what it swims in.
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys     |
+    |------------|------------------------------------------|---------|------------------|
+    | `mass`     | total mass of the links, kg              | 0.01 per link | head, segment_0 ... |
+    | `damping`  | damping of the joints between links, N*m*s/rad | 0 | joint_0 ... joint_<n-2> |
+
+    ``gravity``, ``friction`` and ``density`` are refused (``ValueError``): the swimmer moves in the
+    horizontal plane, so gravity does no work on it; the model disables contacts; every link's
+    mass is an explicit invisible box's. The model is the one dm_control's loader builds in
+    Python (``swimmer.get_model_and_assets(n)``).
+    ``dmc`` suite: Hard halves the medium's density (3000 -> 1500); Harder also doubles the links'
+    masses.
+    """
+
+    n_links: ClassVar[int]
+
+
+def _swimmer(n: int) -> type[SwimmerXiEnv]:
+    """The swimmer domain of ``n`` links: its model builder and its schema (names depend on n)."""
+    def build() -> tuple[bytes, dict[str, bytes]]:
+        from dm_control.suite import swimmer
+
+        return swimmer.get_model_and_assets(n)
+
+    MODEL_SOURCES[f"dm_control swimmer{n}"] = build
+    schema = PhysicsSchema(
+        params=("mass", "damping"),
+        refused={"gravity": "the swimmer moves in the horizontal plane (two slides and a vertical "
+                            "hinge), so gravity does no work on it",
+                 "friction": NO_CONTACT, "density": EXPLICIT_MASSES},
+        mass_bodies=("head", *(f"segment_{i}" for i in range(n - 1))),
+        damping_joints=tuple(f"joint_{i}" for i in range(n - 1)),
+        scalar_doc={"mass": "total mass of the links", "damping": "damping of the joints between links"},
+    )
+    return type(f"Swimmer{n}XiEnv", (SwimmerXiEnv,), {
+        "__doc__": SwimmerXiEnv.__doc__, "__module__": __name__, "n_links": n, "physics": schema})
+
+
+def _manipulator_model() -> tuple[bytes, dict[str, bytes]]:
+    from dm_control.suite import manipulator
+
+    return manipulator.make_model(use_peg=False, insert=False)
+
+
+MODEL_SOURCES["dm_control manipulator bring_ball"] = _manipulator_model
+
+
+class ManipulatorXiEnv(DmcXiEnv):
+    """The dm_control manipulator (with the ball) with settable physics.
+
+    A planar four-link arm with a two-fingered hand, which brings a ball to a target.
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys     |
+    |------------|------------------------------------------|---------|------------------|
+    | `gravity`  | z-component of gravity, m/s^2            | -9.81   | - (or a 3-vector) |
+    | `mass`     | total mass of the arm, the hand and the ball, kg | 0.323 | upper_arm ... fingertip, ball |
+    | `damping`  | damping of the arm's and hand's eight hinges, N*m*s/rad | arm 2 to 0.5, hand 0.5 and 0.01 | arm_root, arm_shoulder, arm_elbow, arm_wrist, thumb, thumbtip, finger, fingertip |
+    | `density`  | density of every geom, kg/m^3            | 500; the ball 1000 | the bodies |
+    | `friction` | sliding friction of every geom that can touch another | 0.7 | any such geom name |
+
+    The target ball only marks the goal (no joint, no contact): it is not among the masses. The
+    ball's own slides and hinge are not damped. The model is the one dm_control's loader builds
+    in Python (``manipulator.make_model(use_peg=False, insert=False)``).
+    ``dmc`` suite: Hard sets gravity to -15; Harder sets it to -20 and doubles the ball's mass.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density", "friction"),
+        passive_bodies=("target_ball",),
+        mass_bodies=("upper_arm", "middle_arm", "lower_arm", "hand", "thumb", "thumbtip", "finger",
+                     "fingertip", "ball"),
+        damping_joints=("arm_root", "arm_shoulder", "arm_elbow", "arm_wrist", "thumb", "thumbtip",
+                        "finger", "fingertip"),
+        scalar_doc={"mass": "total mass of the arm, the hand and the ball",
+                    "damping": "damping of the arm's and the hand's eight hinges",
+                    "friction": "sliding friction of every geom that can touch another"},
+    )
+
+
+def _quadruped_model(speed: str) -> Any:
+    def build() -> tuple[bytes, dict[str, bytes]]:
+        from dm_control.suite import common, quadruped
+
+        # As the loaders: the floor spans the distance the task's speed covers in its time limit.
+        size = quadruped._DEFAULT_TIME_LIMIT * getattr(quadruped, speed)
+        return quadruped.make_model(floor_size=size), common.ASSETS
+
+    return build
+
+
+MODEL_SOURCES["dm_control quadruped walk"] = _quadruped_model("_WALK_SPEED")
+MODEL_SOURCES["dm_control quadruped run"] = _quadruped_model("_RUN_SPEED")
+
+
+class QuadrupedXiEnv(DmcXiEnv):
+    """The dm_control quadruped with settable physics.
+
+    A four-legged robot with a free torso; each leg has a hip (yaw and pitch), a knee and an
+    ankle, driven by three position actuators.
+
+    | Parameter  | Scalar form means                        | Default | Mapping keys     |
+    |------------|------------------------------------------|---------|------------------|
+    | `gravity`  | z-component of gravity, m/s^2            | -9.81   | - (or a 3-vector) |
+    | `mass`     | total mass of the quadruped, kg          | 107.1   | torso and its 16 leg bodies |
+    | `damping`  | damping of the 16 leg joints, N*m*s/rad  | 30      | yaw_front_left ... ankle_back_left |
+    | `density`  | density of every geom, kg/m^3            | torso 1000, legs 500 (the eyes, mass 0, take none) | the 17 bodies |
+    | `friction` | sliding friction of every geom (floor included) | 1; the toes 1.5 | any geom name |
+
+    The free root joint is not damped. ``actuator_strength`` scales the position actuators'
+    gear, so their force for a given target error. The model is the one dm_control's loader
+    builds in Python (``quadruped.make_model(floor_size=...)``; the floor is 10 m for walk and
+    100 m for run).
+    ``dmc`` suite: Hard sets gravity to -15; Harder sets it to -20 and doubles the damping of the
+    front left leg.
+    """
+
+    physics = PhysicsSchema(
+        params=("gravity", "mass", "damping", "density", "friction"),
+        damping_joints=tuple(f"{kind}_{leg}" for leg in ("front_left", "front_right", "back_right",
+                                                         "back_left")
+                             for kind in ("yaw", "pitch", "knee", "ankle")),
+        scalar_doc={"mass": "total mass of the quadruped", "damping": "damping of the 16 leg joints",
+                    "friction": "sliding friction of every geom (floor included)"},
+    )
+
+
 # --- the tasks: one id each ------------------------------------------------------------------------
 
 
@@ -718,8 +854,7 @@ WalkerStandXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerStandXi-v0", SuiteTask(
 WalkerRunXiEnv = _task_env(WalkerXiEnv, "dmc/WalkerRunXi-v0", SuiteTask(
     "walker", "run", "PlanarWalker", time_limit=25, task_arguments={"move_speed": 8},
     control_timestep=0.025))
-# More BENCHMARKING tasks, of domains whose models are MJCF files of the suite (swimmer,
-# manipulator and quadruped build theirs in Python, and are not here yet).
+# More BENCHMARKING tasks, of domains whose models are MJCF files of the suite.
 PointMassEasyXiEnv = _task_env(PointMassXiEnv, "dmc/PointMassEasyXi-v0", SuiteTask(
     "point_mass", "easy", "PointMass", time_limit=20, task_arguments={"randomize_gains": False}))
 BallInCupCatchXiEnv = _task_env(BallInCupXiEnv, "dmc/BallInCupCatchXi-v0", SuiteTask(
@@ -745,3 +880,21 @@ HumanoidWalkXiEnv = _task_env(HumanoidXiEnv, "dmc/HumanoidWalkXi-v0", SuiteTask(
 HumanoidRunXiEnv = _task_env(HumanoidXiEnv, "dmc/HumanoidRunXi-v0", SuiteTask(
     "humanoid", "run", "Humanoid", time_limit=25, task_arguments={"move_speed": 10, "pure_state": False},
     control_timestep=0.025))
+# The BENCHMARKING tasks whose loaders build their models in Python, and quadruped's walk and run.
+Swimmer6XiEnv, Swimmer15XiEnv = _swimmer(6), _swimmer(15)
+SwimmerSwimmer6XiEnv = _task_env(Swimmer6XiEnv, "dmc/SwimmerSwimmer6Xi-v0", SuiteTask(
+    "swimmer", "swimmer6", "Swimmer", time_limit=30, control_timestep=0.03,
+    model="dm_control swimmer6"))
+SwimmerSwimmer15XiEnv = _task_env(Swimmer15XiEnv, "dmc/SwimmerSwimmer15Xi-v0", SuiteTask(
+    "swimmer", "swimmer15", "Swimmer", time_limit=30, control_timestep=0.03,
+    model="dm_control swimmer15"))
+ManipulatorBringBallXiEnv = _task_env(ManipulatorXiEnv, "dmc/ManipulatorBringBallXi-v0", SuiteTask(
+    "manipulator", "bring_ball", "Bring", time_limit=10, control_timestep=0.01,
+    task_arguments={"use_peg": False, "insert": False, "fully_observable": True},
+    model="dm_control manipulator bring_ball"))
+QuadrupedWalkXiEnv = _task_env(QuadrupedXiEnv, "dmc/QuadrupedWalkXi-v0", SuiteTask(
+    "quadruped", "walk", "Move", time_limit=20, control_timestep=0.02,
+    task_arguments={"desired_speed": 0.5}, model="dm_control quadruped walk"))
+QuadrupedRunXiEnv = _task_env(QuadrupedXiEnv, "dmc/QuadrupedRunXi-v0", SuiteTask(
+    "quadruped", "run", "Move", time_limit=20, control_timestep=0.02,
+    task_arguments={"desired_speed": 5}, model="dm_control quadruped run"))

@@ -19,7 +19,7 @@ from __future__ import annotations
 import functools
 import math
 import warnings
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -29,6 +29,26 @@ import numpy as np
 from mvc_envs.xi import PhysicsSchema, normalize_request
 
 _SETTOTALMASS_WARNING = ".*settotalmass.*deprecated.*"
+
+
+MODEL_SOURCES: dict[str, Callable[[], tuple[str | bytes, dict[str, bytes]]]] = {}
+"""Models built in code, by name: an env whose model path is one of these names gets its MJCF
+from the builder, as ``(xml, includes)`` (dm_control's swimmer, manipulator and quadruped write
+theirs in Python), rather than from a file."""
+
+
+@functools.cache
+def _built(source: str) -> tuple[str, dict[str, bytes]]:
+    xml, include = MODEL_SOURCES[source]()
+    return (xml.decode() if isinstance(xml, bytes) else xml), dict(include)
+
+
+def load_spec(source: str) -> mujoco.MjSpec:
+    """The unedited spec of a model: an MJCF file, or a name of ``MODEL_SOURCES``."""
+    if source in MODEL_SOURCES:
+        xml, include = _built(source)
+        return mujoco.MjSpec.from_string(xml, include=include)
+    return mujoco.MjSpec.from_file(source)
 
 
 def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
@@ -66,6 +86,8 @@ class ModelFacts:
     """The model's default simulation timestep, s."""
     lift_height: float | None = None
     """Default height of the schema's ``lift`` reference in the initial pose."""
+    massless_geoms: frozenset[int] = frozenset()
+    """Geoms given mass 0, whose volume holds no density (``read_xi``, ``body_volume``)."""
     unnamed: dict[str, int] = field(default_factory=dict)
     """``mass`` / ``density`` -> how many bodies its scalar form changes that its mapping form
     cannot name (the Ant's four lower legs have no name)."""
@@ -107,11 +129,11 @@ def colliding_geoms(model: mujoco.MjModel) -> list[int]:
 @functools.cache
 def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
     """Read defaults and valid element names from the unedited model at ``path``."""
-    spec = mujoco.MjSpec.from_file(path)
+    spec = load_spec(path)
     model = compile_spec(spec)
     scale = 1.0
     if spec.compiler.settotalmass > 0:
-        raw = mujoco.MjSpec.from_file(path)
+        raw = load_spec(path)
         raw.compiler.settotalmass = -1
         scale = spec.compiler.settotalmass / float(compile_spec(raw).body_mass.sum())
     bodies = [b.name for b in _mass_bodies(spec, schema)]
@@ -129,6 +151,10 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
     names["stiffness"] = names["armature"] = schema.damping_joints
     names["solref"] = names["friction"]
     gravity_xy = (float(model.opt.gravity[0]), float(model.opt.gravity[1]))
+    # Geoms given mass="0" (decorations: the quadruped's eyes) take no density, and their volume
+    # holds none: a body's density is read over the volume of the geoms that have one.
+    massless = frozenset(model.geom(g.name).id if g.name else i for i, g in enumerate(spec.geoms)
+                         if g.mass == 0)
     try:
         index = {
             "mass": {b: model.body(b).id for b in names["mass"]},
@@ -163,7 +189,9 @@ def model_facts(path: str, schema: PhysicsSchema) -> ModelFacts:
         gear=model.actuator_gear.copy(),
         friction=model.geom_friction.copy(),
         timestep=float(model.opt.timestep),
-        default_xi=read_xi(model, schema, index, gravity_xy, gear=model.actuator_gear.copy()),
+        default_xi=read_xi(model, schema, index, gravity_xy, gear=model.actuator_gear.copy(),
+                           massless=massless),
+        massless_geoms=massless,
         lift_height=lift_height,
         unnamed={
             "mass": len(set(scalar_mass_ids) - set(index["mass"].values())),
@@ -450,7 +478,7 @@ def build_model(
     """
     facts = model_facts(path, schema)
     request = normalize_request(request, schema, facts.names, env)
-    spec = mujoco.MjSpec.from_file(path)
+    spec = load_spec(path)
     if "gravity" in request:
         set_gravity(spec, request["gravity"])
     if "damping" in request:
@@ -484,7 +512,7 @@ def build_model(
         asked = ", ".join(f"{k}={v}" for k, v in request.items())
         raise ValueError(f"{env} with {asked} does not compile in MuJoCo: {reason}") from None
     return spec, model, read_xi(model, schema, facts.index, facts.gravity_xy, gear=facts.gear,
-                                friction0=facts.friction)
+                                friction0=facts.friction, massless=facts.massless_geoms)
 
 
 def _length_links(schema: PhysicsSchema) -> tuple[str, ...]:
@@ -525,12 +553,14 @@ def read_xi(
     volumes: Mapping[str, float] | None = None,
     gear: np.ndarray | None = None,
     friction0: np.ndarray | None = None,
+    massless: frozenset[int] = frozenset(),
 ) -> dict[str, Any]:
     """The resolved parameters (or those in ``params``), read from the compiled model.
 
     ``index`` is ``ModelFacts.index``. Gravity is reported as its z-component while x and y are
     the model's own, else as a vector. A body's density is its mass over the volume of its geoms
-    (``volumes``, if given, holds them): what the model really holds, also where its geoms had
+    (``volumes``, if given, holds them; the ``massless`` geoms, given mass 0, do not count): what
+    the model really holds, also where its geoms had
     different densities or the compiler rescaled the masses. Density and length are derived
     (mass over volume, twice a half-size) and rounded to 12 significant digits, so a requested
     0.6 reads back as 0.6 rather than with the derivation's last-bit noise.
@@ -544,7 +574,7 @@ def read_xi(
         elif param == "mass":
             xi[param] = dict(zip(ids, model.body_mass[list(ids.values())].tolist(), strict=True))
         elif param == "density":
-            vol = volumes or {b: body_volume(model, b) for b in ids}
+            vol = volumes or {b: body_volume(model, b, massless) for b in ids}
             masses = model.body_mass[list(ids.values())].tolist()
             xi[param] = {b: _derived(m / vol[b]) for b, m in zip(ids, masses, strict=True)}
         elif param == "damping":
@@ -592,10 +622,12 @@ def _derived(x: float) -> float:
     return float(f"{x:.12g}")
 
 
-def body_volume(model: mujoco.MjModel, body: str) -> float:
-    """Total volume of a body's own geoms, from their compiled sizes."""
+def body_volume(model: mujoco.MjModel, body: str, massless: frozenset[int] = frozenset()) -> float:
+    """Total volume of a body's own geoms, from their compiled sizes (but the ``massless``, unless
+    all of them are)."""
+    geoms = np.flatnonzero(model.geom_bodyid == model.body(body).id)
     volume = 0.0
-    for i in np.flatnonzero(model.geom_bodyid == model.body(body).id):
+    for i in [g for g in geoms if g not in massless] or geoms:
         a, b, c = (float(v) for v in model.geom_size[i])
         kind = model.geom_type[i]
         # The formulas in the order MuJoCo's compiler evaluates them, so that at a uniform density

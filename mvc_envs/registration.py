@@ -58,6 +58,11 @@ DMC_ENVS: dict[str, tuple[str, str]] = {
         ("FingerSpin", "finger", "spin"),
         ("FingerTurnEasy", "finger", "turn_easy"),
         ("FingerTurnHard", "finger", "turn_hard"),
+        ("SwimmerSwimmer6", "swimmer", "swimmer6"),
+        ("SwimmerSwimmer15", "swimmer", "swimmer15"),
+        ("ManipulatorBringBall", "manipulator", "bring_ball"),
+        ("QuadrupedWalk", "quadruped", "walk"),
+        ("QuadrupedRun", "quadruped", "run"),
     ]
 }
 ENVS.update(DMC_ENVS)

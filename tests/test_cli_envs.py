@@ -18,7 +18,7 @@ def test_envs_is_a_compact_list_by_default():
                                "density,", "friction", "Hard,", "Harder,", "GravityHalf,", "GravityDouble,",
                                "FrictionHalf,", "FrictionDouble", "yes"]
     assert next(line for line in lines if line.startswith("dmc/CheetahRunXi-v0 ")).split()[-1] == "-"
-    assert len(lines) < 45  # was some 700 lines of tables
+    assert len(lines) < 50  # one line an env (42), not some 700 lines of tables
     assert "`mvc envs ID` shows one env's parameters" in " ".join(result.output.split())
 
 

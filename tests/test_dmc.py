@@ -334,7 +334,7 @@ def test_mvc_suite_dmc_states_each_change_from_default_to_target():
     assert ("harder: gravity -9.81 -> -20, damping.bthigh 6 -> 12, damping.bshin 4.5 -> 9, "
             "damping.bfoot 3 -> 6") in result.output
     assert "hard: mass.hand 0.0356047 -> 0.0712094, density.hand 1000 -> 2000" in result.output
-    assert result.output.count("hard: ") == 25 and result.output.count("harder: ") == 25
+    assert result.output.count("hard: ") == 30 and result.output.count("harder: ") == 30
     assert "no change" not in result.output  # every target of the suite changes the model
 
 

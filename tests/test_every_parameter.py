@@ -35,8 +35,13 @@ def rollout(env_id: str, **xi) -> tuple[np.ndarray, gym.Env]:
     return np.concatenate(out), env.unwrapped
 
 
-def changed(default: float) -> float:
-    return 1.5 * default if default else 0.5
+FRICTION_FACTORS = {"dmc/QuadrupedWalkXi-v0": 2.0, "dmc/QuadrupedRunXi-v0": 2.0}
+"""A contact's friction is the larger of its two geoms': the quadruped's toes (1.5) touch the floor
+(1), so 1.5 x the floor's friction would leave every contact at 1.5."""
+
+
+def changed(default: float, factor: float = 1.5) -> float:
+    return factor * default if default else 0.5
 
 
 def first(value):
@@ -78,13 +83,14 @@ def cases():
                 yield env_id, param, "scalar", changed(default)
                 continue
             # A scalar: the value the scalar form's elements share (or the first one's) x 1.5.
-            yield env_id, param, "scalar", changed(first(next(iter(default.values()))))
+            factor = FRICTION_FACTORS.get(env_id, 1.5) if param == "friction" else 1.5
+            yield env_id, param, "scalar", changed(first(next(iter(default.values()))), factor)
             name = next(iter(default))
-            yield env_id, param, "entry", {name: changed(first(default[name]))}
+            yield env_id, param, "entry", {name: changed(first(default[name]), factor)}
             if param in ("friction", "solref"):  # the whole vector of one element
                 vector = list(np.asarray(env.model.geom_friction if param == "friction"
                                          else env.model.geom_solref)[env.model.geom(name).id])
-                yield env_id, param, "vector", {name: [changed(v) for v in vector]}
+                yield env_id, param, "vector", {name: [changed(v, factor) for v in vector]}
 
 
 CASES = list(cases())
@@ -199,4 +205,6 @@ def test_refused_parameters():
         "dmc/FingerTurnHardXi-v0": {"gravity"},
         "dmc/FishUprightXi-v0": {"gravity", "friction", "density", "solref"},
         "dmc/FishSwimXi-v0": {"gravity", "friction", "density", "solref"},
+        "dmc/SwimmerSwimmer6Xi-v0": {"gravity", "friction", "density", "solref"},
+        "dmc/SwimmerSwimmer15Xi-v0": {"gravity", "friction", "density", "solref"},
     }

@@ -177,12 +177,12 @@ def test_set_xi_rebuilds_and_bad_request_leaves_env_unchanged():
 
 
 def test_ids_cover_every_env_and_variant():
-    # Every env (12 Gymnasium MuJoCo, 25 dm_control); the Table 2 variants of five and the dmc
-    # suite's of 25; the shift suite's four variants of six Gymnasium and ten dm_control
+    # Every env (12 Gymnasium MuJoCo, 30 dm_control); the Table 2 variants of five and the dmc
+    # suite's of 30; the shift suite's four variants of six Gymnasium and 13 dm_control
     # envs, its two (gravity) of three Gymnasium and seven dm_control envs, and its two
     # (friction) of the three finger tasks.
-    assert len(mvc_envs.ENVS) == 12 + 25
-    assert len(mvc_envs.ENV_IDS) == 37 + 5 * 2 + 25 * 2 + (6 + 10) * 4 + (3 + 7) * 2 + 3 * 2
+    assert len(mvc_envs.ENVS) == 12 + 30
+    assert len(mvc_envs.ENV_IDS) == 42 + 5 * 2 + 30 * 2 + (6 + 13) * 4 + (3 + 7) * 2 + 3 * 2
     assert mvc_envs.variant_id("HalfCheetahXi-v0", "harder") == "HalfCheetahXi-Harder-v0"
     with pytest.raises(ValueError, match="valid: hard, harder"):
         mvc_envs.variant_id("HalfCheetahXi-v0", "hardest")

@@ -128,10 +128,11 @@ def test_unknown_suite_name():
 def test_shift_suite_halves_and_doubles_gravity_and_friction():
     shift = suites.load("shift")
     assert "shift" in suites.available()
-    # Every env where gravity or friction acts; the eight where neither does are left out.
+    # Every env where gravity or friction acts; the ten where neither does are left out.
     assert set(shift.tasks) == set(mvc_envs.ENVS) - {
         "ReacherXi-v0", "SwimmerXi-v0", "PusherXi-v0", "dmc/ReacherEasyXi-v0", "dmc/ReacherHardXi-v0",
-        "dmc/PointMassEasyXi-v0", "dmc/FishUprightXi-v0", "dmc/FishSwimXi-v0"}
+        "dmc/PointMassEasyXi-v0", "dmc/FishUprightXi-v0", "dmc/FishSwimXi-v0",
+        "dmc/SwimmerSwimmer6Xi-v0", "dmc/SwimmerSwimmer15Xi-v0"}
     for env_id, task in shift.tasks.items():
         base = gym.make(env_id).unwrapped
         default = base.default_xi

@@ -134,3 +134,28 @@ tasks:
     targets:
       hard: {mass: {spinner: 4.917639700419223}}
       harder: {mass: {spinner: 4.917639700419223}, damping: {hinge: 1.0}}
+  dmc/SwimmerSwimmer6Xi-v0:
+    source: {}
+    targets:
+      hard: {medium_density: 1500.0}                # the fluid, 3000 -> 1500 kg/m^3
+      harder: {medium_density: 1500.0, mass: 0.12}  # and every link, 0.01 -> 0.02 kg
+  dmc/SwimmerSwimmer15Xi-v0:
+    source: {}
+    targets:
+      hard: {medium_density: 1500.0}
+      harder: {medium_density: 1500.0, mass: 0.3}
+  dmc/ManipulatorBringBallXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, mass: {ball: 0.08920447620113095}}  # the ball's mass doubled
+  dmc/QuadrupedWalkXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {yaw_front_left: 60.0, pitch_front_left: 60.0, knee_front_left: 60.0, ankle_front_left: 60.0}}
+  dmc/QuadrupedRunXi-v0:
+    source: {}
+    targets:
+      hard: {gravity: -15.0}
+      harder: {gravity: -20.0, damping: {yaw_front_left: 60.0, pitch_front_left: 60.0, knee_front_left: 60.0, ankle_front_left: 60.0}}

@@ -6,7 +6,8 @@
 # 0, which 0.5x and 2x leave at 0; friction is refused: frictionless contacts), and the
 # dm_control reacher's dmc/ReacherEasyXi-v0 and
 # dmc/ReacherHardXi-v0 (horizontal plane, contacts off), dmc/PointMassEasyXi-v0 (horizontal
-# slides, contacts off) and the fish (gravity and all constraints off). The dm_control pendulum,
+# slides, contacts off), the fish (gravity and all constraints off) and the swimmers
+# (dmc/SwimmerSwimmer6Xi-v0, dmc/SwimmerSwimmer15Xi-v0: horizontal plane, contacts off). The dm_control pendulum,
 # cart-pole and acrobot have contacts off: gravity only; the finger has gravity off: friction only. Each target is registered as an id, like table2's:
 # HopperXi-GravityHalf-v0, HopperXi-FrictionDouble-v0, dmc/CheetahRunXi-GravityHalf-v0, ...
 name: shift
@@ -189,3 +190,24 @@ tasks:
     targets:
       friction_half: {friction: 0.5}
       friction_double: {friction: 2.0}
+  dmc/ManipulatorBringBallXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: 0.35}
+      friction_double: {friction: 1.4}
+  dmc/QuadrupedWalkXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {floor: 0.5, eye_r: 0.5, eye_l: 0.5, torso: 0.5, thigh_front_left: 0.5, shin_front_left: 0.5, foot_front_left: 0.5, toe_front_left: 0.75, thigh_front_right: 0.5, shin_front_right: 0.5, foot_front_right: 0.5, toe_front_right: 0.75, thigh_back_right: 0.5, shin_back_right: 0.5, foot_back_right: 0.5, toe_back_right: 0.75, thigh_back_left: 0.5, shin_back_left: 0.5, foot_back_left: 0.5, toe_back_left: 0.75}}
+      friction_double: {friction: {floor: 2.0, eye_r: 2.0, eye_l: 2.0, torso: 2.0, thigh_front_left: 2.0, shin_front_left: 2.0, foot_front_left: 2.0, toe_front_left: 3.0, thigh_front_right: 2.0, shin_front_right: 2.0, foot_front_right: 2.0, toe_front_right: 3.0, thigh_back_right: 2.0, shin_back_right: 2.0, foot_back_right: 2.0, toe_back_right: 3.0, thigh_back_left: 2.0, shin_back_left: 2.0, foot_back_left: 2.0, toe_back_left: 3.0}}
+  dmc/QuadrupedRunXi-v0:
+    source: {}
+    targets:
+      gravity_half: {gravity: -4.905}
+      gravity_double: {gravity: -19.62}
+      friction_half: {friction: {floor: 0.5, eye_r: 0.5, eye_l: 0.5, torso: 0.5, thigh_front_left: 0.5, shin_front_left: 0.5, foot_front_left: 0.5, toe_front_left: 0.75, thigh_front_right: 0.5, shin_front_right: 0.5, foot_front_right: 0.5, toe_front_right: 0.75, thigh_back_right: 0.5, shin_back_right: 0.5, foot_back_right: 0.5, toe_back_right: 0.75, thigh_back_left: 0.5, shin_back_left: 0.5, foot_back_left: 0.5, toe_back_left: 0.75}}
+      friction_double: {friction: {floor: 2.0, eye_r: 2.0, eye_l: 2.0, torso: 2.0, thigh_front_left: 2.0, shin_front_left: 2.0, foot_front_left: 2.0, toe_front_left: 3.0, thigh_front_right: 2.0, shin_front_right: 2.0, foot_front_right: 2.0, toe_front_right: 3.0, thigh_back_right: 2.0, shin_back_right: 2.0, foot_back_right: 2.0, toe_back_right: 3.0, thigh_back_left: 2.0, shin_back_left: 2.0, foot_back_left: 2.0, toe_back_left: 3.0}}
