@@ -11,7 +11,7 @@
 # not in git). A bench resumes: run a stage again after an interruption and only its unfinished
 # phases run. `export` copies the result files (JSON, no checkpoints) to docs/data/ and redraws
 # the tables (`mvc report`) and curves (`mvc plot`) there. Budgets are those of a shared 2-core
-# CPU; the full-scale commands for a bigger machine are in docs/RESULTS.md.
+# CPU; the full-scale commands for a bigger machine are in docs/experiments/paper-benches.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 MVC=${MVC:-.venv/bin/mvc}

@@ -1,4 +1,4 @@
-"""The tables of docs/RESULTS.md's reproduction of the paper, from the exported result files.
+"""The tables of the paper's reproduction (docs/experiments/paper-benches.md), from the result files.
 
 Reads the bench results that `bash benchmarks/paper_results.sh ... export` writes under
 docs/data/ and prints Markdown tables:
@@ -10,7 +10,7 @@ docs/data/ and prints Markdown tables:
 - value TD on the current transition (paper Eq. 5) against replay minibatches, from scratch and
   on Harder (the replay row is again the `pendulum` stage's MVC).
 
-    .venv/bin/python benchmarks/paper_tables.py [--data docs/data] [--write docs/RESULTS.md]
+    .venv/bin/python benchmarks/paper_tables.py [--data docs/data] [--write docs/experiments/paper-benches.md]
 
 - the paper's claims in rliable's terms (`mvc_bench.stats`): normalised scores with 95 %
   stratified-bootstrap intervals, and P(MVC > X) per task with its interval; a claim holds
