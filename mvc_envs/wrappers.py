@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 from numbers import Real
 from typing import Any
 
@@ -238,12 +238,25 @@ def _over_base(env: gym.Env, per_element: Sequence[str]) -> dict[str, Any]:
     return out
 
 
+def _schedule_of(key: str, fields_: Mapping[str, Any]) -> Schedule:
+    """A ``Schedule`` from a mapping of its fields (as ``asdict`` writes it)."""
+    valid = [f.name for f in fields(Schedule)]
+    unknown = set(fields_) - set(valid)
+    missing = {"kind", "start", "min", "max"} - set(fields_)
+    if unknown or missing:
+        raise ValueError(f"the schedule for {key!r} is a mapping with keys {sorted(fields_)}; a "
+                         f"Schedule's fields are {', '.join(valid)} (std optional)")
+    return Schedule(**fields_)
+
+
 class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """Physics that changes over time: each parameter follows its schedule, across episodes and,
     optionally, within them.
 
     ``schedules`` maps dotted keys (``"gravity"``, ``"mass"``, ``"damping.bthigh"``) to a
-    ``Schedule`` or to a distribution (``Uniform``, ... : a fresh draw at each change). Every
+    ``Schedule`` (or a mapping of its fields, which is how the env's spec records it, so that
+    ``env.spec.to_json()`` rebuilds it) or to a distribution (``Uniform``, ... : a fresh draw at
+    each change). Every
     ``period`` episodes, at reset, each schedule takes its next value; with ``every_steps=N``
     each also takes its next value every N steps within an episode, on the live model. The
     current values are in ``info["xi"]`` of every reset and step.
@@ -279,8 +292,17 @@ class ScheduledXi(gym.Wrapper, gym.utils.RecordConstructorArgs):
         every_steps: int | None = None,
         timing: str = "episodes",
     ) -> None:
+        if isinstance(schedules, Mapping):
+            schedules = {key: _schedule_of(key, s) if isinstance(s, Mapping) else s
+                         for key, s in schedules.items()}
+            recorded: Any = {key: asdict(s) if isinstance(s, Schedule) else s
+                             for key, s in schedules.items()}
+        else:
+            recorded = schedules
         gym.utils.RecordConstructorArgs.__init__(
-            self, schedules=schedules, period=period, every_steps=every_steps, timing=timing)
+            self, schedules=recorded, period=period, every_steps=every_steps, timing=timing)
+        if not isinstance(schedules, Mapping):
+            raise ValueError(f"schedules must map parameter keys to schedules, got {schedules!r}")
         if timing not in TIMINGS:
             raise ValueError(f"timing must be one of {', '.join(TIMINGS)}, got {timing!r}")
         self.timing = timing

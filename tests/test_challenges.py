@@ -193,6 +193,39 @@ def test_the_spec_is_json_and_rebuilds_from_it():
         assert np.array_equal(x[0], y[0]) and x[1] == y[1]
 
 
+def test_a_perturbed_env_rebuilds_from_its_json_spec_with_the_same_draws():
+    # The schedule is recorded as a mapping of its fields (a Schedule object is not JSON): the
+    # rebuilt env draws the same masses at the same resets.
+    from gymnasium.envs.registration import EnvSpec
+
+    env = gym.make("InvertedPendulumXi-v0", perturb_spec={
+        "enable": True, "param": "mass", "scheduler": "uniform", "min": 5.0, "max": 9.0})
+    [wrapper] = [w for w in env.spec.additional_wrappers if w.name == "ScheduledXi"]
+    assert wrapper.kwargs["schedules"]["mass"]["kind"] == "uniform"
+    again = gym.make(EnvSpec.from_json(env.spec.to_json()))
+    masses = []
+    for e in (env, again):
+        e.reset(seed=3)
+        masses.append([e.unwrapped.xi["mass"]["pole"]] + [
+            (e.reset(), e.unwrapped.xi["mass"]["pole"])[1] for _ in range(4)])
+    assert masses[0] == masses[1] and len(set(masses[0])) == 5
+    assert all(5.0 <= m <= 9.0 for m in masses[0])
+
+
+def test_a_schedule_given_as_a_mapping_is_checked():
+    from mvc_envs.wrappers import Schedule, ScheduledXi
+
+    fields = {"kind": "drift_pos", "start": -9.81, "min": -20.0, "max": 0.0, "std": 0.5}
+    a = ScheduledXi(gym.make(ID), {"gravity": fields})
+    b = ScheduledXi(gym.make(ID), {"gravity": Schedule(**fields)})
+    for w in (a, b):
+        w.reset(seed=2)
+    assert [a.reset()[1]["xi"]["gravity"] for _ in range(3)] == [
+        b.reset()[1]["xi"]["gravity"] for _ in range(3)]
+    with pytest.raises(ValueError, match="a Schedule's fields are kind, start, min, max, std"):
+        ScheduledXi(gym.make(ID), {"gravity": {"kind": "uniform", "low": 1.0}})
+
+
 def test_safety_constraints_are_read_from_the_physics():
     env = gym.make(ID, safety_spec={"enable": True, "penalty": 2.0})
     plain = gym.make(ID)
