@@ -164,9 +164,14 @@ def plot(
     records = _records(results)
     _check_writable("--out" if out is not None else "RESULTS", directory)
     paths = plot_results(records, directory)
-    paths += plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
-    for path in paths:
+    figures = plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
+    for path in paths + figures:
         console.print(f"wrote {path}", soft_wrap=True)
+    if not figures:
+        console.print("no interval_estimates.png or performance_profile.png: no target ran at a "
+                      "physics with stated random and reference scores (the registered physics of "
+                      "an id in mvc_bench/references.json; a challenged or custom target is not "
+                      "normalised). `mvc report` gives its raw returns.", soft_wrap=True)
 
 
 @command()

@@ -485,3 +485,10 @@ def test_a_bench_with_the_challenge_and_safety_records_and_reports_violation_rat
     section = text.split("InvertedPendulumXi-v0, source: safety constraints violated")[1]
     row = section.split("| tiny_agents:make_tiny_agent | 2 | ")[1]
     assert row.startswith(f"{np.mean(rates):.3f} [")
+    # A challenged target is not at its id's registered physics: no normalised score, no
+    # rliable figures, and the plot says why.
+    plot = CliRunner().invoke(app, ["plot", str(out)], env={"COLUMNS": "400"})
+    assert plot.exit_code == 0, plot.output
+    assert (out / "InvertedPendulumXi-v0.png").is_file()
+    assert not (out / "interval_estimates.png").exists()
+    assert "a challenged or custom target is not normalised" in " ".join(plot.output.split())
