@@ -27,7 +27,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-import mvc_envs  # noqa: F401  (registers the ids)
+import mvc_envs  # registers the ids
 from mvc_bench import runtime
 from mvc_bench.agents import make_agent, parse_agent_spec, policy_of
 from mvc_envs.evaluation import evaluate_policy, evaluation_envs
@@ -87,6 +87,8 @@ def main() -> None:
     parser.add_argument("--preset", help="An MVC config preset (mvc only), e.g. invertedpendulum.")
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args()
+    if args.env not in mvc_envs.ENVS:
+        parser.error(f"--env {args.env!r} is not an Xi id; valid: {', '.join(mvc_envs.ENVS)}")
     torch.set_num_threads(1)
     runs = json.loads(args.out.read_text()) if args.out.exists() else []
     done = {(r["agent"], r["seed"], r["challenge"]) for r in runs}
