@@ -13,13 +13,19 @@ by the shared protocol (``evaluate_policy``, ``--episodes`` episodes, seeded fro
 on a fresh env of its condition. ``--agent zero`` and ``--agent random`` are the untrained
 references: all-zero actions, and actions drawn uniformly from the action space (seeded); they
 train nothing (``--steps`` is recorded as 0). Runs already in ``--out`` are kept (a rerun goes on); the table
-printed at the end is computed from the file.
+printed at the end is computed from the file. Processes with different ``--seeds`` may share one
+``--out``: each finished run is added under a lock to the file as it then is, e.g. one process per
+seed on a machine with that many cores.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import fcntl
+import hashlib
 import json
+import tempfile
 import time
 from pathlib import Path
 
@@ -76,6 +82,20 @@ def run(agent: str, env_id: str, steps: int, seed: int, challenge: str | None, e
             "wall_s": round(time.perf_counter() - start, 1), "cpu": runtime.cpu()}
 
 
+def _read(path: Path) -> list[dict]:
+    return json.loads(path.read_text()) if path.exists() else []
+
+
+@contextlib.contextmanager
+def _locked(path: Path):
+    """Hold an exclusive ``flock`` for ``path``, waiting for it; the lock file lies in the temp
+    directory, named from the resolved path, so nothing is left beside the data."""
+    key = hashlib.sha1(str(path.resolve()).encode()).hexdigest()[:16]
+    with open(Path(tempfile.gettempdir()) / f"challenge_runs-{key}.lock", "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        yield
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", required=True)
@@ -90,17 +110,17 @@ def main() -> None:
     if args.env not in mvc_envs.ENVS:
         parser.error(f"--env {args.env!r} is not an Xi id; valid: {', '.join(mvc_envs.ENVS)}")
     torch.set_num_threads(1)
-    runs = json.loads(args.out.read_text()) if args.out.exists() else []
-    done = {(r["agent"], r["seed"], r["challenge"]) for r in runs}
+    done = {(r["agent"], r["seed"], r["challenge"]) for r in _read(args.out)}
     for seed in args.seeds:
         for challenge in (None, args.challenge):
             if (args.agent, seed, challenge) in done:
                 continue
-            runs.append(run(args.agent, args.env, args.steps, seed, challenge, args.episodes,
-                            args.preset))
-            print(json.dumps(runs[-1]), flush=True)
-            args.out.parent.mkdir(parents=True, exist_ok=True)
-            write_atomic(args.out, json.dumps(runs, indent=1).encode())
+            result = run(args.agent, args.env, args.steps, seed, challenge, args.episodes,
+                         args.preset)
+            print(json.dumps(result), flush=True)
+            with _locked(args.out):
+                write_atomic(args.out, json.dumps(_read(args.out) + [result], indent=1).encode())
+    runs = _read(args.out)
     print(f"{args.agent} on {args.env}, {args.steps} steps, final return (mean of "
           f"{args.episodes} episodes) and violation rate, per seed:")
     for challenge in (None, args.challenge):
