@@ -98,9 +98,12 @@ class XiParameters:
         request = {k: kwargs.pop(k) for k in list(kwargs) if k in PARAMETERS}
         for key in kwargs:
             if key not in valid:
+                from mvc_envs.challenges import SPEC_KEYWORDS
+
                 raise ValueError(
                     f"unknown keyword {key!r} for {self.env_id}; physics parameters: "
-                    f"{', '.join(self.physics.params)}; env keywords: {', '.join(sorted(valid))}"
+                    f"{', '.join(self.physics.params)}; env keywords: {', '.join(sorted(valid))}; "
+                    f"challenge keywords: {', '.join(SPEC_KEYWORDS)}"
                 )
         return request
 

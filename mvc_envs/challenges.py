@@ -35,6 +35,19 @@ Where this package differs from RWRL, on purpose:
   observation space, so it is asked for, not assumed.
 - ``safety_spec["penalty"]`` (not RWRL's) subtracts ``penalty * cost`` from the reward; by default
   the reward never changes.
+- ``action_roc`` holds on an episode's first step. RWRL compares the first action with the
+  control its reset left (zero), so a first action of more than the bound breaks it; here an
+  episode's first action has no predecessor the agent chose, and the constraint is of the
+  agent's changes of action.
+- The constraints are RWRL's kinds read from each model (its joint ranges, its floating base,
+  its action range), with a joint speed limit measured per env (``JOINT_SPEED_LIMITS``), not
+  RWRL's hand-picked per-domain set: one rule for every id. RWRL's force constraints (the
+  quadruped's ``foot_force``, the manipulator's grasp force) have no counterpart.
+- Gaussian noise is absolute, as RWRL's: on an env whose actions span more than dm_control's
+  [-1, 1] (InvertedPendulum's [-3, 3]) a level's 0.3 is a smaller share of the range.
+  ``action_roc``'s bound, by contrast, is scaled to each env's range.
+- ``noise_spec["repetition"]`` also takes ``observations_prob`` and ``observations_steps``
+  (repeated observations, which RWRL lacks; ``NoiseXi``).
 - The combined challenges' physics perturbation is RWRL's (a ``uniform`` schedule, every episode,
   RWRL's timing), on the scalar ``mass`` (``default_total_mass``: what the scalar form sets,
   the robot's total, InvertedPendulum's pole), over the range RWRL's walker gives its thigh length as
@@ -66,7 +79,7 @@ NOISE_KEYS = {
     "gaussian": ("enable", "actions", "observations"),
     "dropped": ("enable", "observations_prob", "observations_steps", "actions_prob", "actions_steps"),
     "stuck": ("enable", "observations_prob", "observations_steps", "actions_prob", "actions_steps"),
-    "repetition": ("enable", "actions_prob", "actions_steps"),
+    "repetition": ("enable", "actions_prob", "actions_steps", "observations_prob", "observations_steps"),
 }
 SAFETY_KEYS = ("enable", "constraints", "limits", "safety_coeff", "observations", "penalty")
 DIMENSIONALITY_KEYS = ("enable", "num_random_state_observations")
@@ -168,7 +181,7 @@ def check_safety_spec(spec: Mapping[str, Any]) -> dict[str, Any] | None:
     """An RWRL ``safety_spec`` with its defaults, or None where it is not enabled."""
     spec = _keys(spec, SAFETY_KEYS, "safety_spec")
     constraints, limits = spec.get("constraints"), spec.get("limits")
-    if constraints is not None and (isinstance(constraints, str) or not all(
+    if constraints is not None and (not isinstance(constraints, (list, tuple)) or not all(
             isinstance(c, str) for c in constraints)):
         raise ValueError("safety_spec['constraints'] must be a list of constraint names, got "
                          f"{constraints!r}")
@@ -348,11 +361,16 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
     - ``stuck``: each component holds its last value for ``*_steps`` steps, starting likewise;
     - ``repetition``: with probability ``actions_prob`` at a step that ends a repetition, the
       action is held for the next ``actions_steps - 1`` steps (so ``actions_steps=1`` repeats
-      nothing: RWRL's code, whose comment says otherwise).
+      nothing: RWRL's code, whose comment says otherwise). ``observations_prob`` and
+      ``observations_steps`` do the same to the whole observation vector (a repeated frame, where
+      ``stuck`` holds single sensors): not RWRL's, which repeats actions only; the rule is its
+      action rule, and it draws only where ``observations_prob`` is above 0, so a spec without
+      it draws as RWRL's does.
 
-    The order is RWRL's: observations gaussian, dropped, stuck; actions gaussian, dropped, stuck,
-    repetition. The reset's observation has them too, as RWRL's ``get_observation`` does.
-    Unlike RWRL, the counters and held values start afresh at every reset.
+    The order is RWRL's: observations gaussian, dropped, stuck (then repeated); actions gaussian,
+    dropped, stuck, repetition. The reset's observation has them too, as RWRL's
+    ``get_observation`` does. Unlike RWRL, the counters and held values start afresh at every
+    reset.
     """
 
     stream = 0
@@ -376,8 +394,7 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
             for kind in ("dropped", "stuck") if kind in noise for what in ("observations", "actions")
         }
         self._held: dict[str, np.ndarray] = {}
-        self._repeated = None
-        self._repeat_counter = 0
+        self._repeats = {"actions": _Repeat(), "observations": _Repeat()}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         self._reseed(seed)
@@ -396,7 +413,10 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
         obs = np.array(obs, copy=True)
         if "gaussian" in noise:
             obs = rng.normal(obs, noise["gaussian"]["observations"]).astype(obs.dtype)
-        return self._faulted(obs, "observations")
+        obs = self._faulted(obs, "observations")
+        if "repetition" in noise and noise["repetition"]["observations_prob"] > 0:
+            obs = self._repeated(obs, "observations")
+        return obs
 
     def _faulted(self, values: np.ndarray, what: str) -> np.ndarray:
         """RWRL's dropped, then stuck, components of ``what`` (observations or actions)."""
@@ -417,16 +437,31 @@ class NoiseXi(_Seeded, gym.utils.RecordConstructorArgs):
                              self._high).astype(action.dtype)
         action = self._faulted(action, "actions")
         if "repetition" in noise:
-            if self._repeated is None:
-                self._repeated = action.copy()
-            if self._repeat_counter == 0:
-                if rng.uniform() < noise["repetition"]["actions_prob"]:
-                    self._repeat_counter = noise["repetition"]["actions_steps"] - 1
-            else:
-                action = self._repeated.copy()
-                self._repeat_counter -= 1
-            self._repeated = action.copy()
+            action = self._repeated(action, "actions")
         return action
+
+    def _repeated(self, values: np.ndarray, what: str) -> np.ndarray:
+        """RWRL's repetition rule (its ``before_step``) on ``what``: at a step that ends a
+        repetition, one draw starts a new one with probability ``{what}_prob``."""
+        spec, repeat = self.noise["repetition"], self._repeats[what]
+        if repeat.held is None:
+            repeat.held = values.copy()
+        if repeat.counter == 0:
+            if self._rng.uniform() < spec[f"{what}_prob"]:
+                repeat.counter = spec[f"{what}_steps"] - 1
+        else:
+            values = repeat.held.copy()
+            repeat.counter -= 1
+        repeat.held = values.copy()
+        return values
+
+
+class _Repeat:
+    """The state of one repetition: the value to repeat and the steps it has left."""
+
+    def __init__(self) -> None:
+        self.held: np.ndarray | None = None
+        self.counter = 0
 
 
 class DimensionalityXi(_Seeded, gym.utils.RecordConstructorArgs):
@@ -501,6 +536,18 @@ def _torso(model: Any) -> int | None:
     return None
 
 
+def _limit(value: Any, key: str) -> float:
+    """A scalar limit of ``safety_spec["limits"]``: ``upright`` a vertical component in [-1, 1],
+    ``joint_velocity`` and ``action_roc`` a positive bound on a magnitude."""
+    what = f"safety_spec['limits'][{key!r}]"
+    if key == UPRIGHT:
+        return _number(value, what + " (the torso z-axis' vertical component)", -1.0, 1.0)
+    limit = _number(value, what + " (a bound on a magnitude)", 0.0)
+    if limit == 0:
+        raise ValueError(f"{what} (a bound on a magnitude) must be positive, got {value!r}")
+    return limit
+
+
 class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
     """Safety constraints in RWRL's spirit, on every Xi env, read from the physics after each step.
 
@@ -550,7 +597,7 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
                 raise ValueError(f"limits names {key!r}, not a constraint of {self.env_id}; valid: "
                                  f"{', '.join(self.names)}")
             self.limits[key] = self._angle_limits(value) if key == "joint_angle" else \
-                _number(value, f"limits[{key!r}]", -math.inf)
+                _limit(value, key)
         self._last: np.ndarray | None = None
         self._applied = np.zeros(env.action_space.shape)
         self._scratch: _Scratch | None = None

@@ -4,6 +4,9 @@ combined challenges; bit-exactness when every challenge is off; seeds; the error
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -143,6 +146,91 @@ def test_dropped_actions_are_zero():
     zero = [np.zeros(6, np.float32)] * 5
     for (o1, _, _), (o2, _, _) in zip(rollout(env, acts), rollout(plain, zero), strict=True):
         assert np.array_equal(o1, o2)
+
+
+@pytest.mark.parametrize("kind", ["dropped", "stuck"])
+def test_dropped_and_stuck_actions_follow_rwrls_rule_with_their_durations(kind):
+    # The stream interleaves as RWRL's calls do: the reset's observation draws its faults (of
+    # probability 0), then each step draws the action's, then the observation's.
+    spec = {kind: {"enable": True, "actions_prob": 0.3, "actions_steps": 3}}
+    env, plain = gym.make(ID, noise_spec=spec), gym.make(ID)
+    acts = actions(plain, 25)
+    rng = np.random.default_rng([1, CHALLENGE_STREAM, 0])
+    obs_shape = plain.observation_space.shape
+
+    class Interleaved:
+        def binomial(self, n, p, size):
+            draws = rng.binomial(n=n, p=p, size=size)
+            rng.binomial(n=1, p=0.0, size=obs_shape)  # the observation's, after the action's
+            return draws
+
+    rng.binomial(n=1, p=0.0, size=obs_shape)  # the reset's observation
+    fed = rwrl_faults(acts, 0.3, 3, Interleaved(), kind == "stuck")
+    for (o1, r1, _), (o2, r2, _) in zip(rollout(env, acts, seed=1), rollout(plain, fed, seed=1),
+                                        strict=True):
+        assert np.array_equal(o1, o2) and r1 == r2
+    faulted = [i for i, (f, a) in enumerate(zip(fed, acts, strict=True)) if not np.array_equal(f, a)]
+    assert len(faulted) > 5
+    # A fault lasts its 3 steps: some component is faulted on 3 steps running.
+    runs = [np.all([fed[i + k][j] != acts[i + k][j] for k in range(3)])
+            for i in range(len(acts) - 2) for j in range(6)]
+    assert any(runs)
+
+
+def test_repeated_actions_draw_at_each_step_that_ends_a_repetition():
+    # actions_prob 0.5, actions_steps 3: one uniform draw at each step with no repetition left;
+    # a draw below 0.5 holds that step's action for the next 2 steps.
+    spec = {"repetition": {"enable": True, "actions_prob": 0.5, "actions_steps": 3}}
+    env, plain = gym.make(ID, noise_spec=spec), gym.make(ID)
+    acts = actions(plain, 30)
+    draws = iter(np.random.default_rng([2, CHALLENGE_STREAM, 0]).uniform(size=30))
+    fed, left = [], 0
+    for a in acts:
+        if left:
+            fed.append(fed[-1])
+            left -= 1
+        else:
+            fed.append(a)
+            left = 2 if next(draws) < 0.5 else 0
+    assert 3 < sum(np.array_equal(x, y) for x, y in zip(fed[1:], fed[:-1], strict=True)) < 29
+    for (o1, _, _), (o2, _, _) in zip(rollout(env, acts, seed=2), rollout(plain, fed, seed=2),
+                                      strict=True):
+        assert np.array_equal(o1, o2)
+
+
+def test_repeated_observations_hold_the_whole_observation_for_their_steps():
+    # observations_prob 1, observations_steps 3: the agent sees o0, o0, o0, o3, o3, o3, ...
+    spec = {"repetition": {"enable": True, "observations_prob": 1.0, "observations_steps": 3}}
+    env, plain = gym.make(ID, noise_spec=spec), gym.make(ID)
+    acts = actions(plain, 10)
+    clean = [o for o, _, _ in rollout(plain, acts)]
+    mine = rollout(env, acts)
+    for i, (obs, reward, _) in enumerate(mine):
+        np.testing.assert_array_equal(obs, clean[i - i % 3])
+    # The actions are the agent's own: the rewards are the plain env's.
+    assert [m[1] for m in mine] == [t[1] for t in rollout(plain, acts)]
+    # A spec without observations_prob draws nothing for the observations: as RWRL's.
+    actions_only = {"repetition": {"enable": True, "actions_prob": 0.5, "actions_steps": 2}}
+    both = {"repetition": {**actions_only["repetition"], "observations_prob": 0.0}}
+    a = rollout(gym.make(ID, noise_spec=actions_only), acts, 3)
+    b = rollout(gym.make(ID, noise_spec=both), acts, 3)
+    assert all(np.array_equal(x[0], y[0]) for x, y in zip(a, b, strict=True))
+
+
+def test_every_challenge_together_is_reproducible_from_the_seed():
+    # The combined challenge (delays, noise, faults, repetition, dummy dimensions, the mass drawn
+    # each episode) and the constraints: the same seed gives the same episode, another another.
+    def episode(seed):
+        env = gym.make(ID, combined_challenge="medium", safety_spec={"enable": True})
+        out = rollout(env, actions(env, 30), seed)
+        return out, env.unwrapped.model.body_mass.sum()
+
+    (a, mass_a), (b, mass_b), (c, mass_c) = episode(7), episode(7), episode(8)
+    assert mass_a == mass_b != mass_c
+    for x, y in zip(a, b, strict=True):
+        assert np.array_equal(x[0], y[0]) and x[1] == y[1]
+        assert x[2].get("constraints") == y[2].get("constraints")
+    assert not np.array_equal(a[5][0], c[5][0])
 
 
 def test_dummy_dimensions_are_unit_gaussian_draws_appended():
@@ -285,6 +373,9 @@ def test_observed_constraints_follow_the_noise_and_joint_angle_limits_take_every
         SafetyXi(gym.make("HopperXi-v0"), limits={"joint_angle": [[0, 1]] * 4})
     with pytest.raises(ValueError, match="must be a list of constraint names, got 'upright'"):
         gym.make("HopperXi-v0", safety_spec={"enable": True, "constraints": "upright"})
+    with pytest.raises(ValueError, match=r"\['upright'\] \(the torso z-axis' vertical component\) "
+                                         r"must be a finite number in \[-1.0, 1.0\], got 2"):
+        gym.make("HopperXi-v0", safety_spec={"enable": True, "limits": {"upright": 2}})
 
 
 def test_constraints_apply_where_they_can_and_can_be_picked_and_observed():
@@ -340,6 +431,42 @@ def test_rwrl_timing_moves_at_the_first_reset_and_goes_on_across_seeds():
     assert {default.reset(seed=i)[1]["xi"]["gravity"] for i in range(4)} == {-9.81}
 
 
+def _rwrl_schedules():
+    """``benchmarks/rwrl_schedules.py`` (it imports RWRL only where it runs it)."""
+    import importlib.util
+
+    path = Path(__file__).parents[1] / "benchmarks" / "rwrl_schedules.py"
+    spec = importlib.util.spec_from_file_location("rwrl_schedules", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("period", [1, 3])
+def test_rwrl_timing_plays_rwrls_own_sequences_on_matched_draws(period):
+    """The sequences RWRL's own ``LoggingEnv.reset`` and ``_generate_parameter`` played (run from
+    its source by benchmarks/rwrl_schedules.py into docs/data), against ``timing="rwrl"`` on the
+    same draws: seven rules to the last bit, ``saw_wave`` different on purpose; the default
+    timing plays the start first and RWRL's sequence one episode late."""
+    script = _rwrl_schedules()
+    data = json.loads((Path(__file__).parents[1] / "docs/data/rwrl_schedules.json").read_text())
+    assert data["spec"] == script.SPEC and data["episodes"] == script.EPISODES
+    for rule in script.RULES:
+        theirs = data["sequences"][f"{rule}/{period}"]
+        mine = script.ours(rule, period)
+        if rule == "saw_wave":
+            assert mine != theirs
+            assert mine[:3 * period] == data["sequences"][f"drift_pos/{period}"][:3 * period]
+        else:
+            assert mine == theirs, rule
+        if rule not in ("constant", "saw_wave"):
+            assert theirs[0] != script.SPEC["start"]  # RWRL's first episode: one change past it
+        default = script.ours(rule, period, timing="episodes")
+        assert default[:period] == [script.SPEC["start"]] * period
+        if rule != "saw_wave":
+            assert default[period:] == theirs[:-period]
+
+
 def test_the_combined_challenges_are_rwrls_and_perturb_the_mass():
     medium, hard = COMBINED["medium"], COMBINED["hard"]
     assert medium["delay_spec"] == {"enable": True, "actions": 6, "observations": 6, "rewards": 20}
@@ -379,6 +506,13 @@ def test_the_combined_challenges_are_rwrls_and_perturb_the_mass():
      r"safety_coeff'\] must be a finite number in \[0.0, 1.0\]"),
     ({"safety_spec": {"enable": True, "constraints": ["upright"]}},
      "unknown constraint 'upright' for PendulumXi-v0"),
+    ({"safety_spec": {"enable": True, "constraints": 5}},
+     r"safety_spec\['constraints'\] must be a list of constraint names, got 5"),
+    ({"safety_spec": {"enable": True, "limits": {"joint_velocity": -1}}},
+     r"safety_spec\['limits'\]\['joint_velocity'\] \(a bound on a magnitude\) must be a finite "
+     r"number >= 0.0, got -1"),
+    ({"safety_spec": {"enable": True, "limits": {"action_roc": 0}}},
+     r"\['action_roc'\] \(a bound on a magnitude\) must be positive, got 0"),
     ({"perturb_spec": {"enable": True, "param": "spin"}},
      r"perturb_spec\['param'\] 'spin' is not a scalar"),
 ])

@@ -201,7 +201,9 @@ def test_physics_errors_are_those_of_the_gymnasium_cheetah_word_for_word(kwargs)
                         "gravity, mass, damping, density, friction, actuator_strength, stiffness, "
                         "armature, solref, wind, viscosity, medium_density, timestep; env keywords: "
                         "environment_kwargs, "
-                        "flatten_observation, render_kwargs, render_mode, task_kwargs, visualize_reward"),
+                        "flatten_observation, render_kwargs, render_mode, task_kwargs, visualize_reward; "
+                        "challenge keywords: delay_spec, noise_spec, safety_spec, dimensionality_spec, "
+                        "perturb_spec, combined_challenge"),
     ({"task_kwargs": {"seed": 1}}, "unknown task_kwargs 'seed' for dmc/CheetahRunXi-v0; valid: random, "
                                    "time_limit"),
     ({"environment_kwargs": {"physics": 1}}, "unknown environment_kwargs 'physics' for "
