@@ -1,5 +1,7 @@
-"""Fig. 3-style curves (one panel per phase: source, then each target; mean ± std over seeds), and
-rliable's interval-estimate and performance-profile figures of the normalised target scores."""
+"""Fig. 3-style curves (one panel per phase: source, then each target; mean ± std over seeds), with
+each target's adaptation marked (the source level, the recovery threshold, the mean steps to it
+and the regret: ``mvc report``'s numbers), and rliable's interval-estimate and
+performance-profile figures of the normalised target scores."""
 
 from __future__ import annotations
 
@@ -39,8 +41,29 @@ def curve_bands(records: list[dict[str, Any]], phase: str
     return bands
 
 
-def plot_env(records: list[dict[str, Any]], path: Path) -> Path:
-    """Draw the curves of one env's run records to the PNG ``path``."""
+def adaptation_marks(records: list[dict[str, Any]], phase: str, fraction: float = 0.9
+                     ) -> dict[str, dict[str, Any]]:
+    """What a target's panel marks per agent, from ``mvc report``'s rows (``report.summarize``):
+    ``level`` (the mean source score, the level before the change), ``threshold`` (the return
+    that counts as recovered, ``adaptation.threshold(level, fraction)``), ``steps`` (the mean
+    steps to it over the seeds that reached it, or None), ``reached`` of ``runs``, and
+    ``regret`` (the mean shortfall below the source score over the phase)."""
+    from mvc_bench.adaptation import threshold
+    from mvc_bench.report import summarize
+
+    out = {}
+    for row in summarize([r for r in records if phase in r["phases"]], fraction):
+        if row.phase == phase:
+            level = row.source[0]
+            out[row.agent] = {"level": level, "threshold": threshold(level, fraction),
+                              "steps": row.steps[0] if row.steps else None,
+                              "reached": row.reached, "runs": len(row.seeds), "regret": row.regret[0]}
+    return out
+
+
+def plot_env(records: list[dict[str, Any]], path: Path, fraction: float = 0.9) -> Path:
+    """Draw the curves of one env's run records to the PNG ``path``; each target's panel marks
+    ``adaptation_marks`` at ``fraction``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -52,23 +75,31 @@ def plot_env(records: list[dict[str, Any]], path: Path) -> Path:
     agents = sorted({rec["agent"]["spec"] for rec in records})
     for ax, phase in zip(axes[0], phases, strict=True):
         bands = curve_bands(records, phase)
+        marks = adaptation_marks(records, phase, fraction) if phase != SOURCE else {}
         for index, agent in enumerate(agents):
             if agent not in bands:
                 continue
             steps, mean, std, n = bands[agent]
             color = f"C{index}"
-            ax.plot(steps, mean, color=color, label=f"{agent} (n={n})")
+            mark = marks.get(agent)
+            label = f"{agent} (n={n})"
+            if mark is not None:
+                label += f", regret {mark['regret']:.1f}, recovered {mark['reached']}/{mark['runs']}"
+            ax.plot(steps, mean, color=color, label=label)
             ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
-            if phase != SOURCE:
-                # The level before the change: recovery is measured to it, regret is the mean gap.
-                level = np.mean([r["source_score"] for r in records if r["agent"]["spec"] == agent
-                                 and phase in r["phases"] and "source_score" in r])
-                ax.axhline(level, color=color, linestyle="--", linewidth=1)
-        ax.set_title(phase if phase == SOURCE else f"{phase} (dashed: source score)")
+            if mark is not None:
+                # The level before the change, the recovery threshold, and the mean steps to it.
+                ax.axhline(mark["level"], color=color, linestyle="--", linewidth=1)
+                ax.axhline(mark["threshold"], color=color, linestyle=":", linewidth=1)
+                if mark["steps"] is not None:
+                    ax.plot([mark["steps"]], [mark["threshold"]], marker="v", color=color,
+                            markersize=8, linestyle="none")
+        ax.set_title(phase if phase == SOURCE else
+                     f"{phase} (--: source, ..: {fraction:g} of it, v: steps to it)", fontsize="small")
         ax.set_xlabel("env steps")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("return (deterministic evaluation)")
-    axes[0][-1].legend(fontsize="small")
+    axes[0][-1].legend(fontsize="x-small")
     fig.suptitle(records[0]["env_id"])
     fig.tight_layout()
     path = Path(path)
@@ -78,12 +109,13 @@ def plot_env(records: list[dict[str, Any]], path: Path) -> Path:
     return path
 
 
-def plot_results(records: list[dict[str, Any]], directory: Path) -> list[Path]:
+def plot_results(records: list[dict[str, Any]], directory: Path, fraction: float = 0.9) -> list[Path]:
     """One PNG per env, ``<directory>/<env_id>.png``; return the paths."""
     by_env: dict[str, list[dict[str, Any]]] = {}
     for rec in records:
         by_env.setdefault(rec["env_id"], []).append(rec)
-    return [plot_env(recs, Path(directory) / f"{env_id}.png") for env_id, recs in by_env.items()]
+    return [plot_env(recs, Path(directory) / f"{env_id}.png", fraction)
+            for env_id, recs in by_env.items()]
 
 
 def _aggregate_matrices(records: list[dict[str, Any]], metric: str) -> dict[str, np.ndarray]:

@@ -151,19 +151,24 @@ def plot(
         help="Score of the interval and profile figures: final, auc or zero_shot.")] = "final",
     reps: Annotated[int, typer.Option(help="Bootstrap resamples per interval.")] = 2000,
     seed: Annotated[int, typer.Option(min=0, max=SEED_MAX, help="Seed of the bootstrap.")] = 0,
+    threshold: Annotated[float, typer.Option(
+        help="Recovery level marked on each target, as a fraction of each run's source score "
+             "(as `mvc report --threshold`).")] = 0.9,
 ) -> None:
-    """Draw a results directory: the curves (one PNG per env, one panel per phase), and rliable's
-    interval estimates and performance profile of the normalised target scores."""
+    """Draw a results directory: the curves (one PNG per env, one panel per phase; each target
+    marks the source score, the recovery threshold, the mean steps to it and the regret), and
+    rliable's interval estimates and performance profile of the normalised target scores."""
     from mvc_bench import stats
     from mvc_bench.plot import plot_results, plot_statistics
 
     if metric not in stats.METRICS:
         fail(f"--metric must be one of {', '.join(stats.METRICS)}, not {metric!r}")
     _check_positive("--reps", reps)
+    _check_threshold(threshold)
     directory = out if out is not None else results
     records = _records(results)
     _check_writable("--out" if out is not None else "RESULTS", directory)
-    paths = plot_results(records, directory)
+    paths = plot_results(records, directory, threshold)
     figures = plot_statistics(records, directory, metric=metric, reps=reps, seed=seed)
     for path in paths + figures:
         console.print(f"wrote {path}", soft_wrap=True)
@@ -172,6 +177,11 @@ def plot(
                       "physics with stated random and reference scores (the registered physics of "
                       "an id in mvc_bench/references.json; a challenged or custom target is not "
                       "normalised). `mvc report` gives its raw returns.", soft_wrap=True)
+
+
+def _check_threshold(threshold: float) -> None:
+    if not 0.0 < threshold <= 1.0:
+        fail(f"--threshold must be in (0, 1], got {threshold}")
 
 
 @command()
@@ -194,8 +204,7 @@ def report(
     from mvc_bench import stats
     from mvc_bench.report import build_report
 
-    if not 0.0 < threshold <= 1.0:
-        fail(f"--threshold must be in (0, 1], got {threshold}")
+    _check_threshold(threshold)
     metrics = metric or ["final", "auc"]
     for name in metrics:
         if name not in stats.METRICS:

@@ -84,6 +84,36 @@ def test_plot_writes_one_panel_per_phase(results_dir: Path, tmp_path: Path):
         np.testing.assert_array_equal(std, values.std(axis=0))
 
 
+
+def test_plot_marks_each_targets_adaptation_as_the_report_computes_it(results_dir: Path,
+                                                                      tmp_path: Path):
+    from mvc_bench.plot import adaptation_marks
+    from mvc_bench.store import load_records
+
+    result = runner.invoke(app, ["plot", str(results_dir), "--out", str(tmp_path),
+                                 "--threshold", "0.8"])
+    assert result.exit_code == 0, result.output
+    records = load_records(results_dir)
+    for variant in ("hard", "harder"):
+        mark = adaptation_marks(records, variant, 0.8)[TINY]
+        cells = _by_hand(results_dir, variant, 0.8)
+        sources = [store.read_json(results_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent"
+                                   / f"seed_{seed}" / "source" / "metrics.json")["curve"][-1]["mean"]
+                   for seed in (0, 1)]
+        level = float(np.mean(sources))
+        assert mark["level"] == pytest.approx(level)
+        assert mark["threshold"] == pytest.approx(level - 0.2 * abs(level))
+        assert f"{mark['regret']:.1f}" == cells[4].split(" ± ")[0]
+        steps = cells[3].split(" ± ")[0]
+        assert (mark["steps"] is None) == (steps == "not reached (0/2)")
+        if mark["steps"] is not None:
+            assert f"{mark['steps']:.0f}" == steps
+        assert f"({mark['reached']}/{mark['runs']})" in cells[3]
+    assert adaptation_marks(records, "source") == {}
+    bad = runner.invoke(app, ["plot", str(results_dir), "--out", str(tmp_path), "--threshold", "0"])
+    assert bad.exit_code == 2 and "--threshold must be in (0, 1], got 0.0" in bad.stderr
+
+
 def _by_hand(results_dir: Path, variant: str, fraction: float) -> list[str]:
     zero, final, auc, steps, regret = [], [], [], [], []
     for seed in (0, 1):

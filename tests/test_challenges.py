@@ -205,7 +205,7 @@ def test_repeated_observations_hold_the_whole_observation_for_their_steps():
     acts = actions(plain, 10)
     clean = [o for o, _, _ in rollout(plain, acts)]
     mine = rollout(env, acts)
-    for i, (obs, reward, _) in enumerate(mine):
+    for i, (obs, _, _) in enumerate(mine):
         np.testing.assert_array_equal(obs, clean[i - i % 3])
     # The actions are the agent's own: the rewards are the plain env's.
     assert [m[1] for m in mine] == [t[1] for t in rollout(plain, acts)]
