@@ -109,13 +109,91 @@ def plot_env(records: list[dict[str, Any]], path: Path, fraction: float = 0.9) -
     return path
 
 
+def within_episode_bands(records: list[dict[str, Any]], phase: str, fraction: float = 0.9
+                         ) -> dict[str, dict[str, Any]]:
+    """What a target's panel of the within-episode figure draws per agent: the trailing mean of
+    10 rewards per step through the live change (the smoothing ``episode_adaptation`` measures
+    on), mean over runs, and the runs' mean level, threshold, recovery (over the runs that
+    recovered) and count."""
+    from mvc_bench.adaptation import threshold, trailing_mean
+    from mvc_bench.report import within_episode
+
+    out: dict[str, dict[str, Any]] = {}
+    for agent in sorted({rec["agent"]["spec"] for rec in records}):
+        runs = [rec["phases"][phase]["within_episode"] for rec in records
+                if rec["agent"]["spec"] == agent and phase in rec["phases"]
+                and "rewards" in rec["phases"][phase].get("within_episode", {})]
+        if not runs:
+            continue
+        traces = [trailing_mean(run["rewards"]) for run in runs]
+        length = min(len(t) for t in traces)
+        metrics = [within_episode(run, fraction) for run in runs]
+        level = float(np.mean([m["level"] for m in metrics]))
+        recovered = [m["recovery_steps"] for m in metrics if m["recovery_steps"] is not None]
+        out[agent] = {"steps": np.arange(length), "mean": np.mean([t[:length] for t in traces], axis=0),
+                      "change_at": runs[0]["change_at"], "level": level,
+                      "threshold": threshold(level, fraction),
+                      "recovery": float(np.mean(recovered)) if recovered else None,
+                      "recovered": len(recovered), "runs": len(runs)}
+    return out
+
+
+def plot_within_episode(records: list[dict[str, Any]], path: Path, fraction: float = 0.9) -> Path | None:
+    """One env's targets arriving within an episode (``mvc bench --change-at``), one panel per
+    target, to the PNG ``path``; None where no target was measured so."""
+    phases = [p for p in _phases(records)[1:] if within_episode_bands(records, p, fraction)]
+    if not phases:
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(phases), figsize=(PANEL_INCHES[0] * len(phases),
+                                                       PANEL_INCHES[1]), dpi=DPI, squeeze=False)
+    agents = sorted({rec["agent"]["spec"] for rec in records})
+    for ax, phase in zip(axes[0], phases, strict=True):
+        bands = within_episode_bands(records, phase, fraction)
+        for index, agent in enumerate(agents):
+            if agent not in bands:
+                continue
+            band, color = bands[agent], f"C{index}"
+            ax.plot(band["steps"], band["mean"], color=color,
+                    label=f"{agent} (n={band['runs']}), recovered {band['recovered']}/{band['runs']}")
+            ax.axhline(band["level"], color=color, linestyle="--", linewidth=1)
+            ax.axhline(band["threshold"], color=color, linestyle=":", linewidth=1)
+            if band["recovery"] is not None:
+                ax.plot([band["change_at"] + band["recovery"]], [band["threshold"]], marker="v",
+                        color=color, markersize=8, linestyle="none")
+            ax.axvline(band["change_at"], color="black", linewidth=1)
+        ax.set_title(f"{phase} from step {bands[next(iter(bands))]['change_at']} (--: before, "
+                     f"..: {fraction:g} of it, v: recovered)", fontsize="small")
+        ax.set_xlabel("step of the episode")
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("reward per step (trailing mean of 10)")
+    axes[0][-1].legend(fontsize="x-small")
+    fig.suptitle(f"{records[0]['env_id']}, within an episode")
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
 def plot_results(records: list[dict[str, Any]], directory: Path, fraction: float = 0.9) -> list[Path]:
-    """One PNG per env, ``<directory>/<env_id>.png``; return the paths."""
+    """One PNG per env, ``<directory>/<env_id>.png``, and ``<env_id>-within-episode.png`` where
+    the bench ran with ``--change-at``; return the paths."""
     by_env: dict[str, list[dict[str, Any]]] = {}
     for rec in records:
         by_env.setdefault(rec["env_id"], []).append(rec)
-    return [plot_env(recs, Path(directory) / f"{env_id}.png", fraction)
-            for env_id, recs in by_env.items()]
+    paths = []
+    for env_id, recs in by_env.items():
+        paths.append(plot_env(recs, Path(directory) / f"{env_id}.png", fraction))
+        within = plot_within_episode(recs, Path(directory) / f"{env_id}-within-episode.png", fraction)
+        if within is not None:
+            paths.append(within)
+    return paths
 
 
 def _aggregate_matrices(records: list[dict[str, Any]], metric: str) -> dict[str, np.ndarray]:

@@ -58,13 +58,19 @@ class ProtocolConfig:
     """RWRL's challenge keywords (``mvc_envs.challenges.SPEC_KEYWORDS``) for every env the bench
     trains and evaluates on; with ``safety_spec`` enabled, each evaluation records its
     ``violation_rate`` (the share of steps that violate a constraint)."""
+    change_at: int | None = None
+    """With it, each target phase also records how the source policy meets the target's physics
+    arriving within an episode: ``eval_episodes`` episodes that start on the source's physics
+    and change live to the target's after this many steps
+    (``mvc_bench.adaptation.change_within_episode``), as the target's ``within_episode``."""
 
     def record(self) -> dict[str, Any]:
-        """The settings as a run records them (``challenge`` only where one is given, so that
-        benches without one keep the records they had)."""
+        """The settings as a run records them (``challenge`` and ``change_at`` only where given,
+        so that benches without them keep the records they had)."""
         out = asdict(self)
-        if out["challenge"] is None:
-            del out["challenge"]
+        for key in ("challenge", "change_at"):
+            if out[key] is None:
+                del out[key]
         return out
 
     def __post_init__(self) -> None:
@@ -75,6 +81,10 @@ class ProtocolConfig:
             if unknown:
                 raise ValueError(f"unknown challenge keyword {unknown[0]!r}; valid: "
                                  f"{', '.join(SPEC_KEYWORDS)}")
+        if self.change_at is not None and not (
+                isinstance(self.change_at, int) and not isinstance(self.change_at, bool)
+                and self.change_at >= 1):
+            raise ValueError(f"change_at must be an int >= 1 (steps), got {self.change_at!r}")
         for name in ("source_steps", "target_steps", "eval_every", "eval_episodes",
                      "torch_threads"):
             least = 0 if name == "source_steps" else 1  # 0: the source comes from --source-from
@@ -539,9 +549,33 @@ def _source_phase(run: RunSpec, pdir: Path, report: Callable[[int, str], None] |
     return _phase_record(run, SOURCE, pdir, env, curve, steps, timing, **extra)
 
 
+def _within_episode(run: RunSpec, variant: str, source_dir: Path) -> dict[str, Any]:
+    """The source policy through the target's physics arriving live after ``change_at`` steps
+    of an episode on the source's (``adaptation.change_within_episode``); where the live model
+    cannot take the change, ``{"change_at", "skipped": why}``. Run before the target phase
+    seeds its own streams, so that its fine-tuning is the same with or without it."""
+    from mvc_bench.adaptation import NotLive, change_within_episode
+
+    cfg = run.config
+    _seed_everything(run.seed, cfg.torch_threads)
+    env = _evaluation_env(run.task, None, cfg.challenge)
+    try:
+        agent = load_agent(run.agent, str(source_dir / store.CHECKPOINT), env, run.seed)
+        source, target = run.task.xi(None), run.task.xi(variant)
+        change = {**dict.fromkeys(k for k in source if k not in target), **target}
+        return change_within_episode(policy_of(agent, run.seed), env, change, cfg.change_at,
+                                     cfg.eval_episodes, run.seed)
+    except NotLive as err:
+        return {"change_at": cfg.change_at, "skipped": str(err)}
+    finally:
+        env.close()
+
+
 def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path,
                   report: Callable[[int, str], None] | None = None) -> dict[str, Any]:
     cfg = run.config
+    within = {} if cfg.change_at is None else {
+        "within_episode": _within_episode(run, variant, source_dir)}
     _seed_everything(run.seed, cfg.torch_threads)
     env = run.task.make(variant, **(cfg.challenge or {}))
     env.reset(seed=run.seed)
@@ -561,7 +595,7 @@ def _target_phase(run: RunSpec, variant: str, source_dir: Path, pdir: Path,
     env.close()
     _drop_partial(pdir)
     return _phase_record(run, variant, pdir, env, curve, cfg.target_steps, timing,
-                         variant=variant, transfer=choices)
+                         variant=variant, transfer=choices, **within)
 
 
 def as_agent_spec(agent: str | AgentSpec | Callable[..., Any],

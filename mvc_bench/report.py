@@ -369,6 +369,65 @@ def safety_sections(records: list[dict[str, Any]], reps: int, seed: int
     return sections
 
 
+WITHIN_HEADERS = ["agent", "runs", "reward per step before", "steps to recover", "regret per step"]
+
+
+def within_episode(data: dict[str, Any], fraction: float) -> dict[str, Any] | None:
+    """``adaptation.episode_adaptation`` of a target's ``within_episode`` record (the mean
+    reward per step through the live change), or None where it was skipped."""
+    from mvc_bench.adaptation import episode_adaptation
+
+    if "rewards" not in data:
+        return None
+    return episode_adaptation(data["rewards"], data["change_at"], fraction, data["window"])
+
+
+def within_episode_sections(records: list[dict[str, Any]], fraction: float, reps: int, seed: int
+                            ) -> list[tuple[str, list[str], list[list[str]]]]:
+    """``(title, headers, rows)`` per (env, target) of a bench run with ``--change-at``: how the
+    source policy meets the target's physics arriving within an episode. Per run, the level is
+    the mean reward per step of the ``window`` steps before the change, the recovery the steps
+    after it until the trailing mean of 10 rewards is back to ``fraction`` of that level
+    (``adaptation.threshold``), the regret the mean shortfall below the level over ``window``
+    steps after it; mean and 95 % interval over runs, recoveries over the runs that
+    recovered."""
+    from mvc_bench.robustness import _interval
+
+    groups: dict[tuple[str, str], dict[str, list[dict[str, Any] | None]]] = {}
+    skipped: dict[tuple[str, str], str] = {}
+    change_at: dict[tuple[str, str], int] = {}
+    for rec in records:
+        for phase, data in rec["phases"].items():
+            if phase == SOURCE or "within_episode" not in data:
+                continue
+            key, within = (rec["env_id"], phase), data["within_episode"]
+            change_at[key] = within["change_at"]
+            if "skipped" in within:
+                skipped[key] = within["skipped"]
+            groups.setdefault(key, {}).setdefault(rec["agent"]["spec"], []).append(
+                within_episode(within, fraction))
+    sections = []
+    for key, agents in sorted(groups.items()):
+        rows = []
+        for agent, runs in sorted(agents.items()):
+            done = [r for r in runs if r is not None]
+            if not done:
+                rows.append([agent, str(len(runs)), "-", "-", "-"])
+                continue
+            level, regret = (_interval([np.array([[r[k]] for r in done])], lambda x: x.mean(axis=0),
+                                       reps, seed, 1)[0].format(3) for k in ("level", "regret"))
+            recovered = [r["recovery_steps"] for r in done if r["recovery_steps"] is not None]
+            steps = f"{np.mean(recovered):.0f}" if recovered else "not recovered"
+            rows.append([agent, str(len(done)), level, f"{steps} ({len(recovered)}/{len(done)})",
+                         regret])
+        title = (f"{key[0]}, {key[1]} arriving within an episode, after step {change_at[key]} of "
+                 f"the source [95 % CI over runs]; recovery to {fraction:g} of the level before")
+        if key in skipped:
+            title += f"; not measured where the live model cannot take it ({skipped[key]})"
+        sections.append((title, WITHIN_HEADERS, rows))
+    return sections
+
+
 def build_report(records: list[dict[str, Any]], metrics: list[str], threshold: float, reps: int,
                  seed: int) -> tuple[list[Any], str]:
     """`mvc report`'s rich tables and its Markdown: rliable's interval estimates of each metric
@@ -380,12 +439,13 @@ def build_report(records: list[dict[str, Any]], metrics: list[str], threshold: f
     summaries += [("transfer", stats.summarize(records, m, reps=reps, seed=seed)) for m in metrics]
     summaries = [(phase, s) for phase, s in summaries if s.tasks]
     rows, sources = summarize(records, threshold), summarize_source(records)
-    robust = robustness_sections(records, reps, seed) + safety_sections(records, reps, seed)
+    robust = (robustness_sections(records, reps, seed) + safety_sections(records, reps, seed)
+              + within_episode_sections(records, threshold, reps, seed))
     tables = [*(_table(*section) for section in robust), *stats_tables(summaries),
               *rich_tables(rows, sources)]
     text = stats_markdown(summaries, reps, seed) + "\n" + markdown(rows, threshold, sources)
     if robust:
-        lines = ["# Robustness over split contexts, and safety", ""]
+        lines = ["# Robustness over split contexts, safety, and changes within an episode", ""]
         for title, headers, body in robust:
             lines += [f"## {title}", "", "| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
             lines += ["| " + " | ".join(row) + " |" for row in body] + [""]

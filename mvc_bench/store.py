@@ -31,8 +31,9 @@ OPTIONAL_RECORD_KEYS = frozenset({"sweep"})
 PHASE_KEYS = frozenset({"schema_version", "phase", "env_id", "xi", "agent", "seed", "steps",
                         "eval_every", "eval_episodes", "curve", "final_return",
                         "zero_shot_return", "checkpoint", "timing"})
-"""The keys of every phase's ``metrics.json``; target phases add ``variant`` and ``transfer``,
-a source given by ``--source-from`` adds ``source_from``."""
+"""The keys of every phase's ``metrics.json``; target phases add ``variant`` and ``transfer``
+(and ``within_episode`` in a bench with ``--change-at``), a source given by ``--source-from``
+adds ``source_from``."""
 
 
 def run_dir(out: Path, env_id: str, agent_slug: str, seed: int) -> Path:

@@ -63,6 +63,11 @@ def bench(
     safety: Annotated[bool, typer.Option(
         "--safety", help="Watch the safety constraints: every evaluation records its violation "
                          "rate, which mvc report tables.")] = False,
+    change_at: Annotated[int | None, typer.Option(
+        metavar="STEPS", help="Also meet each target within an episode: the source policy's "
+                              "episodes start on the source physics and change live to the "
+                              "target's after STEPS steps; mvc report and mvc plot give the "
+                              "recovery and regret.")] = None,
 ) -> None:
     """Run the transfer benchmark: train on the source, fine-tune on each target, evaluate."""
     from mvc_bench.agents import load_agent_config
@@ -78,6 +83,8 @@ def bench(
     _check_positive("--eval-episodes", eval_episodes)
     if eval_every is not None:
         _check_positive("--eval-every", eval_every)
+    if change_at is not None:
+        _check_positive("--change-at", change_at)
     _check_writable("--out", out)
     _torch_setup(threads)
     if source_from is None and source_steps < 1:
@@ -91,9 +98,12 @@ def bench(
             keep_replay_buffer=keep_replay_buffer,
             torch_threads=threads,
             challenge=_challenge(challenge, safety),
+            change_at=change_at,
         )
         agents = load_agent_config(None if agent_config is None else str(agent_config))
         if split is not None:
+            if change_at is not None:
+                fail("--split has no targets to change to within an episode: it takes no --change-at")
             if variant or source_from is not None:
                 fail("--split trains each agent on the split's contexts: it takes no --variant "
                      "and no --source-from")
@@ -101,6 +111,8 @@ def bench(
         else:
             runs = plan_suite_bench(suite, env or [], agent, list(range(seeds)), config,
                                     variants=variant, agent_config=agents, source_from=source_from)
+            if change_at is not None:
+                _check_change_at(change_at, runs)
     except ValueError as exc:
         fail(str(exc))
 
@@ -177,6 +189,16 @@ def plot(
                       "physics with stated random and reference scores (the registered physics of "
                       "an id in mvc_bench/references.json; a challenged or custom target is not "
                       "normalised). `mvc report` gives its raw returns.", soft_wrap=True)
+
+
+def _check_change_at(change_at: int, runs: list[Any]) -> None:
+    import gymnasium as gym
+
+    for env_id in dict.fromkeys(run.task.env_id for run in runs):
+        horizon = gym.spec(env_id).max_episode_steps
+        if horizon is not None and change_at >= horizon:
+            fail(f"--change-at {change_at} leaves no step of {env_id}'s {horizon}-step episodes "
+                 f"after the change; give 1 .. {horizon - 1}")
 
 
 def _check_threshold(threshold: float) -> None:

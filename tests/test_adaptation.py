@@ -44,3 +44,72 @@ def test_an_episode_whose_reward_drops_at_the_change_and_climbs_back():
     assert smoothed["recovery_steps"] == 47
     with pytest.raises(ValueError, match="change_at must be inside"):
         episode_adaptation(rewards, change_at=0, fraction=0.9, window=5)
+
+
+def _by_hand(env_id, change, change_at, steps, episodes, seed, action):
+    """Each episode on its own env, reset by the evaluation protocol, the change applied live
+    after ``change_at`` steps; 0 after a termination."""
+    import gymnasium as gym
+
+    from mvc_envs.evaluation import episode_seed
+
+    rows = []
+    for i in range(episodes):
+        env = gym.make(env_id)
+        env.reset(seed=episode_seed(seed, i))
+        row = []
+        for t in range(steps):
+            if t == change_at:
+                env.unwrapped.update_xi(change)
+            _, reward, terminated, truncated, _ = env.step(action(t, env))
+            row.append(float(reward))
+            if terminated or truncated:
+                break
+        rows.append(row + [0.0] * (steps - len(row)))
+    return np.mean(rows, axis=0)
+
+
+def test_a_change_within_an_episode_is_the_envs_own_live_edit_side_by_side():
+    import gymnasium as gym
+
+    import mvc_envs  # noqa: F401
+    from mvc_bench.adaptation import change_within_episode
+
+    env = gym.make("PendulumXi-v0")  # 200 steps: change at 150 leaves a window of 50
+    push = np.array([[1.5]], np.float32)
+    got = change_within_episode(lambda obs: np.repeat(push, len(obs), axis=0), env, {"mass": 2.0},
+                                150, 3, seed=4)
+    assert got["change_at"] == 150 and got["window"] == 50 and len(got["rewards"]) == 200
+    expected = _by_hand("PendulumXi-v0", {"mass": 2.0}, 150, 200, 3, 4, lambda t, e: push[0])
+    np.testing.assert_array_equal(got["rewards"], expected)
+    plain = _by_hand("PendulumXi-v0", {}, 10**9, 200, 3, 4, lambda t, e: push[0])
+    assert np.array_equal(expected[:150], plain[:150]) and not np.array_equal(expected[150:], plain[150:])
+    # It measures with episode_adaptation: the level is the mean reward of the 50 steps before.
+    measured = episode_adaptation(got["rewards"], 150, 0.9, got["window"])
+    assert measured["level"] == pytest.approx(float(np.mean(expected[100:150])))
+
+
+def test_an_episode_that_ends_counts_zero_and_a_change_that_needs_a_recompile_is_refused():
+    import gymnasium as gym
+
+    import mvc_envs  # noqa: F401
+    from mvc_bench.adaptation import NotLive, change_within_episode
+
+    # InvertedPendulum falls within a few dozen steps under a constant push: the mean reward is
+    # the share of episodes still up, 0 once all have ended.
+    env = gym.make("InvertedPendulumXi-v0")
+    push = np.array([1.0], np.float32)
+    got = change_within_episode(lambda obs: np.tile(push, (len(obs), 1)), env, {"gravity": -15.0},
+                                5, 4, seed=0)
+    expected = _by_hand("InvertedPendulumXi-v0", {"gravity": -15.0}, 5, 10, 4, 0, lambda t, e: push)
+    assert got["window"] == 5
+    np.testing.assert_array_equal(got["rewards"], expected)
+    long = change_within_episode(lambda obs: np.tile(push, (len(obs), 1)), env, {"gravity": -15.0},
+                                 400, 2, seed=0)
+    assert long["rewards"][0] == 1.0 and long["rewards"][-1] == 0.0 and len(long["rewards"]) == 800
+    with pytest.raises(NotLive, match="length, mass of PendulumXi-v0 cannot change within an episode"):
+        change_within_episode(lambda obs: obs[:, :1], gym.make("PendulumXi-v0"),
+                              {"mass": 2.0, "length": 2.0}, 50, 2, seed=0)
+    with pytest.raises(ValueError, match=r"change_at must be in 1 .. 199"):
+        change_within_episode(lambda obs: obs[:, :1], gym.make("PendulumXi-v0"), {"mass": 2.0},
+                              200, 2, seed=0)

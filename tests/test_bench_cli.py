@@ -160,6 +160,78 @@ def test_report_numbers_equal_those_computed_by_hand(results_dir: Path, tmp_path
                    f"{np.mean(aucs):.1f} ± {np.std(aucs):.1f}", ", ".join(f"{v:.1f}" for v in finals)]
 
 
+@pytest.fixture(scope="module")
+def change_dir(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("bench") / "change"
+    result = runner.invoke(app, ["bench", "--agent", TINY, "--seeds", "2", *SMALL_RUN,
+                                 "--change-at", "150", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_change_at_records_the_source_policy_through_the_live_change_and_leaves_the_rest(
+        results_dir: Path, change_dir: Path, tmp_path: Path):
+    import gymnasium as gym
+
+    from mvc_bench.adaptation import change_within_episode, episode_adaptation
+    from mvc_bench.agents import load_agent, parse_agent_spec, policy_of
+
+    spec = parse_agent_spec(TINY)
+    for seed in (0, 1):
+        run = Path("PendulumXi-v0") / "tiny_agents-make_tiny_agent" / f"seed_{seed}"
+        for phase in ("source", "hard", "harder"):
+            mine = store.read_json(change_dir / run / phase / "metrics.json")
+            theirs = store.read_json(results_dir / run / phase / "metrics.json")
+            assert mine["curve"] == theirs["curve"]  # fine-tuning is the bench's without it
+        # hard (mass 2) changes live: the source checkpoint's policy through the change.
+        within = store.read_json(change_dir / run / "hard" / "metrics.json")["within_episode"]
+        env = gym.make("PendulumXi-v0")
+        agent = load_agent(spec, str(change_dir / run / "source" / store.CHECKPOINT), env, seed)
+        assert within == change_within_episode(policy_of(agent, seed), env, {"mass": 2.0}, 150,
+                                               1, seed)
+        # harder also changes the length, which the live model cannot take.
+        harder = store.read_json(change_dir / run / "harder" / "metrics.json")["within_episode"]
+        assert harder == {"change_at": 150, "skipped": "length, mass of PendulumXi-v0 cannot "
+                          "change within an episode (the model would be recompiled)"}
+    # mvc report: the level and regret over the runs, the recovery over those that recovered.
+    md = tmp_path / "report.md"
+    assert runner.invoke(app, ["report", str(change_dir), "--out", str(md)]).exit_code == 0
+    section = md.read_text().split("## PendulumXi-v0, hard arriving within an episode, after "
+                                   "step 150 of the source")[1]
+    row = [c.strip() for c in section.splitlines()[4].strip("|").split("|")]
+    measured = [episode_adaptation(store.read_json(
+        change_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / f"seed_{seed}" / "hard"
+        / "metrics.json")["within_episode"]["rewards"], 150, 0.9, 50) for seed in (0, 1)]
+    assert row[:2] == [TINY, "2"]
+    assert row[2].startswith(f"{np.mean([m['level'] for m in measured]):.3f} [")
+    assert row[4].startswith(f"{np.mean([m['regret'] for m in measured]):.3f} [")
+    recovered = [m["recovery_steps"] for m in measured if m["recovery_steps"] is not None]
+    assert row[3] == (f"{np.mean(recovered):.0f} ({len(recovered)}/2)" if recovered
+                      else "not recovered (0/2)")
+    assert "harder arriving within an episode" in md.read_text()
+    # mvc plot: a within-episode figure of the one target measured.
+    result = runner.invoke(app, ["plot", str(change_dir), "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert _png_size(tmp_path / "PendulumXi-v0-within-episode.png") == (450, 350)
+    assert "wrote " + str(tmp_path / "PendulumXi-v0-within-episode.png") in " ".join(
+        result.output.split())
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--change-at", "0"], "--change-at must be a positive number, got 0"),
+    (["--change-at", "200"], "--change-at 200 leaves no step of PendulumXi-v0's 200-step episodes "
+                             "after the change; give 1 .. 199"),
+    (["--change-at", "50", "--split", "mass"], "--split has no targets to change to within an "
+                                               "episode: it takes no --change-at"),
+])
+def test_bad_change_at_is_one_clear_line(tmp_path: Path, args, message):
+    out = tmp_path / "results"
+    result = runner.invoke(app, ["bench", "--agent", TINY, *SMALL_RUN, *args, "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert message in " ".join(result.stderr.split()) and "Traceback" not in result.stderr
+    assert not out.exists()
+
+
 def test_a_default_target_that_cannot_be_written_is_refused_before_any_table(results_dir: Path,
                                                                             tmp_path: Path):
     import shutil
