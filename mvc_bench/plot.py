@@ -70,8 +70,7 @@ def plot_env(records: list[dict[str, Any]], path: Path, fraction: float = 0.9) -
     import matplotlib.pyplot as plt
 
     phases = _phases(records)
-    fig, axes = plt.subplots(1, len(phases), figsize=(PANEL_INCHES[0] * len(phases),
-                                                       PANEL_INCHES[1]), dpi=DPI, squeeze=False)
+    fig, axes = _panels(plt, len(phases))
     agents = sorted({rec["agent"]["spec"] for rec in records})
     for ax, phase in zip(axes[0], phases, strict=True):
         bands = curve_bands(records, phase)
@@ -98,9 +97,20 @@ def plot_env(records: list[dict[str, Any]], path: Path, fraction: float = 0.9) -
                      f"{phase} (--: source, ..: {fraction:g} of it, v: steps to it)", fontsize="small")
         ax.set_xlabel("env steps")
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("return (deterministic evaluation)")
+    return _save(plt, fig, axes, "return (deterministic evaluation)", records[0]["env_id"], path)
+
+
+def _panels(plt: Any, n: int) -> tuple[Any, Any]:
+    """A figure of ``n`` panels side by side, ``PANEL_INCHES`` each."""
+    return plt.subplots(1, n, figsize=(PANEL_INCHES[0] * n, PANEL_INCHES[1]), dpi=DPI, squeeze=False)
+
+
+def _save(plt: Any, fig: Any, axes: Any, ylabel: str, title: str, path: Path) -> Path:
+    """Label a row of panels (the y-axis on the first, the legend on the last), save it to the
+    PNG ``path`` and close it."""
+    axes[0][0].set_ylabel(ylabel)
     axes[0][-1].legend(fontsize="x-small")
-    fig.suptitle(records[0]["env_id"])
+    fig.suptitle(title)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -149,8 +159,7 @@ def plot_within_episode(records: list[dict[str, Any]], path: Path, fraction: flo
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(phases), figsize=(PANEL_INCHES[0] * len(phases),
-                                                       PANEL_INCHES[1]), dpi=DPI, squeeze=False)
+    fig, axes = _panels(plt, len(phases))
     agents = sorted({rec["agent"]["spec"] for rec in records})
     for ax, phase in zip(axes[0], phases, strict=True):
         bands = within_episode_bands(records, phase, fraction)
@@ -170,15 +179,8 @@ def plot_within_episode(records: list[dict[str, Any]], path: Path, fraction: flo
                      f"..: {fraction:g} of it, v: recovered)", fontsize="small")
         ax.set_xlabel("step of the episode")
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("reward per step (trailing mean of 10)")
-    axes[0][-1].legend(fontsize="x-small")
-    fig.suptitle(f"{records[0]['env_id']}, within an episode")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, axes, "reward per step (trailing mean of 10)",
+                 f"{records[0]['env_id']}, within an episode", path)
 
 
 def plot_results(records: list[dict[str, Any]], directory: Path, fraction: float = 0.9) -> list[Path]:
