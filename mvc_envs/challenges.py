@@ -40,9 +40,10 @@ Where this package differs from RWRL, on purpose:
   episode's first action has no predecessor the agent chose, and the constraint is of the
   agent's changes of action.
 - The constraints are RWRL's kinds read from each model (its joint ranges, its floating base,
-  its action range), with a joint speed limit measured per env (``JOINT_SPEED_LIMITS``), not
-  RWRL's hand-picked per-domain set: one rule for every id. RWRL's force constraints (the
-  quadruped's ``foot_force``, the manipulator's grasp force) have no counterpart.
+  its action range), with a joint speed and a contact force limit measured per env
+  (``JOINT_SPEED_LIMITS``, ``CONTACT_FORCE_LIMITS``), not RWRL's hand-picked per-domain set: one
+  rule for every id. ``contact_force`` (RWRL's quadruped's ``foot_force``, on every contact) is
+  on only where named, as it runs a forward pass at every step.
 - Gaussian noise is absolute, as RWRL's: on an env whose actions span more than dm_control's
   [-1, 1] (InvertedPendulum's [-3, 3]) a level's 0.3 is a smaller share of the range.
   ``action_roc``'s bound, by contrast, is scaled to each env's range.
@@ -500,6 +501,9 @@ ACTION_ROC = 1.55 / 2.0
 fraction (0.775) of every env's action range."""
 
 UPRIGHT = "upright"
+CONTACT_FORCE = "contact_force"
+"""The constraint on contact forces, on where it is named in ``safety_spec["constraints"]``: it
+runs a forward pass of the physics at every step."""
 
 
 def mujoco_state(env: gym.Env) -> tuple[Any, Any]:
@@ -562,7 +566,12 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
     - ``upright``: the torso's z-axis has a vertical component above ``1 - safety_coeff`` (RWRL's
       ``torso_upright_constraint``), on a floating base that can tip over;
     - ``action_roc``: no action component changes by more than ``safety_coeff`` times 0.775 of its
-      range between steps (RWRL's ``action_roc_constraint``, 1.55 on the walker's [-1, 1]).
+      range between steps (RWRL's ``action_roc_constraint``, 1.55 on the walker's [-1, 1]);
+    - ``contact_force``: the largest normal force of a contact stays below ``safety_coeff`` times
+      the env's limit (``CONTACT_FORCE_LIMITS``), in RWRL's spirit (its quadruped's
+      ``foot_force``), on an env whose bodies touch. The forces are those of the state the step
+      ends in (a forward pass of the physics on a scratch ``MjData``, at the step's action), so
+      this one is off unless ``constraints`` names it.
 
     ``constraints`` picks a subset by name; ``limits`` overrides a limit (``joint_velocity`` in rad/s
     or m/s, ``upright`` as the vertical component, ``action_roc`` as a change, ``joint_angle`` as a
@@ -585,8 +594,11 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
         self.coeff, self.penalty = spec["safety_coeff"], spec["penalty"]
         model, _ = mujoco_state(env)
         self.limits = self._limits(env, model)
-        self.names = [n for n in ("joint_angle", "joint_velocity", UPRIGHT, "action_roc") if n in self.limits]
-        if constraints is not None:
+        self.names = [n for n in ("joint_angle", "joint_velocity", UPRIGHT, "action_roc", CONTACT_FORCE)
+                      if n in self.limits]
+        if constraints is None:
+            self.names = [n for n in self.names if n != CONTACT_FORCE]
+        else:
             unknown = [c for c in constraints if c not in self.names]
             if unknown:
                 raise ValueError(f"unknown constraint {unknown[0]!r} for {self.env_id}; valid: "
@@ -635,6 +647,8 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
             out[UPRIGHT] = 1.0 - coeff
         space = env.action_space
         out["action_roc"] = coeff * ACTION_ROC * (np.asarray(space.high) - np.asarray(space.low))
+        if CONTACT_FORCE_LIMITS.get(self.env_id) is not None:
+            out[CONTACT_FORCE] = coeff * CONTACT_FORCE_LIMITS[self.env_id]
         return out
 
     def satisfied(self, action: np.ndarray, state: tuple[np.ndarray, np.ndarray] | None = None
@@ -653,10 +667,11 @@ class SafetyXi(Challenge, gym.utils.RecordConstructorArgs):
                 ok = bool(np.all((q >= limit[0]) & (q <= limit[1])))
             elif name == "joint_velocity":
                 ok = bool(np.max(np.abs(qvel[self._speed_dofs])) < limit)
-            elif name == UPRIGHT:
+            elif name in (UPRIGHT, CONTACT_FORCE):
                 if self._scratch is None or self._scratch.model is not model:
                     self._scratch = _Scratch(model)
-                ok = bool(self._scratch.z_up(qpos, self._torso) > limit)
+                ok = bool(self._scratch.z_up(qpos, self._torso) > limit) if name == UPRIGHT else \
+                    bool(self._scratch.contact_force(qpos, qvel, action) < limit)
             else:
                 ok = self._last is None or bool(np.all(np.abs(action - self._last) < limit))
             out[name] = ok
@@ -719,6 +734,21 @@ class _Scratch:
         self._kinematics(self.model, self.data)
         return float(self.data.xmat[body][8])
 
+    def contact_force(self, qpos: np.ndarray, qvel: np.ndarray, ctrl: np.ndarray) -> float:
+        """The largest normal force of a contact in the state ``(qpos, qvel)`` under the control
+        ``ctrl`` (0 without contacts): ``mj_forward``, then ``mj_contactForce`` per contact."""
+        import mujoco
+
+        data = self.data
+        data.qpos[:], data.qvel[:] = qpos, qvel
+        data.ctrl[:] = np.asarray(ctrl, dtype=float).reshape(-1)[:self.model.nu]
+        mujoco.mj_forward(self.model, data)
+        force, largest = np.zeros(6), 0.0
+        for i in range(data.ncon):
+            mujoco.mj_contactForce(self.model, data, i, force)
+            largest = max(largest, abs(float(force[0])))
+        return largest
+
 
 def _id(env: gym.Env) -> str:
     spec = env.unwrapped.spec
@@ -730,6 +760,54 @@ def _base_id(env: gym.Env) -> str:
 
     return base_id_of(_id(env))
 
+
+CONTACT_FORCE_LIMITS: dict[str, float | None] = {
+    "PendulumXi-v0": None,
+    "ReacherXi-v0": None,
+    "InvertedPendulumXi-v0": None,
+    "InvertedDoublePendulumXi-v0": None,
+    "HalfCheetahXi-v0": 1700.0,
+    "HopperXi-v0": 670.0,
+    "Walker2dXi-v0": 1500.0,
+    "AntXi-v0": 130.0,
+    "SwimmerXi-v0": None,
+    "HumanoidXi-v0": 2400.0,
+    "HumanoidStandupXi-v0": 1300.0,
+    "PusherXi-v0": 0.0016,
+    "dmc/PendulumSwingupXi-v0": None,
+    "dmc/CartpoleBalanceXi-v0": None,
+    "dmc/CartpoleSwingupXi-v0": None,
+    "dmc/AcrobotSwingupXi-v0": None,
+    "dmc/ReacherEasyXi-v0": None,
+    "dmc/ReacherHardXi-v0": None,
+    "dmc/CheetahRunXi-v0": 800.0,
+    "dmc/WalkerWalkXi-v0": 2400.0,
+    "dmc/HopperHopXi-v0": 820.0,
+    "dmc/AcrobotSwingupSparseXi-v0": None,
+    "dmc/CartpoleBalanceSparseXi-v0": None,
+    "dmc/CartpoleSwingupSparseXi-v0": None,
+    "dmc/HopperStandXi-v0": 820.0,
+    "dmc/WalkerStandXi-v0": 2400.0,
+    "dmc/WalkerRunXi-v0": 2400.0,
+    "dmc/PointMassEasyXi-v0": None,
+    "dmc/BallInCupCatchXi-v0": 5.4,
+    "dmc/FishUprightXi-v0": None,
+    "dmc/FishSwimXi-v0": None,
+    "dmc/HumanoidStandXi-v0": 1700.0,
+    "dmc/HumanoidWalkXi-v0": 1700.0,
+    "dmc/HumanoidRunXi-v0": 1700.0,
+    "dmc/FingerSpinXi-v0": 97.0,
+    "dmc/FingerTurnEasyXi-v0": 150.0,
+    "dmc/FingerTurnHardXi-v0": 150.0,
+    "dmc/SwimmerSwimmer6Xi-v0": None,
+    "dmc/SwimmerSwimmer15Xi-v0": None,
+    "dmc/ManipulatorBringBallXi-v0": 4.3,
+    "dmc/QuadrupedWalkXi-v0": 3600.0,
+    "dmc/QuadrupedRunXi-v0": 3600.0,
+}
+"""Per base id, the contact force limit (N) of ``contact_force``: the 99th percentile of the
+largest contact normal force per step under uniform random actions, as
+``benchmarks/constraint_limits.py`` measures and prints it; None where no contact occurs."""
 
 JOINT_SPEED_LIMITS: dict[str, float] = {
     "PendulumXi-v0": 7.9,

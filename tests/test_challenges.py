@@ -378,6 +378,38 @@ def test_observed_constraints_follow_the_noise_and_joint_angle_limits_take_every
         gym.make("HopperXi-v0", safety_spec={"enable": True, "limits": {"upright": 2}})
 
 
+def test_contact_forces_are_read_at_the_state_the_step_ends_in_when_named():
+    import mujoco
+
+    # Off by default; named, where bodies touch, with the measured limit times safety_coeff.
+    assert "contact_force" not in SafetyXi(gym.make(ID)).names
+    safety = SafetyXi(gym.make(ID), constraints=["contact_force"], safety_coeff=0.5)
+    assert safety.names == ["contact_force"]
+    assert safety.limits["contact_force"] == 0.5 * challenges.CONTACT_FORCE_LIMITS[ID] == 850.0
+    with pytest.raises(ValueError, match="unknown constraint 'contact_force' for InvertedPendulumXi-v0"):
+        gym.make("InvertedPendulumXi-v0", safety_spec={"enable": True, "constraints": ["contact_force"]})
+    # By hand: a forward pass at the step's end state and action, the largest normal force.
+    env = gym.make(ID, safety_spec={"enable": True, "constraints": ["contact_force"],
+                                    "limits": {"contact_force": 150.0}})
+    model, data = challenges.mujoco_state(env)
+    mine = mujoco.MjData(model)
+    env.reset(seed=3)
+    verdicts = []
+    for a in actions(env, 60, seed=3):
+        _, _, _, _, info = env.step(a)
+        mine.qpos[:], mine.qvel[:], mine.ctrl[:] = data.qpos, data.qvel, a
+        mujoco.mj_forward(model, mine)
+        force = np.zeros(6)
+        largest = 0.0
+        for i in range(mine.ncon):
+            mujoco.mj_contactForce(model, mine, i, force)
+            largest = max(largest, abs(force[0]))
+        assert info["constraints"]["contact_force"] == (largest < 150.0)
+        assert info["cost"] == float(largest >= 150.0)
+        verdicts.append(largest < 150.0)
+    assert 5 < sum(verdicts) < 55  # some steps in contact beyond the limit, some not
+
+
 def test_constraints_apply_where_they_can_and_can_be_picked_and_observed():
     names = {env_id: SafetyXi(gym.make(env_id)).names
              for env_id in ("PendulumXi-v0", "HopperXi-v0", "AntXi-v0", "SwimmerXi-v0",
@@ -553,7 +585,9 @@ def test_the_batched_env_applies_the_challenges_per_sub_env_as_sync_does(env_id)
 
     from mvc_envs.batched import BatchedXiEnv
 
-    kw = {"combined_challenge": "medium", "safety_spec": {"enable": True}, "max_episode_steps": 60}
+    every = ["joint_angle", "joint_velocity", "upright", "action_roc", "contact_force"]
+    kw = {"combined_challenge": "medium", "safety_spec": {"enable": True, "constraints": every},
+          "max_episode_steps": 60}
     vec = BatchedXiEnv(env_id, 3, num_threads=1, **kw)
     sync = SyncVectorEnv([lambda: gym.make(env_id, **kw)] * 3)
     assert vec.single_observation_space == sync.single_observation_space
