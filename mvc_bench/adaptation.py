@@ -103,8 +103,9 @@ def change_within_episode(policy: Any, env: Any, change: Mapping[str, Any], chan
     policy call per step for all. Each runs ``change_at + window`` steps, ``window`` being
     ``change_at`` or the steps the time limit leaves after it, whichever is fewer; an episode
     that terminates earlier counts reward 0 from then on (the return it forgoes). Returns
-    ``{"change_at", "window", "rewards"}``, ``rewards`` the mean over the episodes at each step,
-    for ``episode_adaptation``. ``NotLive`` where the change needs a recompile; ``ValueError``
+    ``{"change_at", "window", "episodes", "reached", "rewards"}``: ``reached`` of the
+    ``episodes`` were still running at the change, ``rewards`` is the mean over all episodes at
+    each step, for ``episode_adaptation``. ``NotLive`` where the change needs a recompile; ``ValueError``
     where the time limit leaves no step after ``change_at``, or ``env`` cannot be remade.
     """
     import gymnasium as gym
@@ -131,10 +132,11 @@ def change_within_episode(policy: Any, env: Any, change: Mapping[str, Any], chan
         raise ValueError(f"{env.spec.id} cannot be remade from its spec with its physics")
     rewards = np.zeros((episodes, change_at + window))
     obs = [e.reset(seed=episode_seed(seed, i))[0] for i, e in enumerate(envs)]
-    running = list(range(episodes))
+    running, reached = list(range(episodes)), 0
     try:
         for step in range(change_at + window):
             if step == change_at:
+                reached = len(running)
                 for i in running:
                     envs[i].unwrapped.update_xi(change)
             actions = _actions_for(policy, np.stack([obs[i] for i in running]))
@@ -150,4 +152,5 @@ def change_within_episode(policy: Any, env: Any, change: Mapping[str, Any], chan
     finally:
         for e in envs:
             e.close()
-    return {"change_at": change_at, "window": window, "rewards": rewards.mean(axis=0).tolist()}
+    return {"change_at": change_at, "window": window, "episodes": episodes, "reached": reached,
+            "rewards": rewards.mean(axis=0).tolist()}

@@ -123,8 +123,8 @@ def within_episode_bands(records: list[dict[str, Any]], phase: str, fraction: fl
                          ) -> dict[str, dict[str, Any]]:
     """What a target's panel of the within-episode figure draws per agent: the trailing mean of
     10 rewards per step through the live change (the smoothing ``episode_adaptation`` measures
-    on), mean over runs, and the runs' mean level, threshold, recovery (over the runs that
-    recovered) and count."""
+    on), mean over the runs that met the change (an episode still running at it), and their mean
+    level, threshold, recovery (over the runs that recovered) and count."""
     from mvc_bench.adaptation import threshold, trailing_mean
     from mvc_bench.report import within_episode
 
@@ -132,7 +132,7 @@ def within_episode_bands(records: list[dict[str, Any]], phase: str, fraction: fl
     for agent in sorted({rec["agent"]["spec"] for rec in records}):
         runs = [rec["phases"][phase]["within_episode"] for rec in records
                 if rec["agent"]["spec"] == agent and phase in rec["phases"]
-                and "rewards" in rec["phases"][phase].get("within_episode", {})]
+                and within_episode(rec["phases"][phase].get("within_episode", {}), fraction)]
         if not runs:
             continue
         traces = [trailing_mean(run["rewards"]) for run in runs]

@@ -369,15 +369,17 @@ def safety_sections(records: list[dict[str, Any]], reps: int, seed: int
     return sections
 
 
-WITHIN_HEADERS = ["agent", "runs", "reward per step before", "steps to recover", "regret per step"]
+WITHIN_HEADERS = ["agent", "runs", "episodes at the change", "reward per step before",
+                  "steps to recover", "regret per step"]
 
 
 def within_episode(data: dict[str, Any], fraction: float) -> dict[str, Any] | None:
     """``adaptation.episode_adaptation`` of a target's ``within_episode`` record (the mean
-    reward per step through the live change), or None where it was skipped."""
+    reward per step through the live change), or None where it was skipped or where every
+    episode ended before the change (the policy never met it)."""
     from mvc_bench.adaptation import episode_adaptation
 
-    if "rewards" not in data:
+    if "rewards" not in data or data.get("reached", 1) == 0:
         return None
     return episode_adaptation(data["rewards"], data["change_at"], fraction, data["window"])
 
@@ -389,11 +391,13 @@ def within_episode_sections(records: list[dict[str, Any]], fraction: float, reps
     the mean reward per step of the ``window`` steps before the change, the recovery the steps
     after it until the trailing mean of 10 rewards is back to ``fraction`` of that level
     (``adaptation.threshold``), the regret the mean shortfall below the level over ``window``
-    steps after it; mean and 95 % interval over runs, recoveries over the runs that
-    recovered."""
+    steps after it; mean and 95 % interval over the runs with an episode still running at the
+    change (the others never met it), recoveries over the runs that recovered. The recovery is
+    measured from ``change_at + 9`` on, where the trailing mean holds only rewards after the
+    change: 9 is the quickest."""
     from mvc_bench.robustness import _interval
 
-    groups: dict[tuple[str, str], dict[str, list[dict[str, Any] | None]]] = {}
+    groups: dict[tuple[str, str], dict[str, list[dict[str, Any]]]] = {}
     skipped: dict[tuple[str, str], str] = {}
     change_at: dict[tuple[str, str], int] = {}
     for rec in records:
@@ -404,22 +408,24 @@ def within_episode_sections(records: list[dict[str, Any]], fraction: float, reps
             change_at[key] = within["change_at"]
             if "skipped" in within:
                 skipped[key] = within["skipped"]
-            groups.setdefault(key, {}).setdefault(rec["agent"]["spec"], []).append(
-                within_episode(within, fraction))
+            groups.setdefault(key, {}).setdefault(rec["agent"]["spec"], []).append(within)
     sections = []
     for key, agents in sorted(groups.items()):
         rows = []
         for agent, runs in sorted(agents.items()):
-            done = [r for r in runs if r is not None]
+            reached = (f"{sum(r.get('reached', 0) for r in runs)}/"
+                       f"{sum(r.get('episodes', 0) for r in runs)}")
+            done = [m for m in (within_episode(r, fraction) for r in runs) if m is not None]
             if not done:
-                rows.append([agent, str(len(runs)), "-", "-", "-"])
+                rows.append([agent, str(len(runs)), "-" if "skipped" in runs[0] else reached,
+                             "-", "-", "-"])
                 continue
             level, regret = (_interval([np.array([[r[k]] for r in done])], lambda x: x.mean(axis=0),
                                        reps, seed, 1)[0].format(3) for k in ("level", "regret"))
             recovered = [r["recovery_steps"] for r in done if r["recovery_steps"] is not None]
             steps = f"{np.mean(recovered):.0f}" if recovered else "not recovered"
-            rows.append([agent, str(len(done)), level, f"{steps} ({len(recovered)}/{len(done)})",
-                         regret])
+            rows.append([agent, f"{len(done)} of {len(runs)}", reached, level,
+                         f"{steps} ({len(recovered)}/{len(done)})", regret])
         title = (f"{key[0]}, {key[1]} arriving within an episode, after step {change_at[key]} of "
                  f"the source [95 % CI over runs]; recovery to {fraction:g} of the level before")
         if key in skipped:

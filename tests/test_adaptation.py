@@ -80,6 +80,7 @@ def test_a_change_within_an_episode_is_the_envs_own_live_edit_side_by_side():
     got = change_within_episode(lambda obs: np.repeat(push, len(obs), axis=0), env, {"mass": 2.0},
                                 150, 3, seed=4)
     assert got["change_at"] == 150 and got["window"] == 50 and len(got["rewards"]) == 200
+    assert got["episodes"] == got["reached"] == 3  # the pendulum never ends early
     expected = _by_hand("PendulumXi-v0", {"mass": 2.0}, 150, 200, 3, 4, lambda t, e: push[0])
     np.testing.assert_array_equal(got["rewards"], expected)
     plain = _by_hand("PendulumXi-v0", {}, 10**9, 200, 3, 4, lambda t, e: push[0])
@@ -95,18 +96,21 @@ def test_an_episode_that_ends_counts_zero_and_a_change_that_needs_a_recompile_is
     import mvc_envs  # noqa: F401
     from mvc_bench.adaptation import NotLive, change_within_episode
 
-    # InvertedPendulum falls within a few dozen steps under a constant push: the mean reward is
-    # the share of episodes still up, 0 once all have ended.
+    # InvertedPendulum left alone falls within a few dozen steps: the mean reward is the share of
+    # episodes still up, 0 once all have ended; one of the four ends before the change at 20.
     env = gym.make("InvertedPendulumXi-v0")
-    push = np.array([1.0], np.float32)
-    got = change_within_episode(lambda obs: np.tile(push, (len(obs), 1)), env, {"gravity": -15.0},
-                                5, 4, seed=0)
-    expected = _by_hand("InvertedPendulumXi-v0", {"gravity": -15.0}, 5, 10, 4, 0, lambda t, e: push)
-    assert got["window"] == 5
+    still, push = np.zeros(1, np.float32), np.ones(1, np.float32)
+    got = change_within_episode(lambda obs: np.tile(still, (len(obs), 1)), env, {"gravity": -15.0},
+                                20, 4, seed=0)
+    expected = _by_hand("InvertedPendulumXi-v0", {"gravity": -15.0}, 20, 40, 4, 0, lambda t, e: still)
+    assert got["window"] == 20 and got["episodes"] == 4 and got["reached"] == 3
     np.testing.assert_array_equal(got["rewards"], expected)
+    assert expected[19] == 0.75 and expected[-1] == 0.0
+    # A constant push topples it within 3 steps: no episode meets a change at 400.
     long = change_within_episode(lambda obs: np.tile(push, (len(obs), 1)), env, {"gravity": -15.0},
                                  400, 2, seed=0)
-    assert long["rewards"][0] == 1.0 and long["rewards"][-1] == 0.0 and len(long["rewards"]) == 800
+    assert long["reached"] == 0 and len(long["rewards"]) == 800 and long["rewards"][0] == 1.0
+    assert not any(long["rewards"][3:])
     with pytest.raises(NotLive, match="length, mass of PendulumXi-v0 cannot change within an episode"):
         change_within_episode(lambda obs: obs[:, :1], gym.make("PendulumXi-v0"),
                               {"mass": 2.0, "length": 2.0}, 50, 2, seed=0)

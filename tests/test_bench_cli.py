@@ -202,11 +202,11 @@ def test_change_at_records_the_source_policy_through_the_live_change_and_leaves_
     measured = [episode_adaptation(store.read_json(
         change_dir / "PendulumXi-v0" / "tiny_agents-make_tiny_agent" / f"seed_{seed}" / "hard"
         / "metrics.json")["within_episode"]["rewards"], 150, 0.9, 50) for seed in (0, 1)]
-    assert row[:2] == [TINY, "2"]
-    assert row[2].startswith(f"{np.mean([m['level'] for m in measured]):.3f} [")
-    assert row[4].startswith(f"{np.mean([m['regret'] for m in measured]):.3f} [")
+    assert row[:3] == [TINY, "2 of 2", "2/2"]  # one episode per run, each past the change
+    assert row[3].startswith(f"{np.mean([m['level'] for m in measured]):.3f} [")
+    assert row[5].startswith(f"{np.mean([m['regret'] for m in measured]):.3f} [")
     recovered = [m["recovery_steps"] for m in measured if m["recovery_steps"] is not None]
-    assert row[3] == (f"{np.mean(recovered):.0f} ({len(recovered)}/2)" if recovered
+    assert row[4] == (f"{np.mean(recovered):.0f} ({len(recovered)}/2)" if recovered
                       else "not recovered (0/2)")
     assert "harder arriving within an episode" in md.read_text()
     # mvc plot: a within-episode figure of the one target measured.
