@@ -96,6 +96,12 @@ def main() -> None:
     parser.add_argument("--source", default="google-research/realworldrl_suite",
                         help="What RWRL's checkout is (recorded), e.g. its repository@commit.")
     args = parser.parse_args()
+    try:
+        import realworldrl_suite.environments  # noqa: F401
+    except ImportError as err:
+        parser.error(f"RWRL is not importable ({err}): clone "
+                     "https://github.com/google-research/realworldrl_suite, pip install six, and "
+                     "put the clone on PYTHONPATH")
     data = {"source": args.source, "spec": SPEC, "episodes": EPISODES, "sequences": {}}
     for period in PERIODS:
         for rule in RULES:

@@ -87,17 +87,21 @@ def plot_env(records: list[dict[str, Any]], path: Path, fraction: float = 0.9) -
             ax.plot(steps, mean, color=color, label=label)
             ax.fill_between(steps, mean - std, mean + std, color=color, alpha=0.2)
             if mark is not None:
-                # The level before the change, the recovery threshold, and the mean steps to it.
-                ax.axhline(mark["level"], color=color, linestyle="--", linewidth=1)
-                ax.axhline(mark["threshold"], color=color, linestyle=":", linewidth=1)
-                if mark["steps"] is not None:
-                    ax.plot([mark["steps"]], [mark["threshold"]], marker="v", color=color,
-                            markersize=8, linestyle="none")
+                _mark_recovery(ax, color, mark["level"], mark["threshold"], mark["steps"])
         ax.set_title(phase if phase == SOURCE else
                      f"{phase} (--: source, ..: {fraction:g} of it, v: steps to it)", fontsize="small")
         ax.set_xlabel("env steps")
         ax.grid(alpha=0.3)
     return _save(plt, fig, axes, "return (deterministic evaluation)", records[0]["env_id"], path)
+
+
+def _mark_recovery(ax: Any, color: str, level: float, goal: float, at: float | None) -> None:
+    """The level before a change (dashed), the recovery threshold (dotted) and, where it was
+    reached, the mean step it was reached at (a triangle on the threshold)."""
+    ax.axhline(level, color=color, linestyle="--", linewidth=1)
+    ax.axhline(goal, color=color, linestyle=":", linewidth=1)
+    if at is not None:
+        ax.plot([at], [goal], marker="v", color=color, markersize=8, linestyle="none")
 
 
 def _panels(plt: Any, n: int) -> tuple[Any, Any]:
@@ -130,14 +134,15 @@ def within_episode_bands(records: list[dict[str, Any]], phase: str, fraction: fl
 
     out: dict[str, dict[str, Any]] = {}
     for agent in sorted({rec["agent"]["spec"] for rec in records}):
-        runs = [rec["phases"][phase]["within_episode"] for rec in records
-                if rec["agent"]["spec"] == agent and phase in rec["phases"]
-                and within_episode(rec["phases"][phase].get("within_episode", {}), fraction)]
+        measured = [(run, within_episode(run, fraction)) for run in (
+            rec["phases"][phase].get("within_episode", {}) for rec in records
+            if rec["agent"]["spec"] == agent and phase in rec["phases"])]
+        runs = [run for run, m in measured if m is not None]
+        metrics = [m for _, m in measured if m is not None]
         if not runs:
             continue
         traces = [trailing_mean(run["rewards"]) for run in runs]
         length = min(len(t) for t in traces)
-        metrics = [within_episode(run, fraction) for run in runs]
         level = float(np.mean([m["level"] for m in metrics]))
         recovered = [m["recovery_steps"] for m in metrics if m["recovery_steps"] is not None]
         out[agent] = {"steps": np.arange(length), "mean": np.mean([t[:length] for t in traces], axis=0),
@@ -151,7 +156,8 @@ def within_episode_bands(records: list[dict[str, Any]], phase: str, fraction: fl
 def plot_within_episode(records: list[dict[str, Any]], path: Path, fraction: float = 0.9) -> Path | None:
     """One env's targets arriving within an episode (``mvc bench --change-at``), one panel per
     target, to the PNG ``path``; None where no target was measured so."""
-    phases = [p for p in _phases(records)[1:] if within_episode_bands(records, p, fraction)]
+    by_phase = {p: within_episode_bands(records, p, fraction) for p in _phases(records)[1:]}
+    phases = [p for p, bands in by_phase.items() if bands]
     if not phases:
         return None
     import matplotlib
@@ -162,18 +168,15 @@ def plot_within_episode(records: list[dict[str, Any]], path: Path, fraction: flo
     fig, axes = _panels(plt, len(phases))
     agents = sorted({rec["agent"]["spec"] for rec in records})
     for ax, phase in zip(axes[0], phases, strict=True):
-        bands = within_episode_bands(records, phase, fraction)
+        bands = by_phase[phase]
         for index, agent in enumerate(agents):
             if agent not in bands:
                 continue
             band, color = bands[agent], f"C{index}"
             ax.plot(band["steps"], band["mean"], color=color,
                     label=f"{agent} (n={band['runs']}), recovered {band['recovered']}/{band['runs']}")
-            ax.axhline(band["level"], color=color, linestyle="--", linewidth=1)
-            ax.axhline(band["threshold"], color=color, linestyle=":", linewidth=1)
-            if band["recovery"] is not None:
-                ax.plot([band["change_at"] + band["recovery"]], [band["threshold"]], marker="v",
-                        color=color, markersize=8, linestyle="none")
+            _mark_recovery(ax, color, band["level"], band["threshold"], None
+                           if band["recovery"] is None else band["change_at"] + band["recovery"])
             ax.axvline(band["change_at"], color="black", linewidth=1)
         ax.set_title(f"{phase} from step {bands[next(iter(bands))]['change_at']} (--: before, "
                      f"..: {fraction:g} of it, v: recovered)", fontsize="small")

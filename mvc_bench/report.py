@@ -379,7 +379,7 @@ def within_episode(data: dict[str, Any], fraction: float) -> dict[str, Any] | No
     episode ended before the change (the policy never met it)."""
     from mvc_bench.adaptation import episode_adaptation
 
-    if "rewards" not in data or data.get("reached", 1) == 0:
+    if "rewards" not in data or data["reached"] == 0:
         return None
     return episode_adaptation(data["rewards"], data["change_at"], fraction, data["window"])
 
